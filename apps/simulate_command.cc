@@ -1,0 +1,8 @@
+// PLACEHOLDER until its issue lands: the command reports that it is not available.
+#include "commands.h"
+
+namespace roughlabel::apps {
+
+int RunSimulate(const Args&) { return Fail("simulate", "not implemented yet in this build"); }
+
+}  // namespace roughlabel::apps

@@ -1,0 +1,10 @@
+# Benchmarks: each bench/*_bench.cc is a Google Benchmark program linked to every library.
+# They are built with the project but never run by the tests (see scripts/bench.sh).
+file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(src IN LISTS _bench_sources)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ${ROUGHLABEL_ALL_LIBRARIES} benchmark::benchmark
+    roughlabel::build_options)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()

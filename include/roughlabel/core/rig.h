@@ -1,0 +1,71 @@
+// The rig: topics, camera intrinsics, extrinsics, and priors of a data-collection session
+// (SPEC §2). Plain data: reading and writing YAML lives in io/rig_io.h.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace roughlabel {
+
+struct RigTopics {
+  std::string imu = "/imu/data";
+  std::string odom = "/odom";
+  std::string image = "/camera/left/image_rect_color";
+  std::string depth = "/camera/depth";
+  std::string camera_info = "/camera/left/camera_info";
+};
+
+// Pinhole intrinsics, used when the bag has no CameraInfo. fx = 0 means "unknown".
+struct CameraIntrinsics {
+  int width = 1024;
+  int height = 544;
+  double fx = 0.0;
+  double fy = 0.0;
+  double cx = 0.0;
+  double cy = 0.0;
+
+  bool valid() const { return width > 0 && height > 0 && fx > 0.0 && fy > 0.0; }
+  // P = [K | 0] for a rectified monocular camera.
+  Eigen::Matrix<double, 3, 4> Projection() const {
+    Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
+    P(0, 0) = fx;
+    P(1, 1) = fy;
+    P(0, 2) = cx;
+    P(1, 2) = cy;
+    P(2, 2) = 1.0;
+    return P;
+  }
+};
+
+// Standard deviations of the rig's prior, used by calibration.
+struct RigSigmas {
+  double rotation_rad = 0.03;
+  double translation_m = 0.05;
+  double time_offset_s = 0.05;
+};
+
+struct Rig {
+  RigTopics topics;
+  CameraIntrinsics camera;
+  // x_imu = imu_from_robot * x_robot; x_cam = cam_from_robot * x_robot (SPEC §1).
+  Eigen::Isometry3d imu_from_robot = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();
+  double path_height_m = 2.0;  // height of the robot-frame origin above the ground
+  double gravity_mps2 = 9.81;
+  double time_offset_s = 0.0;  // t_imu = t_cam + time_offset_s
+  RigSigmas sigmas;
+};
+
+// The rotation that takes the camera's optical axes (x right, y down, z forward) to the
+// robot's (x forward, y left, z up): robot_from_cam for a camera looking straight ahead.
+inline Eigen::Matrix3d RobotFromOpticalRotation() {
+  Eigen::Matrix3d R;
+  R << 0, 0, 1,  //
+      -1, 0, 0,  //
+      0, -1, 0;
+  return R;
+}
+
+}  // namespace roughlabel

@@ -1,0 +1,57 @@
+// Writes ROS1 bags with rosbag_storage: the simulator's output and the tests' fixtures.
+// The bag is written to "<path>.tmp" and renamed to `path` by Close(), so a crash or an
+// error never leaves a half-written bag under the final name.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
+
+namespace roughlabel::io {
+
+enum class BagCompression { kNone, kBz2, kLz4 };
+
+class BagWriter {
+ public:
+  static StatusOr<std::unique_ptr<BagWriter>> Create(
+      const std::string& path, BagCompression compression = BagCompression::kNone);
+  ~BagWriter();  // without Close(): the temporary file is removed
+  BagWriter(const BagWriter&) = delete;
+  BagWriter& operator=(const BagWriter&) = delete;
+
+  // `receive_s` is the bag (record) time; < 0 means "the header stamp".
+  Status WriteImu(const std::string& topic, const ImuSample& sample,
+                  const std::string& frame_id = "imu", double receive_s = -1.0);
+  // nav_msgs/Odometry with twist.linear.x = speed, twist.angular.z = yaw rate.
+  Status WriteOdometry(const std::string& topic, const SpeedSample& sample,
+                       const std::string& frame_id = "odom", double receive_s = -1.0);
+  Status WriteTwistStamped(const std::string& topic, const SpeedSample& sample,
+                           const std::string& frame_id = "base_link", double receive_s = -1.0);
+  // sensor_msgs/Image. `image` must match `encoding`: rgb8/bgr8 CV_8UC3 (bytes written as
+  // given), mono8 CV_8UC1, 32FC1 CV_32FC1, 16UC1 CV_16UC1.
+  Status WriteImage(const std::string& topic, double stamp_s, const cv::Mat& image,
+                    const std::string& encoding, const std::string& frame_id = "camera",
+                    double receive_s = -1.0);
+  // sensor_msgs/CompressedImage of an RGB CV_8UC3 (or mono) image; format "jpeg" or "png".
+  Status WriteCompressedImage(const std::string& topic, double stamp_s, const cv::Mat& rgb,
+                              const std::string& format, const std::string& frame_id = "camera",
+                              double receive_s = -1.0);
+  Status WriteCameraInfo(const std::string& topic, double stamp_s, int width, int height,
+                         const Eigen::Matrix3d& K, const Eigen::Matrix<double, 3, 4>& P,
+                         const std::string& frame_id = "camera", double receive_s = -1.0);
+
+  // Finishes the bag and renames it into place.
+  Status Close();
+
+ private:
+  struct Impl;
+  explicit BagWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roughlabel::io

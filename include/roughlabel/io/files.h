@@ -1,0 +1,35 @@
+// Atomic output files: every writer here writes "<path>.tmp.<pid>" then renames it, so a
+// reader never sees a half-written file (SPEC §10).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
+
+namespace roughlabel::io {
+
+Status MakeDirectories(const std::string& path);
+bool FileExists(const std::string& path);
+StatusOr<std::string> ReadFile(const std::string& path);
+Status WriteFileAtomic(const std::string& path, const std::string& contents);
+// Encodes by extension (.png, .jpg, .tiff; float TIFFs stay float) and writes atomically.
+// PNG/TIFF output is deterministic: the same image gives the same bytes.
+Status WriteImageAtomic(const std::string& path, const cv::Mat& image,
+                        const std::vector<int>& params = {});
+// Reads a PNG/TIFF/JPEG unchanged (IMREAD_UNCHANGED); an error naming the file otherwise.
+StatusOr<cv::Mat> ReadImage(const std::string& path);
+// Files in `dir` (not recursive) whose names end in `suffix`, sorted by name.
+StatusOr<std::vector<std::string>> ListFiles(const std::string& dir, const std::string& suffix);
+
+// Trajectory CSV `t,x,y,theta` (SPEC §4), header line optional on read, written with one.
+StatusOr<Path> ReadTrajectoryCsv(const std::string& path);
+Status WriteTrajectoryCsv(const std::string& path, const Path& trajectory);
+
+// FNV-1a 64-bit checksum of a file's bytes, as 16 hex digits (for manifests).
+StatusOr<std::string> FileChecksum(const std::string& path);
+
+}  // namespace roughlabel::io

@@ -1,0 +1,179 @@
+#include "ros_messages.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace roughlabel::io::internal {
+
+ros::Time ToRosTime(double seconds) {
+  CHECK_GE(seconds, 0.0) << "ROS1 time cannot be negative";
+  const double whole = std::floor(seconds);
+  uint32_t sec = static_cast<uint32_t>(whole);
+  int64_t nsec = std::llround((seconds - whole) * 1e9);
+  if (nsec >= 1000000000) {
+    ++sec;
+    nsec -= 1000000000;
+  }
+  return ros::Time(sec, static_cast<uint32_t>(nsec));
+}
+
+namespace {
+
+// Copies `rows` x `cols` elements of `elem_size` bytes from a message buffer with `step`.
+Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::string& where) {
+  if (msg.width == 0 || msg.height == 0) {
+    return Status::Error(where + ": image has zero size (" + std::to_string(msg.width) + "x" +
+                         std::to_string(msg.height) + ")");
+  }
+  const size_t row_bytes = static_cast<size_t>(msg.width) * elem_size;
+  if (msg.step < row_bytes) {
+    return Status::Error(where + ": step " + std::to_string(msg.step) + " is smaller than " +
+                         std::to_string(row_bytes) + " bytes per row for " + msg.encoding);
+  }
+  const size_t needed = static_cast<size_t>(msg.step) * (msg.height - 1) + row_bytes;
+  if (msg.data.size() < needed) {
+    return Status::Error(where + ": image data has " + std::to_string(msg.data.size()) +
+                         " bytes, expected at least " + std::to_string(needed) +
+                         " (truncated message?)");
+  }
+  if (msg.is_bigendian && elem_size > 1 && msg.encoding != "rgb8" && msg.encoding != "bgr8") {
+    return Status::Error(where + ": big-endian " + msg.encoding + " images are not supported");
+  }
+  return Status::Ok();
+}
+
+cv::Mat WrapMessage(const sensor_msgs::Image& msg, int type) {
+  return cv::Mat(static_cast<int>(msg.height), static_cast<int>(msg.width), type,
+                 const_cast<uint8_t*>(msg.data.data()), msg.step);
+}
+
+}  // namespace
+
+StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& where) {
+  const std::string& enc = msg.encoding;
+  cv::Mat out;
+  if (enc == "rgb8" || enc == "bgr8") {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 3, where));
+    const cv::Mat view = WrapMessage(msg, CV_8UC3);
+    if (enc == "rgb8") {
+      out = view.clone();
+    } else {
+      cv::cvtColor(view, out, cv::COLOR_BGR2RGB);
+    }
+  } else if (enc == "mono8" || enc == "8UC1") {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 1, where));
+    out = WrapMessage(msg, CV_8UC1).clone();
+  } else if (enc == "32FC1") {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 4, where));
+    out = WrapMessage(msg, CV_32FC1).clone();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int r = 0; r < out.rows; ++r) {
+      float* row = out.ptr<float>(r);
+      for (int c = 0; c < out.cols; ++c) {
+        if (!(row[c] > 0.0f) || std::isinf(row[c])) row[c] = nan;
+      }
+    }
+  } else if (enc == "16UC1" || enc == "mono16") {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 2, where));
+    const cv::Mat view = WrapMessage(msg, CV_16UC1);
+    out.create(view.rows, view.cols, CV_32FC1);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int r = 0; r < view.rows; ++r) {
+      const uint16_t* in = view.ptr<uint16_t>(r);
+      float* row = out.ptr<float>(r);
+      for (int c = 0; c < view.cols; ++c) row[c] = in[c] == 0 ? nan : in[c] * 1e-3f;
+    }
+  } else {
+    return Status::Error(where + ": unsupported image encoding '" + enc +
+                         "' (supported: rgb8, bgr8, mono8, 32FC1, 16UC1)");
+  }
+  return out;
+}
+
+StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
+                                        const std::string& where) {
+  const std::string& format = msg.format;
+  if (format.find("compressedDepth") != std::string::npos) {
+    return Status::Error(where + ": compressedDepth images are not supported; record depth as "
+                                 "sensor_msgs/Image 32FC1 or 16UC1");
+  }
+  const bool known = format.find("jpeg") != std::string::npos ||
+                     format.find("jpg") != std::string::npos ||
+                     format.find("png") != std::string::npos;
+  if (!known) {
+    return Status::Error(where + ": unsupported CompressedImage format '" + format +
+                         "' (supported: jpeg, png)");
+  }
+  if (msg.data.empty()) return Status::Error(where + ": empty CompressedImage");
+  const cv::Mat buffer(1, static_cast<int>(msg.data.size()), CV_8UC1,
+                       const_cast<uint8_t*>(msg.data.data()));
+  cv::Mat decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  if (decoded.empty()) {
+    return Status::Error(where + ": could not decode the " + format + " data (corrupt image?)");
+  }
+  if (decoded.depth() != CV_8U) {
+    return Status::Error(where + ": compressed image is not 8 bit");
+  }
+  cv::Mat out;
+  if (decoded.channels() == 3) {
+    cv::cvtColor(decoded, out, cv::COLOR_BGR2RGB);
+  } else if (decoded.channels() == 4) {
+    cv::cvtColor(decoded, out, cv::COLOR_BGRA2RGB);
+  } else {
+    out = decoded;
+  }
+  return out;
+}
+
+StatusOr<std::string> ScanChunkCompression(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::Error("cannot open " + path);
+  std::string magic(13, '\0');
+  in.read(magic.data(), 13);
+  if (!in || magic != "#ROSBAG V2.0\n") {
+    return Status::Error(path + " is not a ROS1 bag (format 2.0)");
+  }
+  std::set<std::string> kinds;
+  while (true) {
+    uint32_t header_len = 0;
+    in.read(reinterpret_cast<char*>(&header_len), 4);
+    if (!in) break;
+    std::string header(header_len, '\0');
+    in.read(header.data(), header_len);
+    uint32_t data_len = 0;
+    in.read(reinterpret_cast<char*>(&data_len), 4);
+    if (!in) break;
+    // Header fields: [len:4]["name=value"]...
+    uint8_t op = 0xff;
+    std::string compression;
+    size_t pos = 0;
+    while (pos + 4 <= header.size()) {
+      uint32_t field_len = 0;
+      std::memcpy(&field_len, header.data() + pos, 4);
+      pos += 4;
+      if (pos + field_len > header.size()) break;
+      const std::string field = header.substr(pos, field_len);
+      pos += field_len;
+      const size_t eq = field.find('=');
+      if (eq == std::string::npos) continue;
+      const std::string name = field.substr(0, eq);
+      if (name == "op" && field.size() > eq + 1) op = static_cast<uint8_t>(field[eq + 1]);
+      if (name == "compression") compression = field.substr(eq + 1);
+    }
+    if (op == 0x05) kinds.insert(compression);
+    in.seekg(data_len, std::ios::cur);
+  }
+  if (kinds.empty()) return std::string("none");
+  std::string joined;
+  for (const auto& k : kinds) joined += (joined.empty() ? "" : "+") + k;
+  return joined;
+}
+
+}  // namespace roughlabel::io::internal
