@@ -1,0 +1,206 @@
+#include "roughlabel/io/bag_writer.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
+
+#include "ros_messages.h"
+
+namespace roughlabel::io {
+
+using internal::ToRosTime;
+
+struct BagWriter::Impl {
+  rosbag::Bag bag;
+  std::string path;
+  std::string temp_path;
+  bool open = false;
+  uint32_t seq = 0;
+
+  template <typename Msg>
+  Status Write(const std::string& topic, double stamp_s, double receive_s, Msg* msg,
+               const std::string& frame_id) {
+    if (!open) return Status::Error("bag " + path + " is already closed");
+    if (stamp_s < 0.0) return Status::Error(topic + ": negative stamp " + std::to_string(stamp_s));
+    msg->header.stamp = ToRosTime(stamp_s);
+    msg->header.frame_id = frame_id;
+    msg->header.seq = seq++;
+    try {
+      bag.write(topic, ToRosTime(receive_s < 0.0 ? stamp_s : receive_s), *msg);
+    } catch (const std::exception& e) {
+      return Status::Error("writing " + topic + " to " + path + ": " + e.what());
+    }
+    return Status::Ok();
+  }
+};
+
+BagWriter::BagWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+BagWriter::~BagWriter() {
+  if (impl_ && impl_->open) {
+    try {
+      impl_->bag.close();
+    } catch (...) {
+    }
+    std::remove(impl_->temp_path.c_str());
+  }
+}
+
+StatusOr<std::unique_ptr<BagWriter>> BagWriter::Create(const std::string& path,
+                                                       BagCompression compression) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->temp_path = path + ".tmp." + std::to_string(getpid());
+  try {
+    impl->bag.open(impl->temp_path, rosbag::bagmode::Write);
+    switch (compression) {
+      case BagCompression::kNone:
+        impl->bag.setCompression(rosbag::compression::Uncompressed);
+        break;
+      case BagCompression::kBz2:
+        impl->bag.setCompression(rosbag::compression::BZ2);
+        break;
+      case BagCompression::kLz4:
+        impl->bag.setCompression(rosbag::compression::LZ4);
+        break;
+    }
+  } catch (const std::exception& e) {
+    return Status::Error("cannot create bag " + path + ": " + e.what() +
+                         " (does the directory exist and is it writable?)");
+  }
+  impl->open = true;
+  return std::unique_ptr<BagWriter>(new BagWriter(std::move(impl)));
+}
+
+Status BagWriter::WriteImu(const std::string& topic, const ImuSample& sample,
+                           const std::string& frame_id, double receive_s) {
+  sensor_msgs::Imu msg;
+  msg.orientation_covariance[0] = -1.0;  // no orientation estimate
+  msg.linear_acceleration.x = sample.accel_mps2.x();
+  msg.linear_acceleration.y = sample.accel_mps2.y();
+  msg.linear_acceleration.z = sample.accel_mps2.z();
+  msg.angular_velocity.x = sample.gyro_radps.x();
+  msg.angular_velocity.y = sample.gyro_radps.y();
+  msg.angular_velocity.z = sample.gyro_radps.z();
+  return impl_->Write(topic, sample.t_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteOdometry(const std::string& topic, const SpeedSample& sample,
+                                const std::string& frame_id, double receive_s) {
+  nav_msgs::Odometry msg;
+  msg.child_frame_id = "base_link";
+  msg.pose.pose.orientation.w = 1.0;
+  msg.twist.twist.linear.x = sample.speed_mps;
+  msg.twist.twist.angular.z = sample.yaw_rate_radps;
+  return impl_->Write(topic, sample.t_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteTwistStamped(const std::string& topic, const SpeedSample& sample,
+                                    const std::string& frame_id, double receive_s) {
+  geometry_msgs::TwistStamped msg;
+  msg.twist.linear.x = sample.speed_mps;
+  msg.twist.angular.z = sample.yaw_rate_radps;
+  return impl_->Write(topic, sample.t_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteImage(const std::string& topic, double stamp_s, const cv::Mat& image,
+                             const std::string& encoding, const std::string& frame_id,
+                             double receive_s) {
+  int expected_type = -1;
+  if (encoding == "rgb8" || encoding == "bgr8") expected_type = CV_8UC3;
+  if (encoding == "mono8") expected_type = CV_8UC1;
+  if (encoding == "32FC1") expected_type = CV_32FC1;
+  if (encoding == "16UC1") expected_type = CV_16UC1;
+  if (expected_type < 0) {
+    return Status::Error(topic + ": cannot write encoding '" + encoding +
+                         "' (rgb8, bgr8, mono8, 32FC1, 16UC1)");
+  }
+  if (image.type() != expected_type || image.empty()) {
+    return Status::Error(topic + ": image type does not match encoding " + encoding);
+  }
+  sensor_msgs::Image msg;
+  msg.height = static_cast<uint32_t>(image.rows);
+  msg.width = static_cast<uint32_t>(image.cols);
+  msg.encoding = encoding;
+  msg.is_bigendian = 0;
+  const size_t row_bytes = image.cols * image.elemSize();
+  msg.step = static_cast<uint32_t>(row_bytes);
+  msg.data.resize(row_bytes * image.rows);
+  for (int r = 0; r < image.rows; ++r) {
+    std::memcpy(msg.data.data() + r * row_bytes, image.ptr(r), row_bytes);
+  }
+  return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteCompressedImage(const std::string& topic, double stamp_s,
+                                       const cv::Mat& rgb, const std::string& format,
+                                       const std::string& frame_id, double receive_s) {
+  if (format != "jpeg" && format != "png") {
+    return Status::Error(topic + ": compressed format must be jpeg or png, not " + format);
+  }
+  cv::Mat bgr;
+  if (rgb.channels() == 3) {
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  } else {
+    bgr = rgb;
+  }
+  std::vector<uint8_t> bytes;
+  if (!cv::imencode(format == "jpeg" ? ".jpg" : ".png", bgr, bytes)) {
+    return Status::Error(topic + ": could not encode the image as " + format);
+  }
+  sensor_msgs::CompressedImage msg;
+  msg.format = (rgb.channels() == 3 ? "rgb8; " : "mono8; ") + format + " compressed " +
+               (rgb.channels() == 3 ? "bgr8" : "mono8");
+  msg.data = std::move(bytes);
+  return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteCameraInfo(const std::string& topic, double stamp_s, int width,
+                                  int height, const Eigen::Matrix3d& K,
+                                  const Eigen::Matrix<double, 3, 4>& P,
+                                  const std::string& frame_id, double receive_s) {
+  sensor_msgs::CameraInfo msg;
+  msg.width = static_cast<uint32_t>(width);
+  msg.height = static_cast<uint32_t>(height);
+  msg.distortion_model = "plumb_bob";
+  msg.D.assign(5, 0.0);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      msg.K[r * 3 + c] = K(r, c);
+      msg.R[r * 3 + c] = r == c ? 1.0 : 0.0;
+    }
+    for (int c = 0; c < 4; ++c) msg.P[r * 4 + c] = P(r, c);
+  }
+  return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::Close() {
+  if (!impl_->open) return Status::Error("bag " + impl_->path + " is already closed");
+  try {
+    impl_->bag.close();
+  } catch (const std::exception& e) {
+    impl_->open = false;
+    std::remove(impl_->temp_path.c_str());
+    return Status::Error("closing bag " + impl_->path + ": " + e.what());
+  }
+  impl_->open = false;
+  if (std::rename(impl_->temp_path.c_str(), impl_->path.c_str()) != 0) {
+    std::remove(impl_->temp_path.c_str());
+    return Status::Error("cannot rename the finished bag to " + impl_->path);
+  }
+  return Status::Ok();
+}
+
+}  // namespace roughlabel::io

@@ -1,0 +1,256 @@
+#include "roughlabel/io/rig_io.h"
+
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "roughlabel/io/files.h"
+
+namespace roughlabel::io {
+
+namespace {
+
+std::string Where(const std::string& source, const std::string& key) {
+  return source + ": key `" + key + "`";
+}
+
+Status CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
+                 const std::string& source, const std::string& prefix) {
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (allowed.count(key) == 0) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      return Status::Error(source + ": unknown key `" + prefix + key + "` (allowed: " + list +
+                           ")");
+    }
+  }
+  return Status::Ok();
+}
+
+template <typename T>
+StatusOr<T> Get(const YAML::Node& node, const std::string& key, const std::string& source,
+                const std::string& full_key) {
+  const YAML::Node child = node[key];
+  if (!child) return Status::Error(source + ": missing key `" + full_key + "`");
+  try {
+    return child.as<T>();
+  } catch (const YAML::Exception&) {
+    return Status::Error(Where(source, full_key) + " has a value of the wrong type");
+  }
+}
+
+template <typename T>
+Status GetOptional(const YAML::Node& node, const std::string& key, const std::string& source,
+                   const std::string& full_key, T* value) {
+  if (!node[key]) return Status::Ok();
+  ROUGHLABEL_ASSIGN_OR_RETURN(*value, Get<T>(node, key, source, full_key));
+  return Status::Ok();
+}
+
+StatusOr<Eigen::Isometry3d> GetTransform(const YAML::Node& node, const std::string& key,
+                                         const std::string& source) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(auto values, Get<std::vector<double>>(node, key, source, key));
+  auto t = TransformFromRowMajor(values, key);
+  if (!t.ok()) return t.status().WithContext(source);
+  return t;
+}
+
+StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
+  const YAML::Node cam = root["cam0"];
+  Rig rig;
+  ROUGHLABEL_ASSIGN_OR_RETURN(auto values,
+                              Get<std::vector<double>>(cam, "T_cam_imu", source, "cam0.T_cam_imu"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const Eigen::Isometry3d cam_from_imu,
+                              TransformFromRowMajor(values, "cam0.T_cam_imu"));
+  // The robot frame is the IMU frame for a Kalibr calibration.
+  rig.imu_from_robot = Eigen::Isometry3d::Identity();
+  rig.cam_from_robot = cam_from_imu;
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(cam, "timeshift_cam_imu", source, "cam0.timeshift_cam_imu", &rig.time_offset_s));
+  if (cam["intrinsics"]) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        auto k, Get<std::vector<double>>(cam, "intrinsics", source, "cam0.intrinsics"));
+    if (k.size() != 4) return Status::Error(Where(source, "cam0.intrinsics") + " needs 4 numbers");
+    rig.camera.fx = k[0];
+    rig.camera.fy = k[1];
+    rig.camera.cx = k[2];
+    rig.camera.cy = k[3];
+  }
+  if (cam["resolution"]) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(auto res,
+                                Get<std::vector<int>>(cam, "resolution", source, "cam0.resolution"));
+    if (res.size() != 2) return Status::Error(Where(source, "cam0.resolution") + " needs 2 numbers");
+    rig.camera.width = res[0];
+    rig.camera.height = res[1];
+  }
+  if (cam["rostopic"]) rig.topics.image = cam["rostopic"].as<std::string>();
+  return rig;
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+std::string FormatTransform(const Eigen::Isometry3d& t) {
+  const std::vector<double> v = RowMajorFromTransform(t);
+  std::ostringstream s;
+  s << "[";
+  for (size_t i = 0; i < v.size(); ++i) {
+    s << (i ? ", " : "") << FormatNumber(v[i]);
+    if (i % 4 == 3 && i + 1 < v.size()) s << "\n   ";
+  }
+  s << "]";
+  return s.str();
+}
+
+}  // namespace
+
+StatusOr<Eigen::Isometry3d> TransformFromRowMajor(const std::vector<double>& values,
+                                                  const std::string& key) {
+  if (values.size() != 16) {
+    return Status::Error("key `" + key + "` needs 16 numbers (a 4x4 row-major matrix), got " +
+                         std::to_string(values.size()));
+  }
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = values[r * 4 + c];
+  }
+  if (!m.allFinite()) return Status::Error("key `" + key + "` has a non-finite number");
+  if (std::abs(m(3, 0)) > 1e-9 || std::abs(m(3, 1)) > 1e-9 || std::abs(m(3, 2)) > 1e-9 ||
+      std::abs(m(3, 3) - 1.0) > 1e-9) {
+    return Status::Error("key `" + key + "`: the last row must be 0 0 0 1");
+  }
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orth > 1e-6 || R.determinant() < 0.0) {
+    return Status::Error("key `" + key + "`: the rotation block is not a rotation (R^T R - I = " +
+                         FormatNumber(orth) + ", det " + FormatNumber(R.determinant()) +
+                         "); write it with at least 7 significant digits");
+  }
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  // Re-orthonormalise so downstream code sees an exact rotation.
+  t.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+  t.translation() = m.topRightCorner<3, 1>();
+  return t;
+}
+
+std::vector<double> RowMajorFromTransform(const Eigen::Isometry3d& transform) {
+  const Eigen::Matrix4d m = transform.matrix();
+  std::vector<double> v(16);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) v[r * 4 + c] = m(r, c);
+  }
+  return v;
+}
+
+StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return Status::Error(source + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) return Status::Error(source + ": a rig file must be a YAML mapping");
+  if (root["cam0"]) return ParseKalibr(root, source);
+
+  // Sections the calibration writes next to the rig keys; readers ignore them.
+  const std::set<std::string> allowed = {
+      "topics", "camera", "imu_from_robot", "cam_from_robot", "path_height_m", "gravity_mps2",
+      "time_offset_s", "sigmas", "std_devs", "observability", "calibration"};
+  ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(root, allowed, source, ""));
+  Rig rig;
+  const YAML::Node topics = root["topics"];
+  if (!topics) return Status::Error(source + ": missing key `topics`");
+  ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
+      topics, {"imu", "odom", "image", "depth", "camera_info"}, source, "topics."));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.imu, Get<std::string>(topics, "imu", source, "topics.imu"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.odom,
+                              Get<std::string>(topics, "odom", source, "topics.odom"));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(topics, "image", source, "topics.image", &rig.topics.image));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(topics, "depth", source, "topics.depth", &rig.topics.depth));
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(topics, "camera_info", source, "topics.camera_info",
+                                         &rig.topics.camera_info));
+
+  const YAML::Node camera = root["camera"];
+  if (!camera) return Status::Error(source + ": missing key `camera`");
+  ROUGHLABEL_RETURN_IF_ERROR(
+      CheckKeys(camera, {"width", "height", "fx", "fy", "cx", "cy"}, source, "camera."));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.camera.width, Get<int>(camera, "width", source, "camera.width"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.camera.height,
+                              Get<int>(camera, "height", source, "camera.height"));
+  if (rig.camera.width <= 0 || rig.camera.height <= 0) {
+    return Status::Error(source + ": `camera.width` and `camera.height` must be positive");
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "fx", source, "camera.fx", &rig.camera.fx));
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "fy", source, "camera.fy", &rig.camera.fy));
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cx", source, "camera.cx", &rig.camera.cx));
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cy", source, "camera.cy", &rig.camera.cy));
+
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.imu_from_robot, GetTransform(root, "imu_from_robot", source));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.cam_from_robot, GetTransform(root, "cam_from_robot", source));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.path_height_m,
+                              Get<double>(root, "path_height_m", source, "path_height_m"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.gravity_mps2,
+                              Get<double>(root, "gravity_mps2", source, "gravity_mps2"));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(root, "time_offset_s", source, "time_offset_s", &rig.time_offset_s));
+  if (!(rig.gravity_mps2 > 0.0)) {
+    return Status::Error(Where(source, "gravity_mps2") + " must be positive (e.g. 9.81)");
+  }
+  if (const YAML::Node sigmas = root["sigmas"]) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
+        sigmas, {"rotation_rad", "translation_m", "time_offset_s"}, source, "sigmas."));
+    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "rotation_rad", source, "sigmas.rotation_rad",
+                                           &rig.sigmas.rotation_rad));
+    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "translation_m", source,
+                                           "sigmas.translation_m", &rig.sigmas.translation_m));
+    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "time_offset_s", source,
+                                           "sigmas.time_offset_s", &rig.sigmas.time_offset_s));
+    if (!(rig.sigmas.rotation_rad > 0) || !(rig.sigmas.translation_m > 0) ||
+        !(rig.sigmas.time_offset_s > 0)) {
+      return Status::Error(source + ": every `sigmas` value must be positive");
+    }
+  }
+  return rig;
+}
+
+StatusOr<Rig> LoadRig(const std::string& path) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+  return ParseRigYaml(text, path);
+}
+
+std::string RigToYaml(const Rig& rig) {
+  std::ostringstream y;
+  y << "topics: {imu: " << rig.topics.imu << ", odom: " << rig.topics.odom
+    << ", image: " << rig.topics.image << ", depth: " << rig.topics.depth
+    << ", camera_info: " << rig.topics.camera_info << "}\n";
+  y << "camera: {width: " << rig.camera.width << ", height: " << rig.camera.height
+    << ", fx: " << FormatNumber(rig.camera.fx) << ", fy: " << FormatNumber(rig.camera.fy)
+    << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy)
+    << "}\n";
+  y << "imu_from_robot: " << FormatTransform(rig.imu_from_robot) << "\n";
+  y << "cam_from_robot: " << FormatTransform(rig.cam_from_robot) << "\n";
+  y << "path_height_m: " << FormatNumber(rig.path_height_m) << "\n";
+  y << "gravity_mps2: " << FormatNumber(rig.gravity_mps2) << "\n";
+  y << "time_offset_s: " << FormatNumber(rig.time_offset_s) << "\n";
+  y << "sigmas: {rotation_rad: " << FormatNumber(rig.sigmas.rotation_rad)
+    << ", translation_m: " << FormatNumber(rig.sigmas.translation_m)
+    << ", time_offset_s: " << FormatNumber(rig.sigmas.time_offset_s) << "}\n";
+  return y.str();
+}
+
+Status SaveRig(const Rig& rig, const std::string& path, const std::string& extra_yaml) {
+  std::string text = RigToYaml(rig);
+  if (!extra_yaml.empty()) text += extra_yaml + (extra_yaml.back() == '\n' ? "" : "\n");
+  return WriteFileAtomic(path, text);
+}
+
+}  // namespace roughlabel::io
