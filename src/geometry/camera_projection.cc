@@ -1,0 +1,48 @@
+#include "roughlabel/geometry/camera_projection.h"
+
+namespace roughlabel::geometry {
+
+Eigen::Isometry3d CamFromImu(const Eigen::Isometry3d& cam_from_robot,
+                             const Eigen::Isometry3d& imu_from_robot) {
+  return cam_from_robot * imu_from_robot.inverse();
+}
+
+Eigen::Vector4d ThesisEq44Transpose(const Eigen::Isometry3d& cam_from_robot,
+                                    const Eigen::Isometry3d& imu_from_robot,
+                                    const Eigen::Vector3d& x_imu) {
+  // T_Novatel^IMU is the pose of the IMU in the robot (Novatel) frame: robot_from_imu.
+  const Eigen::Matrix4d robot_from_imu = imu_from_robot.inverse().matrix();
+  const Eigen::Vector4d x_h(x_imu.x(), x_imu.y(), x_imu.z(), 1.0);
+  // The thesis names T_Novatel^Mult the camera's pose too, but uses it to map into the
+  // camera frame; we follow its use (cam_from_robot) and change only the transpose.
+  return cam_from_robot.matrix() * robot_from_imu.transpose() * x_h;
+}
+
+std::optional<PixelPoint> ProjectCameraPoint(const Matrix34d& P, const Eigen::Vector3d& x_cam) {
+  if (!(x_cam.z() > 0.0)) return std::nullopt;
+  const Eigen::Vector3d p = P * x_cam.homogeneous();
+  if (!(p.z() > 0.0)) return std::nullopt;
+  return PixelPoint{p.x() / p.z(), p.y() / p.z(), x_cam.z()};
+}
+
+std::optional<PixelPoint> ProjectRobotPoint(const Matrix34d& P,
+                                            const Eigen::Isometry3d& cam_from_robot,
+                                            const Eigen::Vector3d& x_robot) {
+  return ProjectCameraPoint(P, cam_from_robot * x_robot);
+}
+
+bool InImage(double u, double v, int width, int height) {
+  return u >= -0.5 && u < width - 0.5 && v >= -0.5 && v < height - 0.5;
+}
+
+Matrix34d ProjectionFromIntrinsics(double fx, double fy, double cx, double cy) {
+  Matrix34d P = Matrix34d::Zero();
+  P(0, 0) = fx;
+  P(1, 1) = fy;
+  P(0, 2) = cx;
+  P(1, 2) = cy;
+  P(2, 2) = 1.0;
+  return P;
+}
+
+}  // namespace roughlabel::geometry

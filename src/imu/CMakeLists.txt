@@ -1,0 +1,3 @@
+roughlabel_library(NAME imu SRCS roughness_metric.cc DEPS roughlabel::core Eigen3::Eigen)
+roughlabel_test(NAME imu_roughness_metric_test SRCS roughness_metric_test.cc
+  DEPS roughlabel::imu)

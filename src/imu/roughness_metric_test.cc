@@ -1,0 +1,131 @@
+#include "roughlabel/imu/roughness_metric.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace roughlabel::imu {
+namespace {
+
+void ExpectNear(const std::vector<double>& got, const std::vector<double>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << "i=" << i;
+}
+
+TEST(ImuMetric, VerticalAccelerationRotatesIntoRobotFrameAndRemovesGravity) {
+  // The IMU is mounted rolled +90 deg about x: its y axis is the robot's z axis.
+  const Eigen::Matrix3d robot_from_imu =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).matrix();
+  ImuSample s;
+  s.accel_mps2 = Eigen::Vector3d(0.3, 9.81 + 1.0, 0.0);  // 1 m/s^2 upward, plus gravity
+  s.gyro_radps = Eigen::Vector3d(0.0, 0.25, 0.0);        // yaw rate about robot z
+  const auto a = VerticalAcceleration({s}, robot_from_imu, 9.81);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NEAR(a[0], 1.0, 1e-12);
+  EXPECT_NEAR(RobotYawRate({s}, robot_from_imu)[0], 0.25, 1e-12);
+  // Identity mount: z is z.
+  s.accel_mps2 = Eigen::Vector3d(0, 0, 9.0);
+  EXPECT_NEAR(VerticalAcceleration({s}, Eigen::Matrix3d::Identity(), 9.81)[0], -0.81, 1e-12);
+}
+
+TEST(ImuMetric, TrailingMeanUsesTheSamplesThatExistAtTheStart) {
+  ExpectNear(TrailingMean({1, 2, 3, 4, 5}, 3), {1, 1.5, 2, 3, 4});
+  ExpectNear(TrailingMean({1, 2, 3}, 1), {1, 2, 3});
+  ExpectNear(TrailingMean({4, 2}, 10), {4, 3});
+}
+
+TEST(ImuMetric, CentredMeanUsesTheSamplesThatExistAtBothEnds) {
+  ExpectNear(CentredMean({1, 2, 3, 4, 5}, 1), {1.5, 2, 3, 4, 4.5});
+  ExpectNear(CentredMean({1, 2, 3, 4, 5}, 2), {2, 2.5, 3, 3.5, 4});
+  ExpectNear(CentredMean({7}, 25), {7});
+  EXPECT_TRUE(CentredMean({}, 3).empty());
+}
+
+TEST(ImuMetric, CentredGaussianMeanByHand) {
+  const double e = std::exp(-0.5);  // weight at distance 1 with sigma 1
+  ExpectNear(CentredGaussianMean({0, 0, 1, 0, 0}, 1, 1.0),
+             {0, e / (1 + 2 * e), 1 / (1 + 2 * e), e / (1 + 2 * e), 0});
+  // At the ends only the samples that exist are weighted (and normalised).
+  ExpectNear(CentredGaussianMean({1, 0, 0}, 1, 1.0), {1 / (1 + e), e / (1 + 2 * e), 0});
+  const double e4 = std::exp(-0.5 * 4.0 / 4.0);  // distance 2 with sigma 2
+  const double e1 = std::exp(-0.5 * 1.0 / 4.0);  // distance 1 with sigma 2
+  ExpectNear(CentredGaussianMean({3, 0, 0, 0, 0}, 2, 2.0),
+             {3 / (1 + e1 + e4), 3 * e1 / (1 + 2 * e1 + e4), 3 * e4 / (1 + 2 * e1 + 2 * e4), 0, 0});
+}
+
+TEST(ImuMetric, FiltersPickTheRightWindowAndSignal) {
+  const std::vector<double> a = {1, -1, 2, -2, 0};
+  ImuMetricOptions o;
+  o.filter = ImuFilter::kSmaRaw;
+  o.window_samples = 2;
+  ExpectNear(RoughnessMetric(a, o).value(), {1, 0, 0.5, 0, -1});
+  o.filter = ImuFilter::kSmaEnergy;
+  ExpectNear(RoughnessMetric(a, o).value(), {1, 1, 2.5, 4, 2});
+  o.filter = ImuFilter::kMeanSmooth;  // window 2 -> one before, one after
+  ExpectNear(RoughnessMetric(a, o).value(), {1, 2.0, 3.0, 8.0 / 3, 2});
+  o.filter = ImuFilter::kGaussianSmooth;
+  o.gaussian_sigma_samples = 1.0;
+  const double e = std::exp(-0.5);
+  ExpectNear(RoughnessMetric(a, o).value(),
+             {(1 + e) / (1 + e), (e + 1 + 4 * e) / (1 + 2 * e), (e + 4 + 4 * e) / (1 + 2 * e),
+              (4 * e + 4 + 0) / (1 + 2 * e), (4 * e + 0) / (1 + e)});
+}
+
+TEST(ImuMetric, DefaultWindowsAndSigma) {
+  ImuMetricOptions o;
+  EXPECT_EQ(o.filter, ImuFilter::kMeanSmooth);
+  EXPECT_EQ(EffectiveWindow(o), 50);
+  EXPECT_DOUBLE_EQ(EffectiveSigma(o), 10.0);
+  o.filter = ImuFilter::kSmaRaw;
+  EXPECT_EQ(EffectiveWindow(o), 100);
+  // Mean smooth with the default window: a sample 25 away is inside, 26 away is not.
+  std::vector<double> a(101, 0.0);
+  a[50] = 1.0;
+  o.filter = ImuFilter::kMeanSmooth;
+  const auto m = RoughnessMetric(a, o).value();
+  EXPECT_NEAR(m[25], 1.0 / 51, 1e-12);
+  EXPECT_NEAR(m[75], 1.0 / 51, 1e-12);
+  EXPECT_EQ(m[24], 0.0);
+  EXPECT_EQ(m[76], 0.0);
+}
+
+TEST(ImuMetric, BadOptionsAreErrors) {
+  ImuMetricOptions o;
+  o.window_samples = -3;
+  EXPECT_FALSE(RoughnessMetric({1, 2}, o).ok());
+  o.window_samples = 0;
+  o.gaussian_sigma_samples = -1;
+  EXPECT_FALSE(RoughnessMetric({1, 2}, o).ok());
+  EXPECT_FALSE(ParseImuFilter("median").ok());
+  EXPECT_FALSE(ParseImuClasses("medium").ok());
+  EXPECT_EQ(ParseImuFilter("gaussian_smooth").value(), ImuFilter::kGaussianSmooth);
+}
+
+TEST(ImuMetric, CoarseClassesFollowTable31) {
+  EXPECT_EQ(CoarseClass(-5.0), 0);
+  EXPECT_EQ(CoarseClass(0.0), 0);
+  EXPECT_EQ(CoarseClass(8.49), 0);
+  EXPECT_EQ(CoarseClass(8.5), 1);  // round(8.5) = 9
+  EXPECT_EQ(CoarseClass(17.49), 1);
+  EXPECT_EQ(CoarseClass(17.5), 2);
+  EXPECT_EQ(CoarseClass(26.49), 2);
+  EXPECT_EQ(CoarseClass(26.5), 3);
+  EXPECT_EQ(CoarseClass(160.0), 3);
+}
+
+TEST(ImuMetric, FineAndContinuousLabels) {
+  EXPECT_EQ(FineClass(34.4), 34);
+  EXPECT_EQ(FineClass(35.2), 35);
+  EXPECT_EQ(FineClass(1e9), 35);
+  EXPECT_EQ(LabelValue(12.0, ImuClasses::kFine), 12.0f);
+  EXPECT_EQ(LabelValue(12.25, ImuClasses::kContinuous), 12.25f);
+  EXPECT_EQ(LabelValue(12.0, ImuClasses::kCoarse), 1.0f);
+  EXPECT_EQ(NoInformationValue(ImuClasses::kCoarse), 4.0f);
+  EXPECT_EQ(NoInformationValue(ImuClasses::kFine), 36.0f);
+  EXPECT_TRUE(std::isnan(NoInformationValue(ImuClasses::kContinuous)));
+  EXPECT_EQ(LabelValue(std::nan(""), ImuClasses::kCoarse), 4.0f);
+}
+
+}  // namespace
+}  // namespace roughlabel::imu
