@@ -1,11 +1,11 @@
 // roughlabel <command> [--flags]: one binary, one gflags namespace (SPEC §9).
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <cstring>
 #include <iostream>
 #include <map>
 #include <string>
-
-#include <gflags/gflags.h>
-#include <glog/logging.h>
 
 #include "commands.h"
 #include "roughlabel/core/version.h"

@@ -1,12 +1,12 @@
 #include "tests/test_util.h"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
-#include <unistd.h>
 
 namespace roughlabel::testing_util {
 namespace fs = std::filesystem;
@@ -38,11 +38,10 @@ static std::string Slurp(const std::string& path) {
 }
 
 CommandResult RunShell(const std::string& command) {
-  const std::string base = fs::temp_directory_path() /
-                           ("roughlabel_cmd_" + std::to_string(getpid()) + "_" +
-                            std::to_string(std::rand()));
-  const std::string full =
-      command + " > '" + base + ".out' 2> '" + base + ".err' < /dev/null";
+  const std::string base =
+      fs::temp_directory_path() /
+      ("roughlabel_cmd_" + std::to_string(getpid()) + "_" + std::to_string(std::rand()));
+  const std::string full = command + " > '" + base + ".out' 2> '" + base + ".err' < /dev/null";
   const int status = std::system(full.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -1,14 +1,5 @@
 #include "roughlabel/io/bag_reader.h"
 
-#include <sys/stat.h>
-
-#include <algorithm>
-#include <cmath>
-#include <deque>
-#include <limits>
-#include <map>
-#include <sstream>
-
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -17,6 +8,14 @@
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <sstream>
 
 #include "ros_messages.h"
 
@@ -377,9 +376,8 @@ StatusOr<ImageFrame> DecodeFrame(const rosbag::MessageInstance& m, StampStats* s
 }
 
 void InsertByStamp(std::deque<ImageFrame>* queue, ImageFrame frame) {
-  auto it = std::upper_bound(
-      queue->begin(), queue->end(), frame.stamp_s,
-      [](double t, const ImageFrame& f) { return t < f.stamp_s; });
+  auto it = std::upper_bound(queue->begin(), queue->end(), frame.stamp_s,
+                             [](double t, const ImageFrame& f) { return t < f.stamp_s; });
   queue->insert(it, std::move(frame));
 }
 
@@ -388,8 +386,7 @@ void InsertByStamp(std::deque<ImageFrame>* queue, ImageFrame frame) {
 Status BagReader::ForEachFrame(const std::string& image_topic, const std::string& depth_topic,
                                const FrameVisitor& visit, double max_pair_dt_s,
                                StampStats* stats) const {
-  const std::vector<std::string> image_types = {"sensor_msgs/Image",
-                                                "sensor_msgs/CompressedImage"};
+  const std::vector<std::string> image_types = {"sensor_msgs/Image", "sensor_msgs/CompressedImage"};
   ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(image_topic, image_types));
   const bool use_depth = !depth_topic.empty();
   if (use_depth) ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(depth_topic, {"sensor_msgs/Image"}));
@@ -443,8 +440,8 @@ Status BagReader::ForEachFrame(const std::string& image_topic, const std::string
     }
     while (!images.empty()) ROUGHLABEL_RETURN_IF_ERROR(emit_front());
   } catch (const std::exception& e) {
-    return Status::Error("error reading " + image_topic + " from " + path_ + ": " +
-                         Describe(e) + " (truncated or corrupt bag?)");
+    return Status::Error("error reading " + image_topic + " from " + path_ + ": " + Describe(e) +
+                         " (truncated or corrupt bag?)");
   }
   if (stats) *stats = local;
   return Status::Ok();

@@ -1,20 +1,19 @@
 #include "roughlabel/io/bag_writer.h"
 
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstring>
-#include <vector>
-
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "ros_messages.h"
 
@@ -144,9 +143,9 @@ Status BagWriter::WriteImage(const std::string& topic, double stamp_s, const cv:
   return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
 }
 
-Status BagWriter::WriteCompressedImage(const std::string& topic, double stamp_s,
-                                       const cv::Mat& rgb, const std::string& format,
-                                       const std::string& frame_id, double receive_s) {
+Status BagWriter::WriteCompressedImage(const std::string& topic, double stamp_s, const cv::Mat& rgb,
+                                       const std::string& format, const std::string& frame_id,
+                                       double receive_s) {
   if (format != "jpeg" && format != "png") {
     return Status::Error(topic + ": compressed format must be jpeg or png, not " + format);
   }
@@ -167,9 +166,8 @@ Status BagWriter::WriteCompressedImage(const std::string& topic, double stamp_s,
   return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
 }
 
-Status BagWriter::WriteCameraInfo(const std::string& topic, double stamp_s, int width,
-                                  int height, const Eigen::Matrix3d& K,
-                                  const Eigen::Matrix<double, 3, 4>& P,
+Status BagWriter::WriteCameraInfo(const std::string& topic, double stamp_s, int width, int height,
+                                  const Eigen::Matrix3d& K, const Eigen::Matrix<double, 3, 4>& P,
                                   const std::string& frame_id, double receive_s) {
   sensor_msgs::CameraInfo msg;
   msg.width = static_cast<uint32_t>(width);

@@ -7,10 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 namespace roughlabel::io {
 namespace fs = std::filesystem;
@@ -20,8 +19,8 @@ namespace {
 std::string TempName(const std::string& path) {
   // Keep the extension last so encoders that look at it still work on the temp file.
   const fs::path p(path);
-  return (p.parent_path() / (p.stem().string() + ".tmp" + std::to_string(getpid()) +
-                             p.extension().string()))
+  return (p.parent_path() /
+          (p.stem().string() + ".tmp" + std::to_string(getpid()) + p.extension().string()))
       .string();
 }
 
@@ -81,8 +80,12 @@ Status WriteImageAtomic(const std::string& path, const cv::Mat& image,
                         const std::vector<int>& params) {
   if (image.empty()) return Status::Error("refusing to write an empty image to " + path);
   const std::string ext = Lower(fs::path(path).extension().string());
-  cv::Mat to_encode = image;
-  if (image.channels() == 3) cv::cvtColor(image, to_encode, cv::COLOR_RGB2BGR);
+  cv::Mat to_encode;  // never aliases `image`: the caller's pixels stay RGB
+  if (image.channels() == 3) {
+    cv::cvtColor(image, to_encode, cv::COLOR_RGB2BGR);
+  } else {
+    to_encode = image;
+  }
   std::vector<int> p = params;
   if (p.empty()) {
     if (ext == ".png") p = {cv::IMWRITE_PNG_COMPRESSION, 3};

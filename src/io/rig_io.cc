@@ -1,11 +1,11 @@
 #include "roughlabel/io/rig_io.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <iomanip>
 #include <set>
 #include <sstream>
-
-#include <yaml-cpp/yaml.h>
 
 #include "roughlabel/io/files.h"
 
@@ -24,8 +24,7 @@ Status CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
     if (allowed.count(key) == 0) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      return Status::Error(source + ": unknown key `" + prefix + key + "` (allowed: " + list +
-                           ")");
+      return Status::Error(source + ": unknown key `" + prefix + key + "` (allowed: " + list + ")");
     }
   }
   return Status::Ok();
@@ -62,8 +61,20 @@ StatusOr<Eigen::Isometry3d> GetTransform(const YAML::Node& node, const std::stri
 StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   const YAML::Node cam = root["cam0"];
   Rig rig;
-  ROUGHLABEL_ASSIGN_OR_RETURN(auto values,
-                              Get<std::vector<double>>(cam, "T_cam_imu", source, "cam0.T_cam_imu"));
+  // Kalibr writes T_cam_imu as four rows of four numbers.
+  std::vector<double> values;
+  try {
+    for (const auto& row : cam["T_cam_imu"]) {
+      if (row.IsSequence()) {
+        for (const auto& v : row) values.push_back(v.as<double>());
+      } else {
+        values.push_back(row.as<double>());
+      }
+    }
+  } catch (const YAML::Exception&) {
+    return Status::Error(Where(source, "cam0.T_cam_imu") + " must be a 4x4 matrix of numbers");
+  }
+  if (!cam["T_cam_imu"]) return Status::Error(source + ": missing key `cam0.T_cam_imu`");
   ROUGHLABEL_ASSIGN_OR_RETURN(const Eigen::Isometry3d cam_from_imu,
                               TransformFromRowMajor(values, "cam0.T_cam_imu"));
   // The robot frame is the IMU frame for a Kalibr calibration.
@@ -81,9 +92,10 @@ StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
     rig.camera.cy = k[3];
   }
   if (cam["resolution"]) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(auto res,
-                                Get<std::vector<int>>(cam, "resolution", source, "cam0.resolution"));
-    if (res.size() != 2) return Status::Error(Where(source, "cam0.resolution") + " needs 2 numbers");
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        auto res, Get<std::vector<int>>(cam, "resolution", source, "cam0.resolution"));
+    if (res.size() != 2)
+      return Status::Error(Where(source, "cam0.resolution") + " needs 2 numbers");
     rig.camera.width = res[0];
     rig.camera.height = res[1];
   }
@@ -160,24 +172,26 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
   if (root["cam0"]) return ParseKalibr(root, source);
 
   // Sections the calibration writes next to the rig keys; readers ignore them.
-  const std::set<std::string> allowed = {
-      "topics", "camera", "imu_from_robot", "cam_from_robot", "path_height_m", "gravity_mps2",
-      "time_offset_s", "sigmas", "std_devs", "observability", "calibration"};
+  const std::set<std::string> allowed = {"topics",         "camera",        "imu_from_robot",
+                                         "cam_from_robot", "path_height_m", "gravity_mps2",
+                                         "time_offset_s",  "sigmas",        "std_devs",
+                                         "observability",  "calibration"};
   ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(root, allowed, source, ""));
   Rig rig;
   const YAML::Node topics = root["topics"];
   if (!topics) return Status::Error(source + ": missing key `topics`");
-  ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
-      topics, {"imu", "odom", "image", "depth", "camera_info"}, source, "topics."));
-  ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.imu, Get<std::string>(topics, "imu", source, "topics.imu"));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      CheckKeys(topics, {"imu", "odom", "image", "depth", "camera_info"}, source, "topics."));
+  ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.imu,
+                              Get<std::string>(topics, "imu", source, "topics.imu"));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.odom,
                               Get<std::string>(topics, "odom", source, "topics.odom"));
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(topics, "image", source, "topics.image", &rig.topics.image));
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(topics, "depth", source, "topics.depth", &rig.topics.depth));
-  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(topics, "camera_info", source, "topics.camera_info",
-                                         &rig.topics.camera_info));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(topics, "camera_info", source, "topics.camera_info", &rig.topics.camera_info));
 
   const YAML::Node camera = root["camera"];
   if (!camera) return Status::Error(source + ": missing key `camera`");
@@ -206,14 +220,14 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
     return Status::Error(Where(source, "gravity_mps2") + " must be positive (e.g. 9.81)");
   }
   if (const YAML::Node sigmas = root["sigmas"]) {
-    ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
-        sigmas, {"rotation_rad", "translation_m", "time_offset_s"}, source, "sigmas."));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        CheckKeys(sigmas, {"rotation_rad", "translation_m", "time_offset_s"}, source, "sigmas."));
     ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "rotation_rad", source, "sigmas.rotation_rad",
                                            &rig.sigmas.rotation_rad));
-    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "translation_m", source,
-                                           "sigmas.translation_m", &rig.sigmas.translation_m));
-    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "time_offset_s", source,
-                                           "sigmas.time_offset_s", &rig.sigmas.time_offset_s));
+    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "translation_m", source, "sigmas.translation_m",
+                                           &rig.sigmas.translation_m));
+    ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "time_offset_s", source, "sigmas.time_offset_s",
+                                           &rig.sigmas.time_offset_s));
     if (!(rig.sigmas.rotation_rad > 0) || !(rig.sigmas.translation_m > 0) ||
         !(rig.sigmas.time_offset_s > 0)) {
       return Status::Error(source + ": every `sigmas` value must be positive");
@@ -234,8 +248,7 @@ std::string RigToYaml(const Rig& rig) {
     << ", camera_info: " << rig.topics.camera_info << "}\n";
   y << "camera: {width: " << rig.camera.width << ", height: " << rig.camera.height
     << ", fx: " << FormatNumber(rig.camera.fx) << ", fy: " << FormatNumber(rig.camera.fy)
-    << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy)
-    << "}\n";
+    << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy) << "}\n";
   y << "imu_from_robot: " << FormatTransform(rig.imu_from_robot) << "\n";
   y << "cam_from_robot: " << FormatTransform(rig.cam_from_robot) << "\n";
   y << "path_height_m: " << FormatNumber(rig.path_height_m) << "\n";

@@ -4,11 +4,10 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <set>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <vector>
 
 namespace roughlabel::io::internal {
 
@@ -101,8 +100,9 @@ StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
                                         const std::string& where) {
   const std::string& format = msg.format;
   if (format.find("compressedDepth") != std::string::npos) {
-    return Status::Error(where + ": compressedDepth images are not supported; record depth as "
-                                 "sensor_msgs/Image 32FC1 or 16UC1");
+    return Status::Error(where +
+                         ": compressedDepth images are not supported; record depth as "
+                         "sensor_msgs/Image 32FC1 or 16UC1");
   }
   const bool known = format.find("jpeg") != std::string::npos ||
                      format.find("jpg") != std::string::npos ||

@@ -1,12 +1,12 @@
 // Internal to io: conversions between ROS messages and roughlabel's plain data.
 #pragma once
 
-#include <string>
-
-#include <opencv2/core.hpp>
 #include <ros/time.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
+
+#include <opencv2/core.hpp>
+#include <string>
 
 #include "roughlabel/core/status.h"
 

@@ -2,10 +2,9 @@
 // (SPEC §2). Plain data: reading and writing YAML lives in io/rig_io.h.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 namespace roughlabel {
 

@@ -2,10 +2,9 @@
 // message's header carries (SPEC §1-2).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace roughlabel {
 

@@ -4,11 +4,11 @@
 //    wrong, where (file, topic, key, frame) and what to do about it. Apps print it and exit 1.
 #pragma once
 
+#include <glog/logging.h>
+
 #include <optional>
 #include <string>
 #include <utility>
-
-#include <glog/logging.h>
 
 namespace roughlabel {
 
@@ -37,7 +37,7 @@ class Status {
 template <typename T>
 class StatusOr {
  public:
-  StatusOr(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   StatusOr(Status status) : status_(std::move(status)) {  // NOLINT
     CHECK(!status_.ok()) << "StatusOr constructed from an OK Status without a value";
   }
@@ -70,10 +70,10 @@ class StatusOr {
 }  // namespace roughlabel
 
 // Returns early from a function returning Status or StatusOr<T> when `expr` is an error.
-#define ROUGHLABEL_RETURN_IF_ERROR(expr)           \
-  do {                                             \
+#define ROUGHLABEL_RETURN_IF_ERROR(expr)            \
+  do {                                              \
     const ::roughlabel::Status _rl_status = (expr); \
-    if (!_rl_status.ok()) return _rl_status;       \
+    if (!_rl_status.ok()) return _rl_status;        \
   } while (0)
 
 #define ROUGHLABEL_CONCAT_INNER(a, b) a##b

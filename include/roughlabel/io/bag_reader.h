@@ -3,14 +3,13 @@
 // hundreds of gigabytes is read in bounded memory. Stamp problems are counted, never hidden.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
 
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
@@ -19,7 +18,7 @@ namespace roughlabel::io {
 
 // One decoded sensor_msgs/Image or sensor_msgs/CompressedImage.
 struct ImageFrame {
-  int index = 0;        // 0-based position among the topic's messages, in stamp order
+  int index = 0;         // 0-based position among the topic's messages, in stamp order
   double stamp_s = 0.0;  // header stamp (bag receive time where the header stamp is zero)
   // Colour: CV_8UC3 in RGB order (rgb8, bgr8 and jpeg/png are converted), or CV_8UC1 (mono8).
   // Depth: CV_32FC1 in metres (16UC1 millimetres are converted); invalid = NaN (0 becomes NaN).
@@ -41,7 +40,7 @@ struct TopicSummary {
   std::string name;
   std::string type;  // e.g. sensor_msgs/Imu
   int count = 0;
-  double rate_hz = 0.0;      // (count - 1) / (last - first), 0 for fewer than two messages
+  double rate_hz = 0.0;  // (count - 1) / (last - first), 0 for fewer than two messages
   double first_stamp_s = 0.0;
   double last_stamp_s = 0.0;
   double largest_gap_s = 0.0;  // largest difference of consecutive stamps, in stamp order

@@ -3,11 +3,10 @@
 // error never leaves a half-written bag under the final name.
 #pragma once
 
-#include <memory>
-#include <string>
-
 #include <Eigen/Core>
+#include <memory>
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"

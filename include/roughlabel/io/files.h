@@ -2,10 +2,9 @@
 // reader never sees a half-written file (SPEC §10).
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"

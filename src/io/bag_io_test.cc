@@ -1,0 +1,252 @@
+// Round trips through rosbag_storage: what BagWriter writes, BagReader reads back exactly.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ros_messages.h"
+#include "roughlabel/io/bag_reader.h"
+#include "roughlabel/io/bag_writer.h"
+
+namespace roughlabel::io {
+namespace {
+namespace fs = std::filesystem;
+
+std::string TempPath(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("roughlabel_io_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+cv::Mat Gradient(int rows, int cols) {
+  cv::Mat rgb(rows, cols, CV_8UC3);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c)
+      rgb.at<cv::Vec3b>(r, c) = cv::Vec3b(r * 7 % 256, c * 5 % 256, 100);
+  }
+  return rgb;
+}
+
+class BagRoundTrip : public ::testing::TestWithParam<BagCompression> {};
+
+TEST_P(BagRoundTrip, EveryMessageTypeComesBackInStampOrder) {
+  const std::string path = TempPath("round_trip_" + std::to_string(int(GetParam())) + ".bag");
+  {
+    auto writer = BagWriter::Create(path, GetParam());
+    ASSERT_TRUE(writer.ok()) << writer.status().message();
+    // IMU written out of order: stamps 1.00, 1.02, 1.01 and a duplicate 1.02.
+    double receive_s = 1.0;  // arrival order = writing order
+    for (double t : {1.00, 1.02, 1.01, 1.02}) {
+      receive_s += 0.01;
+      ImuSample s;
+      s.t_s = t;
+      s.accel_mps2 = {0.1, -0.2, 9.8 + t};
+      s.gyro_radps = {0.0, 0.0, t};
+      ASSERT_TRUE((*writer)->WriteImu("/imu", s, "imu", receive_s).ok());
+    }
+    for (int i = 0; i < 3; ++i) {
+      SpeedSample v;
+      v.t_s = 1.0 + 0.02 * i;
+      v.speed_mps = 2.0 + i;
+      v.yaw_rate_radps = 0.1 * i;
+      ASSERT_TRUE((*writer)->WriteOdometry("/odom", v).ok());
+      ASSERT_TRUE((*writer)->WriteTwistStamped("/twist", v).ok());
+    }
+    Eigen::Matrix3d K;
+    K << 100, 0, 15.5, 0, 110, 11.5, 0, 0, 1;
+    Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
+    P.leftCols<3>() = K;
+    ASSERT_TRUE((*writer)->WriteCameraInfo("/info", 1.0, 32, 24, K, P).ok());
+    const cv::Mat rgb = Gradient(24, 32);
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    cv::Mat depth(24, 32, CV_32FC1, cv::Scalar(2.5f));
+    depth.at<float>(0, 0) = 0.0f;  // invalid
+    cv::Mat depth_mm(24, 32, CV_16UC1, cv::Scalar(2500));
+    depth_mm.at<uint16_t>(1, 1) = 0;
+    // Images: frame 1.1 is written before 1.0 (reordered), bgr8 must come back as RGB.
+    ASSERT_TRUE((*writer)->WriteImage("/rgb", 1.1, bgr, "bgr8", "camera", 1.2).ok());
+    ASSERT_TRUE((*writer)->WriteImage("/rgb", 1.0, rgb, "rgb8", "camera", 1.3).ok());
+    ASSERT_TRUE((*writer)->WriteImage("/depth", 1.0, depth, "32FC1").ok());
+    ASSERT_TRUE((*writer)->WriteImage("/depth", 1.1, depth_mm, "16UC1").ok());
+    ASSERT_TRUE((*writer)->WriteCompressedImage("/png", 2.0, rgb, "png").ok());
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  ASSERT_FALSE(fs::exists(path + ".tmp." + std::to_string(getpid())));
+  auto reader = BagReader::Open(path);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+
+  StampStats imu_stats;
+  auto imu = (*reader)->ReadImu("/imu", &imu_stats);
+  ASSERT_TRUE(imu.ok()) << imu.status().message();
+  ASSERT_EQ(imu->size(), 4u);
+  EXPECT_DOUBLE_EQ((*imu)[0].t_s, 1.00);
+  EXPECT_DOUBLE_EQ((*imu)[1].t_s, 1.01);
+  EXPECT_DOUBLE_EQ((*imu)[3].t_s, 1.02);
+  EXPECT_DOUBLE_EQ((*imu)[1].accel_mps2.z(), 9.8 + 1.01);
+  EXPECT_EQ(imu_stats.out_of_order, 1);
+  EXPECT_EQ(imu_stats.duplicates, 0);  // counted between neighbours in arrival order
+  EXPECT_EQ(imu_stats.count, 4);
+
+  for (const char* topic : {"/odom", "/twist"}) {
+    auto speed = (*reader)->ReadSpeed(topic);
+    ASSERT_TRUE(speed.ok()) << speed.status().message();
+    ASSERT_EQ(speed->size(), 3u);
+    EXPECT_DOUBLE_EQ((*speed)[2].speed_mps, 4.0);
+    EXPECT_DOUBLE_EQ((*speed)[2].yaw_rate_radps, 0.2);
+  }
+
+  auto info = (*reader)->ReadCameraInfo("/info");
+  ASSERT_TRUE(info.ok() && info->has_value());
+  EXPECT_EQ((*info)->width, 32);
+  EXPECT_DOUBLE_EQ((*info)->P(1, 2), 11.5);
+
+  std::vector<int> indices;
+  std::vector<double> stamps;
+  int paired = 0;
+  const Status visited = (*reader)->ForEachFrame(
+      "/rgb", "/depth", [&](const ImageFrame& image, const ImageFrame* depth) {
+        indices.push_back(image.index);
+        stamps.push_back(image.stamp_s);
+        EXPECT_EQ(image.image.type(), CV_8UC3);
+        const cv::Mat expected = Gradient(24, 32);
+        EXPECT_EQ(cv::norm(image.image, expected, cv::NORM_INF), 0.0) << image.encoding;
+        if (depth) {
+          ++paired;
+          EXPECT_NEAR(depth->stamp_s, image.stamp_s, 1e-9);
+          EXPECT_EQ(depth->image.type(), CV_32FC1);
+          EXPECT_FLOAT_EQ(depth->image.at<float>(5, 5), 2.5f);
+          EXPECT_TRUE(std::isnan(
+              depth->image.at<float>(image.index == 0 ? 0 : 1, image.index == 0 ? 0 : 1)));
+        }
+        return Status::Ok();
+      });
+  ASSERT_TRUE(visited.ok()) << visited.message();
+  EXPECT_EQ(indices, (std::vector<int>{0, 1}));
+  EXPECT_EQ(stamps, (std::vector<double>{1.0, 1.1}));
+  EXPECT_EQ(paired, 2);
+
+  int compressed = 0;
+  ASSERT_TRUE((*reader)
+                  ->ForEachFrame("/png", "",
+                                 [&](const ImageFrame& image, const ImageFrame*) {
+                                   ++compressed;
+                                   EXPECT_EQ(cv::norm(image.image, Gradient(24, 32), cv::NORM_INF),
+                                             0.0);
+                                   return Status::Ok();
+                                 })
+                  .ok());
+  EXPECT_EQ(compressed, 1);
+
+  auto summary = (*reader)->Summarize();
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  const std::string expected_compression = GetParam() == BagCompression::kNone  ? "none"
+                                           : GetParam() == BagCompression::kBz2 ? "bz2"
+                                                                                : "lz4";
+  EXPECT_EQ(summary->compression, expected_compression);
+  ASSERT_EQ(summary->topics.size(), 7u);
+  const TopicSummary& imu_summary = summary->topics[1];  // sorted: /depth, /imu, ...
+  EXPECT_EQ(imu_summary.name, "/imu");
+  EXPECT_EQ(imu_summary.count, 4);
+  EXPECT_EQ(imu_summary.stamps.out_of_order, 1);
+  EXPECT_NEAR(imu_summary.rate_hz, 3 / 0.02, 1e-6);
+  EXPECT_NEAR(imu_summary.largest_gap_s, 0.01, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compression, BagRoundTrip,
+                         ::testing::Values(BagCompression::kNone, BagCompression::kBz2,
+                                           BagCompression::kLz4));
+
+TEST(BagReader, MissingFileNamesIt) {
+  auto reader = BagReader::Open("/nonexistent/x.bag");
+  ASSERT_FALSE(reader.ok());
+  EXPECT_NE(reader.status().message().find("/nonexistent/x.bag"), std::string::npos);
+}
+
+TEST(BagReader, TruncatedAndCorruptBagsAreErrors) {
+  const std::string good = TempPath("good.bag");
+  {
+    auto writer = BagWriter::Create(good);
+    ASSERT_TRUE(writer.ok());
+    for (int i = 0; i < 200; ++i) {
+      ImuSample s;
+      s.t_s = 1.0 + i * 0.01;
+      ASSERT_TRUE((*writer)->WriteImu("/imu", s).ok());
+    }
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  std::ifstream in(good, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string truncated = TempPath("truncated.bag");
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  auto t = BagReader::Open(truncated);
+  ASSERT_FALSE(t.ok());
+  EXPECT_NE(t.status().message().find("truncated"), std::string::npos) << t.status().message();
+
+  const std::string garbage = TempPath("garbage.bag");
+  std::ofstream(garbage, std::ios::binary) << "this is not a bag at all";
+  EXPECT_FALSE(BagReader::Open(garbage).ok());
+}
+
+TEST(BagReader, AbsentTopicAndWrongTypeNameWhatIsThere) {
+  const std::string path = TempPath("topics.bag");
+  {
+    auto writer = BagWriter::Create(path);
+    ASSERT_TRUE(writer.ok());
+    ImuSample s;
+    s.t_s = 1.0;
+    ASSERT_TRUE((*writer)->WriteImu("/imu/data", s).ok());
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  auto reader = BagReader::Open(path);
+  ASSERT_TRUE(reader.ok());
+  auto absent = (*reader)->ReadSpeed("/odom");
+  ASSERT_FALSE(absent.ok());
+  EXPECT_NE(absent.status().message().find("/imu/data (sensor_msgs/Imu)"), std::string::npos)
+      << absent.status().message();
+  auto wrong = (*reader)->ReadSpeed("/imu/data");
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.status().message().find("has type sensor_msgs/Imu"), std::string::npos);
+}
+
+TEST(DecodeImage, UnknownEncodingAndTruncatedDataAreErrors) {
+  sensor_msgs::Image msg;
+  msg.width = 4;
+  msg.height = 2;
+  msg.encoding = "yuv422";
+  msg.step = 8;
+  msg.data.assign(16, 0);
+  auto unknown = internal::DecodeImage(msg, "/cam");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.status().message().find("unsupported image encoding 'yuv422'"),
+            std::string::npos);
+  msg.encoding = "rgb8";
+  msg.step = 12;
+  msg.data.assign(20, 0);  // needs 24
+  auto truncated = internal::DecodeImage(msg, "/cam");
+  ASSERT_FALSE(truncated.ok());
+  EXPECT_NE(truncated.status().message().find("truncated"), std::string::npos);
+  msg.data.assign(24, 7);
+  EXPECT_TRUE(internal::DecodeImage(msg, "/cam").ok());
+}
+
+TEST(DecodeImage, DepthConventions) {
+  sensor_msgs::Image msg;
+  msg.width = 2;
+  msg.height = 1;
+  msg.encoding = "16UC1";
+  msg.step = 4;
+  msg.data = {0xE8, 0x03, 0x00, 0x00};  // 1000 mm, 0 (invalid)
+  auto depth = internal::DecodeImage(msg, "/depth");
+  ASSERT_TRUE(depth.ok());
+  EXPECT_FLOAT_EQ(depth->at<float>(0, 0), 1.0f);
+  EXPECT_TRUE(std::isnan(depth->at<float>(0, 1)));
+}
+
+}  // namespace
+}  // namespace roughlabel::io
