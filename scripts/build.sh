@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Configures and builds roughlabel (Release, tests and benchmarks included) in ./build.
+# Extra arguments go to CMake's configure step, e.g. -DROUGHLABEL_SANITIZE=ON.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR="${ROUGHLABEL_BUILD_DIR:-build}"
+GENERATOR=()
+if command -v ninja > /dev/null; then GENERATOR=(-G Ninja); fi
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD_DIR" "${GENERATOR[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
+elif [ $# -gt 0 ]; then
+  cmake -S . -B "$BUILD_DIR" "$@"
+fi
+cmake --build "$BUILD_DIR" -j2
