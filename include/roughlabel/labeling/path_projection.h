@@ -1,0 +1,48 @@
+// Projecting the driven path into an image (SPEC §5; thesis §4.2, eq. 4.4-4.5). Pure.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
+#include "roughlabel/geometry/camera_projection.h"
+
+namespace roughlabel::labeling {
+
+enum class PathClip {
+  kFirstExit,  // stop at the first point that leaves the image after one has entered
+  kThesis      // keep every in-image point up to the end of the path (thesis §4.2)
+};
+StatusOr<PathClip> ParsePathClip(const std::string& name);  // first_exit, thesis
+std::string PathClipName(PathClip clip);
+
+struct ProjectionOptions {
+  double path_height_m = 2.0;  // height of the robot-frame origin above the ground
+  PathClip clip = PathClip::kFirstExit;
+  // Only path samples with t <= t[start] + max_lookahead_s are projected (0 = to the end of
+  // the path). Bounds the work per frame; 30 s is far beyond the 300 label rows.
+  double max_lookahead_s = 30.0;
+};
+
+struct ProjectedPathPoint {
+  int path_index = 0;  // index into the path (and the metric, which shares its samples)
+  double u = 0.0;      // pixel column (0-based, centres at integers)
+  double v = 0.0;      // pixel row
+  double z_cam = 0.0;  // depth in the camera frame, metres
+};
+
+// Ground point of path sample j in the robot frame at sample `start`:
+// (R(theta_s)^T (p_j - p_s), -path_height_m).
+Eigen::Vector3d GroundPointInRobotFrame(const Path& path, int start, int j, double path_height_m);
+
+// Path samples j >= start_index as pixels, in path order: x_cam = cam_from_robot * ground
+// point, pixel = P x_cam / third row. A point is kept while z_cam > 0 and its pixel lies in
+// the width x height image (geometry::InImage); clipping per options.clip.
+std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
+                                            const Eigen::Isometry3d& cam_from_robot,
+                                            const geometry::Matrix34d& P, int width, int height,
+                                            const ProjectionOptions& options);
+
+}  // namespace roughlabel::labeling

@@ -1,0 +1,68 @@
+// Row-wise perspective labeler (SPEC §6; thesis §4.3). Pure: points in, images out.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "roughlabel/imu/roughness_metric.h"
+
+namespace roughlabel::labeling {
+
+// A kept path point with the IMU metric the robot felt there.
+struct LabelPoint {
+  double u = 0.0;       // column
+  double v = 0.0;       // row
+  double metric = 0.0;  // IMU roughness metric m (SPEC §3), before categorisation
+};
+
+struct LabelerOptions {
+  int width = 1024;
+  int height = 544;
+  // First row's width: h_0 = start_width_px / 2 pixels each side of the centre (725 -> 362,
+  // a 725 px row). Point i of the walk has h_i = h_0 - i * shrink_px_per_point.
+  int start_width_px = 725;
+  int shrink_px_per_point = 1;
+  // Only the bottom max_label_rows rows (rows >= height - max_label_rows) keep labels;
+  // <= 0 keeps every row.
+  int max_label_rows = 300;
+  bool fill_gaps = true;  // interpolate centre, half-width and metric across unlabeled rows
+  imu::ImuClasses classes = imu::ImuClasses::kCoarse;
+};
+
+// What happened to one image row.
+struct RowLabel {
+  bool labeled = false;
+  bool interpolated = false;  // filled by gap interpolation
+  double centre_px = 0.0;     // round(u) of the (last) point that labeled the row
+  double half_width_px = 0.0;
+  double metric = 0.0;
+};
+
+struct LabelResult {
+  cv::Mat metric;  // CV_32FC1, the metric on labeled pixels, NaN elsewhere
+  // CV_8UC1 classes (coarse / fine), the no-information value elsewhere; empty when the
+  // classes are continuous (the metric image is then the label).
+  cv::Mat classes;
+  std::vector<RowLabel> rows;  // one per image row, after clearing
+  // Indices into the input points of the points that labeled at least one row that was kept.
+  std::vector<int> used_points;
+  int labeled_pixels = 0;
+};
+
+// Labels an image from the kept path points, given in path order (SPEC §6):
+//  1. the walk starts at the point nearest the bottom of the image (largest v; the first of
+//     equals) and goes on in path order; points before it are not used;
+//  2. point i of the walk labels row round(v_i), columns round(u_i) - h_i .. round(u_i) + h_i
+//     clipped to the image, with its metric; a later point overwrites an earlier one where
+//     they overlap; the walk stops when h_i < 0;
+//  3. each run of unlabeled rows between two labeled rows gets, per row, centre, half-width
+//     and metric linearly interpolated in the row index (span round(c) +- round(h));
+//  4. rows above the bottom max_label_rows rows are cleared.
+// Classes (Table 3.1, or the 36 fine classes) come from the double-precision metric of the
+// point or interpolated row that painted each pixel.
+LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOptions& options);
+
+// §5.4.2.3: the mean speed on labeled pixels (metric not NaN), 0 elsewhere. CV_32FC1.
+cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps);
+
+}  // namespace roughlabel::labeling

@@ -1,0 +1,50 @@
+#include "roughlabel/labeling/path_projection.h"
+
+#include <cmath>
+
+namespace roughlabel::labeling {
+
+StatusOr<PathClip> ParsePathClip(const std::string& name) {
+  if (name == "first_exit") return PathClip::kFirstExit;
+  if (name == "thesis") return PathClip::kThesis;
+  return Status::Error("unknown --path_clip '" + name + "': use first_exit or thesis");
+}
+
+std::string PathClipName(PathClip clip) {
+  return clip == PathClip::kFirstExit ? "first_exit" : "thesis";
+}
+
+Eigen::Vector3d GroundPointInRobotFrame(const Path& path, int start, int j, double path_height_m) {
+  const PathSample& s = path[start];
+  const PathSample& p = path[j];
+  const double c = std::cos(s.theta_rad), sn = std::sin(s.theta_rad);
+  const double dx = p.x_m - s.x_m, dy = p.y_m - s.y_m;
+  return Eigen::Vector3d(c * dx + sn * dy, -sn * dx + c * dy, -path_height_m);
+}
+
+std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
+                                            const Eigen::Isometry3d& cam_from_robot,
+                                            const geometry::Matrix34d& P, int width, int height,
+                                            const ProjectionOptions& options) {
+  std::vector<ProjectedPathPoint> out;
+  if (start_index < 0 || start_index >= static_cast<int>(path.size())) return out;
+  const double t_end = options.max_lookahead_s > 0.0
+                           ? path[start_index].t_s + options.max_lookahead_s
+                           : std::numeric_limits<double>::infinity();
+  bool entered = false;
+  for (int j = start_index; j < static_cast<int>(path.size()); ++j) {
+    if (path[j].t_s > t_end) break;
+    const Eigen::Vector3d x = GroundPointInRobotFrame(path, start_index, j, options.path_height_m);
+    const auto px = geometry::ProjectRobotPoint(P, cam_from_robot, x);
+    const bool inside = px.has_value() && geometry::InImage(px->u, px->v, width, height);
+    if (inside) {
+      entered = true;
+      out.push_back({j, px->u, px->v, px->z_cam});
+    } else if (entered && options.clip == PathClip::kFirstExit) {
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace roughlabel::labeling

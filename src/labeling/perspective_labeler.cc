@@ -1,0 +1,130 @@
+#include "roughlabel/labeling/perspective_labeler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace roughlabel::labeling {
+namespace {
+
+// Paints columns centre +- half of `row` with the metric, and (when `classes` is not empty)
+// its class, computed from the double-precision metric.
+void PaintRow(LabelResult& result, imu::ImuClasses mode, int row, long centre, long half,
+              double value) {
+  const long lo = std::max(0L, centre - half);
+  const long hi = std::min(static_cast<long>(result.metric.cols) - 1, centre + half);
+  float* p = result.metric.ptr<float>(row);
+  for (long c = lo; c <= hi; ++c) p[c] = static_cast<float>(value);
+  if (!result.classes.empty()) {
+    const uint8_t k = static_cast<uint8_t>(imu::LabelValue(value, mode));
+    uint8_t* q = result.classes.ptr<uint8_t>(row);
+    for (long c = lo; c <= hi; ++c) q[c] = k;
+  }
+}
+
+}  // namespace
+
+LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOptions& options) {
+  CHECK_GT(options.width, 0);
+  CHECK_GT(options.height, 0);
+  const int W = options.width, H = options.height;
+  LabelResult result;
+  result.metric = cv::Mat(H, W, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  result.rows.assign(H, RowLabel{});
+  const bool categorical = options.classes != imu::ImuClasses::kContinuous;
+  const int no_info = categorical ? static_cast<int>(imu::NoInformationValue(options.classes)) : 0;
+  if (categorical) result.classes = cv::Mat(H, W, CV_8UC1, cv::Scalar(no_info));
+  std::vector<int> row_point(H, -1);  // the point that last labeled each row
+
+  // 1. Start at the point nearest the bottom of the image.
+  int first = -1;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    if (first < 0 || points[i].v > points[first].v) first = i;
+  }
+  // 2. Paint one row per point, narrowing by shrink_px_per_point per point.
+  const long h0 = options.start_width_px / 2;
+  if (first >= 0) {
+    for (int i = first; i < static_cast<int>(points.size()); ++i) {
+      const long h = h0 - static_cast<long>(i - first) * options.shrink_px_per_point;
+      if (h < 0) break;
+      const LabelPoint& p = points[i];
+      const long row = std::lround(p.v);
+      if (row < 0 || row >= H) continue;
+      const long centre = std::lround(p.u);
+      PaintRow(result, options.classes, static_cast<int>(row), centre, h, p.metric);
+      RowLabel& r = result.rows[row];
+      r.labeled = true;
+      r.centre_px = static_cast<double>(centre);
+      r.half_width_px = static_cast<double>(h);
+      r.metric = p.metric;
+      row_point[row] = i;
+    }
+  }
+  // 3. Gap filling between consecutive labeled rows.
+  if (options.fill_gaps) {
+    int previous = -1;
+    for (int row = 0; row < H; ++row) {
+      if (!result.rows[row].labeled || result.rows[row].interpolated) continue;
+      if (previous >= 0 && row - previous > 1) {
+        const RowLabel a = result.rows[previous], b = result.rows[row];
+        for (int r = previous + 1; r < row; ++r) {
+          const double alpha = static_cast<double>(r - previous) / (row - previous);
+          RowLabel& g = result.rows[r];
+          g.labeled = true;
+          g.interpolated = true;
+          g.centre_px = a.centre_px + alpha * (b.centre_px - a.centre_px);
+          g.half_width_px = a.half_width_px + alpha * (b.half_width_px - a.half_width_px);
+          g.metric = a.metric + alpha * (b.metric - a.metric);
+          PaintRow(result, options.classes, r, std::lround(g.centre_px),
+                   std::lround(g.half_width_px), g.metric);
+        }
+      }
+      previous = row;
+    }
+  }
+  // 4. Keep only the bottom max_label_rows rows.
+  const int first_kept_row =
+      options.max_label_rows > 0 ? std::max(0, H - options.max_label_rows) : 0;
+  for (int row = 0; row < first_kept_row; ++row) {
+    result.rows[row] = RowLabel{};
+    row_point[row] = -1;
+    result.metric.row(row).setTo(cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+    if (categorical) result.classes.row(row).setTo(cv::Scalar(no_info));
+  }
+  // Points that labeled a kept row (a point can be the last of only one row; points
+  // overwritten in a shared row still count, they labeled pixels of it).
+  std::vector<char> used(points.size(), 0);
+  if (first >= 0) {
+    for (int i = first; i < static_cast<int>(points.size()); ++i) {
+      const long h = h0 - static_cast<long>(i - first) * options.shrink_px_per_point;
+      if (h < 0) break;
+      const long row = std::lround(points[i].v);
+      if (row >= first_kept_row && row < H) used[i] = 1;
+    }
+  }
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    if (used[i]) result.used_points.push_back(i);
+  }
+  int labeled = 0;
+  for (int row = first_kept_row; row < H; ++row) {
+    const float* m = result.metric.ptr<float>(row);
+    for (int col = 0; col < W; ++col) labeled += std::isnan(m[col]) ? 0 : 1;
+  }
+  result.labeled_pixels = labeled;
+  return result;
+}
+
+cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps) {
+  CHECK_EQ(metric.type(), CV_32FC1);
+  cv::Mat mask(metric.size(), CV_32FC1, cv::Scalar(0.0f));
+  for (int r = 0; r < metric.rows; ++r) {
+    const float* m = metric.ptr<float>(r);
+    float* out = mask.ptr<float>(r);
+    for (int c = 0; c < metric.cols; ++c) {
+      if (!std::isnan(m[c])) out[c] = static_cast<float>(mean_speed_mps);
+    }
+  }
+  return mask;
+}
+
+}  // namespace roughlabel::labeling

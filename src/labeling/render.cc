@@ -1,0 +1,209 @@
+#include "roughlabel/labeling/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+namespace roughlabel::labeling {
+namespace {
+
+const cv::Scalar kBlack(0, 0, 0);
+const cv::Scalar kGrey(200, 200, 200);
+const cv::Scalar kDarkGrey(90, 90, 90);
+
+std::string Format(double v) {
+  char buf[32];
+  const double a = std::fabs(v);
+  if (a != 0.0 && (a >= 1e4 || a < 1e-2)) {
+    std::snprintf(buf, sizeof(buf), "%.2g", v);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.2f", v);
+  }
+  return buf;
+}
+
+// A "nice" tick step of about range / target.
+double NiceStep(double range, int target) {
+  if (!(range > 0.0)) return 1.0;
+  const double raw = range / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double nice = f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0;
+  return nice * mag;
+}
+
+void Text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.45,
+          cv::Scalar colour = kBlack) {
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Vec3b LabelColour(double value, imu::ImuClasses classes) {
+  if (classes == imu::ImuClasses::kCoarse) {
+    static const cv::Vec3b kCoarse[4] = {
+        {30, 60, 255}, {20, 190, 40}, {255, 160, 0}, {230, 20, 20}};
+    const int k = std::clamp(static_cast<int>(std::lround(value)), 0, 3);
+    return kCoarse[k];
+  }
+  // Blue -> cyan -> green -> yellow -> red over 0..35.
+  const double x = std::clamp(value / 35.0, 0.0, 1.0);
+  const double r = std::clamp(1.5 - std::fabs(4.0 * x - 3.0), 0.0, 1.0);
+  const double g = std::clamp(1.5 - std::fabs(4.0 * x - 2.0), 0.0, 1.0);
+  const double b = std::clamp(1.5 - std::fabs(4.0 * x - 1.0), 0.0, 1.0);
+  return cv::Vec3b(static_cast<uint8_t>(255 * r), static_cast<uint8_t>(255 * g),
+                   static_cast<uint8_t>(255 * b));
+}
+
+cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& metric, imu::ImuClasses classes,
+                      const std::vector<cv::Point2d>& path_pixels, double alpha) {
+  cv::Mat out;
+  if (image.empty()) {
+    out = cv::Mat(metric.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  } else if (image.channels() == 1) {
+    cv::cvtColor(image, out, cv::COLOR_GRAY2RGB);
+  } else {
+    out = image.clone();
+  }
+  CHECK_EQ(out.size(), metric.size());
+  for (int r = 0; r < out.rows; ++r) {
+    const float* m = metric.ptr<float>(r);
+    cv::Vec3b* p = out.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < out.cols; ++c) {
+      if (std::isnan(m[c])) continue;
+      const double value =
+          classes == imu::ImuClasses::kContinuous ? m[c] : imu::LabelValue(m[c], classes);
+      const cv::Vec3b colour = LabelColour(value, classes);
+      for (int k = 0; k < 3; ++k) {
+        p[c][k] = static_cast<uint8_t>(std::lround((1.0 - alpha) * p[c][k] + alpha * colour[k]));
+      }
+    }
+  }
+  for (const auto& px : path_pixels) {
+    cv::circle(out,
+               cv::Point(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y))),
+               1, cv::Scalar(255, 255, 255), cv::FILLED);
+  }
+  return out;
+}
+
+cv::Mat RenderTimeSeriesPlot(const std::vector<PlotPanel>& panels, int width, int panel_height) {
+  const int left = 80, right = 20, top = 28, bottom = 34;
+  cv::Mat img(panel_height * std::max<size_t>(1, panels.size()), width, CV_8UC3,
+              cv::Scalar(255, 255, 255));
+  double t0 = 0.0, t1 = 1.0;
+  bool have_t = false;
+  for (const auto& p : panels) {
+    if (p.t.empty()) continue;
+    const double a = p.t.front(), b = p.t.back();
+    t0 = have_t ? std::min(t0, a) : a;
+    t1 = have_t ? std::max(t1, b) : b;
+    have_t = true;
+  }
+  if (!(t1 > t0)) t1 = t0 + 1.0;
+  const int pw = width - left - right;
+  for (size_t k = 0; k < panels.size(); ++k) {
+    const PlotPanel& p = panels[k];
+    const int y0 = static_cast<int>(k) * panel_height + top;
+    const int ph = panel_height - top - bottom;
+    double lo = 0.0, hi = 1.0;
+    bool any = false;
+    for (double v : p.y) {
+      if (!std::isfinite(v)) continue;
+      lo = any ? std::min(lo, v) : v;
+      hi = any ? std::max(hi, v) : v;
+      any = true;
+    }
+    if (!(hi > lo)) {
+      lo -= 0.5;
+      hi += 0.5;
+    }
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    auto X = [&](double t) { return left + (t - t0) / (t1 - t0) * pw; };
+    auto Y = [&](double v) { return y0 + ph - (v - lo) / (hi - lo) * ph; };
+    // Grid and ticks.
+    const double ystep = NiceStep(hi - lo, 5);
+    for (double v = std::ceil(lo / ystep) * ystep; v <= hi; v += ystep) {
+      const int y = static_cast<int>(std::lround(Y(v)));
+      cv::line(img, {left, y}, {left + pw, y}, kGrey, 1);
+      Text(img, Format(v), {6, y + 4}, 0.4);
+    }
+    const double tstep = NiceStep(t1 - t0, 10);
+    for (double t = std::ceil(t0 / tstep) * tstep; t <= t1; t += tstep) {
+      const int x = static_cast<int>(std::lround(X(t)));
+      cv::line(img, {x, y0}, {x, y0 + ph}, kGrey, 1);
+      Text(img, Format(t - t0), {x - 12, y0 + ph + 16}, 0.4);
+    }
+    cv::rectangle(img, {left, y0}, {left + pw, y0 + ph}, kDarkGrey, 1);
+    Text(img, p.title, {left, y0 - 8}, 0.5);
+    Text(img, "t - t0 [s]", {left + pw - 70, y0 + ph + 30}, 0.4, kDarkGrey);
+    // Data.
+    const cv::Scalar colour(p.colour[0], p.colour[1], p.colour[2]);
+    std::vector<cv::Point> line;
+    line.reserve(p.y.size() * (p.steps ? 2 : 1));
+    const size_t n = std::min(p.t.size(), p.y.size());
+    for (size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(p.y[i])) continue;
+      const cv::Point pt(static_cast<int>(std::lround(X(p.t[i]))),
+                         static_cast<int>(std::lround(Y(p.y[i]))));
+      if (p.steps && !line.empty()) line.emplace_back(pt.x, line.back().y);
+      line.push_back(pt);
+    }
+    if (line.size() >= 2) {
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{line}, false, colour, 1, cv::LINE_AA);
+    } else if (line.size() == 1) {
+      cv::circle(img, line[0], 2, colour, cv::FILLED);
+    }
+  }
+  return img;
+}
+
+cv::Mat RenderPathPlot(const Path& path, const std::string& title, int size_px) {
+  cv::Mat img(size_px, size_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int margin = 60;
+  const int inner = size_px - 2 * margin;
+  Text(img, title, {margin, 30}, 0.55);
+  if (path.empty()) return img;
+  double xmin = path[0].x_m, xmax = xmin, ymin = path[0].y_m, ymax = ymin;
+  for (const auto& p : path) {
+    xmin = std::min(xmin, p.x_m);
+    xmax = std::max(xmax, p.x_m);
+    ymin = std::min(ymin, p.y_m);
+    ymax = std::max(ymax, p.y_m);
+  }
+  const double span = std::max({xmax - xmin, ymax - ymin, 1.0}) * 1.05;
+  const double xc = 0.5 * (xmin + xmax), yc = 0.5 * (ymin + ymax);
+  // Screen: x to the right, y (left of the robot) up.
+  auto U = [&](double x) { return margin + ((x - xc) / span + 0.5) * inner; };
+  auto V = [&](double y) { return margin + (0.5 - (y - yc) / span) * inner; };
+  const double step = NiceStep(span, 8);
+  for (double x = std::ceil((xc - span / 2) / step) * step; x <= xc + span / 2; x += step) {
+    const int u = static_cast<int>(std::lround(U(x)));
+    cv::line(img, {u, margin}, {u, margin + inner}, kGrey, 1);
+    Text(img, Format(x), {u - 14, margin + inner + 18}, 0.4);
+  }
+  for (double y = std::ceil((yc - span / 2) / step) * step; y <= yc + span / 2; y += step) {
+    const int v = static_cast<int>(std::lround(V(y)));
+    cv::line(img, {margin, v}, {margin + inner, v}, kGrey, 1);
+    Text(img, Format(y), {4, v + 4}, 0.4);
+  }
+  cv::rectangle(img, {margin, margin}, {margin + inner, margin + inner}, kDarkGrey, 1);
+  Text(img, "x [m]", {margin + inner - 40, margin + inner + 40}, 0.45, kDarkGrey);
+  Text(img, "y [m]", {8, margin - 10}, 0.45, kDarkGrey);
+  std::vector<cv::Point> line;
+  line.reserve(path.size());
+  for (const auto& p : path) {
+    line.emplace_back(static_cast<int>(std::lround(U(p.x_m))),
+                      static_cast<int>(std::lround(V(p.y_m))));
+  }
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{line}, false, cv::Scalar(30, 90, 200), 2,
+                cv::LINE_AA);
+  cv::circle(img, line.front(), 6, cv::Scalar(20, 170, 40), cv::FILLED);
+  cv::circle(img, line.back(), 6, cv::Scalar(220, 30, 30), cv::FILLED);
+  return img;
+}
+
+}  // namespace roughlabel::labeling
