@@ -19,6 +19,7 @@ find_package(gflags REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video features2d calib3d)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(RoughlabelRosbag)  # defines roughlabel::rosbag (Debian's rosbag_storage + quirks)
 include(RoughlabelHelpers)  # roughlabel_library(), roughlabel_test()
 

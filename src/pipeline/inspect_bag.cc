@@ -2,9 +2,8 @@
 
 #include <cstdarg>
 #include <cstdio>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace roughlabel::pipeline {
 
@@ -42,11 +41,12 @@ std::string FormatBagSummary(const io::BagSummary& s) {
   }
   out << "stamps (header stamp order; offset = header stamp - bag receive time):\n";
   for (const auto& t : s.topics) {
-    out << Printf("  %-38s %s out_of_order %d, duplicates %d, zero %d, offset mean %+.4f s, "
-                  "max |offset| %.4f s\n",
-                  t.name.c_str(), t.has_header ? "header" : "receive", t.stamps.out_of_order,
-                  t.stamps.duplicates, t.stamps.zero_stamps, t.mean_header_minus_receive_s,
-                  t.max_abs_header_minus_receive_s);
+    out << Printf(
+        "  %-38s %s out_of_order %d, duplicates %d, zero %d, offset mean %+.4f s, "
+        "max |offset| %.4f s\n",
+        t.name.c_str(), t.has_header ? "header" : "receive", t.stamps.out_of_order,
+        t.stamps.duplicates, t.stamps.zero_stamps, t.mean_header_minus_receive_s,
+        t.max_abs_header_minus_receive_s);
   }
   return out.str();
 }
