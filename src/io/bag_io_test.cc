@@ -1,5 +1,6 @@
 // Round trips through rosbag_storage: what BagWriter writes, BagReader reads back exactly.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -246,6 +247,47 @@ TEST(DecodeImage, DepthConventions) {
   ASSERT_TRUE(depth.ok());
   EXPECT_FLOAT_EQ(depth->at<float>(0, 0), 1.0f);
   EXPECT_TRUE(std::isnan(depth->at<float>(0, 1)));
+}
+
+long PeakRssKb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// 120 VGA frames (~110 MB of pixels) stream through ForEachFrame while the process's peak
+// memory grows by far less than the bag: frames are decoded one window at a time.
+TEST(BagReader, StreamsImagesInBoundedMemory) {
+  const std::string path = TempPath("big.bag");
+  constexpr int kFrames = 120;
+  {
+    auto writer = BagWriter::Create(path);
+    ASSERT_TRUE(writer.ok());
+    cv::Mat rgb(480, 640, CV_8UC3);
+    for (int k = 0; k < kFrames; ++k) {
+      rgb.setTo(cv::Scalar(k, 255 - k, 7));
+      ASSERT_TRUE((*writer)->WriteImage("/rgb", 1.0 + 0.1 * k, rgb, "rgb8").ok());
+    }
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  const long bag_kb = static_cast<long>(fs::file_size(path) / 1024);
+  const long before_kb = PeakRssKb();
+  auto reader = BagReader::Open(path);
+  ASSERT_TRUE(reader.ok());
+  int frames = 0;
+  ASSERT_TRUE((*reader)
+                  ->ForEachFrame("/rgb", "",
+                                 [&](const ImageFrame& f, const ImageFrame*) {
+                                   EXPECT_EQ(f.image.at<cv::Vec3b>(0, 0)[0], frames % 256);
+                                   ++frames;
+                                   return Status::Ok();
+                                 })
+                  .ok());
+  EXPECT_EQ(frames, kFrames);
+  const long grown_kb = PeakRssKb() - before_kb;
+  EXPECT_LT(grown_kb, bag_kb / 3) << "peak memory grew by " << grown_kb << " kB for a "
+                                  << bag_kb << " kB bag";
+  fs::remove(path);
 }
 
 }  // namespace
