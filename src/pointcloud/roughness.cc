@@ -1,0 +1,245 @@
+#include "roughlabel/pointcloud/roughness.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+#include "moment_tree.h"
+
+namespace roughlabel::pointcloud {
+namespace {
+
+using internal::MomentTree;
+using internal::Query;
+using internal::SortedCloud;
+
+constexpr int kLeafSize = 8;            // points per leaf (tuned with bench/p2p_bench.cc)
+constexpr double kVoxelsPerRadius = 4;  // unorganized: finest voxel = r / 4
+constexpr int kMortonBits3 = 21;        // bits per axis of a 3-D Morton key (63 bits)
+constexpr size_t kChunk = 64;           // queries per work item
+
+uint64_t Spread2(uint64_t x) {  // 16 bits -> every other bit
+  x &= 0xffff;
+  x = (x | (x << 8)) & 0x00ff00ff;
+  x = (x | (x << 4)) & 0x0f0f0f0f;
+  x = (x | (x << 2)) & 0x33333333;
+  x = (x | (x << 1)) & 0x55555555;
+  return x;
+}
+
+uint64_t Spread3(uint64_t x) {  // 21 bits -> every third bit
+  x &= 0x1fffff;
+  x = (x | (x << 32)) & 0x1f00000000ffffULL;
+  x = (x | (x << 16)) & 0x1f0000ff0000ffULL;
+  x = (x | (x << 8)) & 0x100f00f00f00f00fULL;
+  x = (x | (x << 4)) & 0x10c30c30c30c30c3ULL;
+  x = (x | (x << 2)) & 0x1249249249249249ULL;
+  return x;
+}
+
+uint64_t PixelKey(int u, int v) { return (Spread2(v) << 1) | Spread2(u); }
+
+// Pixel range [lo, hi] that holds the projection of every point of the ball (centre c,
+// radius r): the exact tangent planes x = t z through the camera centre, t = (XZ +- r
+// sqrt(X^2 + Z^2 - r^2)) / (Z^2 - r^2), plus one pixel of margin. A ball reaching z <= 0
+// projects without bound: the whole image.
+void SphereWindow(double X, double Z, double r, double f, double pc, int size, int32_t* lo,
+                  int32_t* hi) {
+  *lo = 0;
+  *hi = size - 1;
+  if (!(Z > r)) return;
+  const double den = Z * Z - r * r;
+  const double disc = std::sqrt(X * X + den);
+  const double a = pc + f * (X * Z - r * disc) / den;
+  const double b = pc + f * (X * Z + r * disc) / den;
+  const double lo_d = std::floor(a) - 1.0, hi_d = std::ceil(b) + 1.0;
+  if (lo_d > 0) *lo = static_cast<int32_t>(std::min<double>(lo_d, size));
+  if (hi_d < size - 1) *hi = static_cast<int32_t>(std::max<double>(hi_d, -1));
+}
+
+bool ValidDepth(float z) { return std::isfinite(z) && z > 0.0f; }
+
+}  // namespace
+
+Status ValidateRoughnessOptions(const RoughnessOptions& options) {
+  if (!std::isfinite(options.radius_m) || options.radius_m <= 0.0) {
+    return Status::Error("point-to-plane radius must be a finite number > 0 m, got " +
+                         std::to_string(options.radius_m) + " (set --radius / --p2p_radius_m)");
+  }
+  if (options.num_threads < 0) {
+    return Status::Error("number of threads must be >= 0 (0 = all cores), got " +
+                         std::to_string(options.num_threads));
+  }
+  return Status::Ok();
+}
+
+StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeIntrinsics& K,
+                                            const cv::Mat& query_mask, const cv::Mat& neighbor_mask,
+                                            const RoughnessOptions& options) {
+  ROUGHLABEL_RETURN_IF_ERROR(ValidateRoughnessOptions(options));
+  if (depth_m.empty() || depth_m.type() != CV_32FC1) {
+    return Status::Error(
+        "point-to-plane roughness needs a non-empty CV_32FC1 depth image (metres)");
+  }
+  if (query_mask.size() != depth_m.size() || query_mask.type() != CV_8UC1 ||
+      neighbor_mask.size() != depth_m.size() || neighbor_mask.type() != CV_8UC1) {
+    return Status::Error(
+        "point-to-plane roughness: query and neighbour masks must be CV_8UC1 of "
+        "the depth image's size");
+  }
+  if (!(std::isfinite(K.fx) && std::isfinite(K.fy) && K.fx > 0 && K.fy > 0 && std::isfinite(K.cx) &&
+        std::isfinite(K.cy))) {
+    return Status::Error(
+        "point-to-plane roughness: camera intrinsics need finite fx, fy > 0 and "
+        "finite cx, cy (check CameraInfo or the rig's camera: block)");
+  }
+  const int W = depth_m.cols, H = depth_m.rows;
+  if (W > 65535 || H > 65535) return Status::Error("depth image larger than 65535 pixels");
+
+  // Neighbour cloud in Morton order of its pixels (eq. 3.1-3.2).
+  std::vector<std::pair<uint64_t, int32_t>> order;
+  std::vector<std::pair<uint64_t, int32_t>> queries_order;
+  for (int v = 0; v < H; ++v) {
+    const float* d = depth_m.ptr<float>(v);
+    const uint8_t* nm = neighbor_mask.ptr<uint8_t>(v);
+    const uint8_t* qm = query_mask.ptr<uint8_t>(v);
+    for (int u = 0; u < W; ++u) {
+      if (!ValidDepth(d[u])) continue;
+      if (nm[u]) order.emplace_back(PixelKey(u, v), v * W + u);
+      if (qm[u]) queries_order.emplace_back(PixelKey(u, v), v * W + u);
+    }
+  }
+  std::sort(order.begin(), order.end());
+  std::sort(queries_order.begin(), queries_order.end());
+  SortedCloud cloud;
+  const size_t n = order.size();
+  cloud.x.resize(n);
+  cloud.y.resize(n);
+  cloud.z.resize(n);
+  cloud.id.resize(n);
+  cloud.u.resize(n);
+  cloud.v.resize(n);
+  cloud.key.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const int pix = order[i].second, u = pix % W, v = pix / W;
+    const Eigen::Vector3d p = BackProject(u, v, depth_m.at<float>(v, u), K);
+    cloud.x[i] = p[0];
+    cloud.y[i] = p[1];
+    cloud.z[i] = p[2];
+    cloud.id[i] = pix;
+    cloud.u[i] = u;
+    cloud.v[i] = v;
+    cloud.key[i] = order[i].first;
+  }
+  const MomentTree tree(std::move(cloud), 2, 16, kLeafSize);
+
+  cv::Mat out(H, W, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  const double r = options.radius_m;
+  internal::ParallelChunks(
+      queries_order.size(), options.num_threads, kChunk,
+      [&](size_t b, size_t e, std::vector<uint32_t>* stack) {
+        for (size_t k = b; k < e; ++k) {
+          const int pix = queries_order[k].second, u = pix % W, v = pix / W;
+          Query query;
+          query.q = BackProject(u, v, depth_m.at<float>(v, u), K);
+          query.id = pix;
+          query.in_cloud = neighbor_mask.at<uint8_t>(v, u) != 0;
+          SphereWindow(query.q[0], query.q[2], r, K.fx, K.cx, W, &query.u_lo, &query.u_hi);
+          SphereWindow(query.q[1], query.q[2], r, K.fy, K.cy, H, &query.v_lo, &query.v_hi);
+          out.at<float>(v, u) =
+              static_cast<float>(internal::EvaluateQuery(tree, query, options, stack));
+        }
+      });
+  return out;
+}
+
+std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
+                                     const RoughnessOptions& options) {
+  std::vector<double> out(points.size(), std::numeric_limits<double>::quiet_NaN());
+  if (!ValidateRoughnessOptions(options).ok()) return out;
+  std::vector<uint32_t> finite;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    finite.push_back(static_cast<uint32_t>(i));
+    lo = lo.cwiseMin(points[i]);
+    hi = hi.cwiseMax(points[i]);
+  }
+  if (finite.empty()) return out;
+  // Voxel size: r / 4, larger only when the extent would not fit 21 bits per axis.
+  const double max_cells = static_cast<double>((1 << kMortonBits3) - 2);
+  const double extent = (hi - lo).maxCoeff();
+  const double s = std::max(options.radius_m / kVoxelsPerRadius, extent / max_cells * 1.000001);
+  std::vector<std::pair<uint64_t, uint32_t>> order;
+  order.reserve(finite.size());
+  for (uint32_t i : finite) {
+    uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double c = std::floor((points[i][k] - lo[k]) / s);
+      const uint64_t ic = static_cast<uint64_t>(std::min(std::max(c, 0.0), max_cells));
+      key |= Spread3(ic) << (2 - k);
+    }
+    order.emplace_back(key, i);
+  }
+  std::sort(order.begin(), order.end());
+  SortedCloud cloud;
+  const size_t n = order.size();
+  cloud.x.resize(n);
+  cloud.y.resize(n);
+  cloud.z.resize(n);
+  cloud.id.resize(n);
+  cloud.key.resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3d& p = points[order[j].second];
+    cloud.x[j] = p[0];
+    cloud.y[j] = p[1];
+    cloud.z[j] = p[2];
+    cloud.id[j] = order[j].second;
+    cloud.key[j] = order[j].first;
+  }
+  const MomentTree tree(std::move(cloud), 3, kMortonBits3, kLeafSize);
+  internal::ParallelChunks(n, options.num_threads, kChunk,
+                           [&](size_t b, size_t e, std::vector<uint32_t>* stack) {
+                             for (size_t j = b; j < e; ++j) {
+                               Query query;
+                               const uint32_t i = order[j].second;
+                               query.q = points[i];
+                               query.id = i;
+                               query.in_cloud = true;
+                               out[i] = internal::EvaluateQuery(tree, query, options, stack);
+                             }
+                           });
+  return out;
+}
+
+int P2PClass(double distance_m) {
+  if (!(distance_m >= 0.0)) return -1;  // NaN or negative: no value
+  if (distance_m < 0.04) return 0;      // Table 3.2
+  if (distance_m < 0.07) return 1;
+  if (distance_m < 0.09) return 2;
+  return 3;
+}
+
+StatusOr<P2PMode> ParseP2PMode(const std::string& name) {
+  if (name == "abs") return P2PMode::kAbs;
+  if (name == "max") return P2PMode::kMax;
+  if (name == "mean") return P2PMode::kMean;
+  return Status::Error("unknown point-to-plane mode '" + name + "': use abs, max or mean");
+}
+
+std::string P2PModeName(P2PMode mode) {
+  switch (mode) {
+    case P2PMode::kAbs:
+      return "abs";
+    case P2PMode::kMax:
+      return "max";
+    case P2PMode::kMean:
+      return "mean";
+  }
+  return "abs";
+}
+
+}  // namespace roughlabel::pointcloud
