@@ -1,0 +1,60 @@
+// `roughlabel evaluate --gt DIR --pred DIR`: metrics of thesis §5.1 / SPEC §12 over every pair
+// of class images with the same name. Also compares two label sets (e.g. labels made with the
+// nominal rig against labels made with the true rig): same call.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "roughlabel/core/status.h"
+#include "roughlabel/evaluation/confusion.h"
+#include "roughlabel/evaluation/metrics.h"
+
+namespace roughlabel::pipeline {
+
+struct EvaluateOptions {
+  // Each is one of: a directory of PNG class images; a `roughlabel label` output directory
+  // (SPEC §10), whose <subdir>/ is used; a `roughlabel simulate` output directory, whose
+  // truth/terrain_p2p_class/ is used when it has no <subdir>/.
+  std::string gt_dir;
+  std::string pred_dir;
+  std::string gt_subdir = "labels_imu";
+  std::string pred_subdir = "labels_imu";
+  evaluation::ConfusionOptions confusion;  // num_classes, ignore value, skip_unpredicted
+  // Files are paired by name (numeric names by value: 42.png pairs with 000042.png). By default
+  // a name on one side only is an error; with this set such files are skipped and listed.
+  bool allow_unpaired = false;
+};
+
+struct ImageEvaluation {
+  std::string name;  // pairing key
+  std::string gt_path;
+  std::string pred_path;
+  evaluation::PairCounts counts;
+};
+
+struct EvaluationResult {
+  std::string gt_dir;  // directories actually read
+  std::string pred_dir;
+  int num_classes = 0;
+  int ignore_value = 0;
+  evaluation::ConfusionMatrix confusion;
+  evaluation::EvaluationMetrics metrics;
+  std::vector<ImageEvaluation> images;  // in pairing order
+  std::vector<std::string> unpaired;    // paths present on one side only (allow_unpaired)
+};
+
+// Errors name the file: unreadable images, mismatched sizes, values outside the class range,
+// missing pairs, no pairs at all.
+StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options);
+
+// The table for people: directories, image count, FormatMetricsReport.
+std::string FormatEvaluation(const EvaluationResult& result);
+
+// JSON with the keys of SPEC §12: "global_acc", "class_avg_acc", "mean_iou", "per_class_iou",
+// "confusion", "confusion_normalized", "pixels" (undefined values are null), plus
+// "per_class_acc", "absent_classes", "unpredicted", "unpredicted_per_class", "num_classes",
+// "ignore", "gt_dir", "pred_dir", "images", "per_image", "unpaired".
+std::string EvaluationToJson(const EvaluationResult& result);
+
+}  // namespace roughlabel::pipeline

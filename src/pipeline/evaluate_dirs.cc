@@ -1,0 +1,195 @@
+#include "roughlabel/pipeline/evaluate_dirs.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "roughlabel/io/files.h"
+
+namespace roughlabel::pipeline {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool IsDirectory(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+// The directory holding the class images for `dir` (see EvaluateOptions).
+StatusOr<std::string> ResolveLabelDir(const std::string& dir, const std::string& subdir,
+                                      const char* flag) {
+  if (dir.empty()) return Status::Error(std::string("--") + flag + " is required");
+  if (!IsDirectory(dir)) {
+    return Status::Error(std::string("--") + flag + " " + dir + " is not a directory");
+  }
+  if (!subdir.empty() && IsDirectory(dir + "/" + subdir)) return dir + "/" + subdir;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<std::string> pngs, io::ListFiles(dir, ".png"));
+  if (!pngs.empty()) return dir;
+  if (IsDirectory(dir + "/truth/terrain_p2p_class")) return dir + "/truth/terrain_p2p_class";
+  return Status::Error(std::string("--") + flag + " " + dir + ": no .png class images in it" +
+                       (subdir.empty() ? std::string() : " nor in " + dir + "/" + subdir) +
+                       "; pass a directory of label PNGs or a `roughlabel label` output");
+}
+
+// Pairing key: the file name without .png; an all-digit name by its numeric value.
+std::string PairKey(const std::string& path) {
+  std::string stem = fs::path(path).stem().string();
+  const bool digits =
+      !stem.empty() && stem.size() <= 18 && std::all_of(stem.begin(), stem.end(), [](char c) {
+        return std::isdigit(static_cast<unsigned char>(c));
+      });
+  if (digits) return std::to_string(std::stoll(stem));
+  return stem;
+}
+
+bool KeyLess(const std::string& a, const std::string& b) {
+  const bool da = !a.empty() && std::isdigit(static_cast<unsigned char>(a[0]));
+  const bool db = !b.empty() && std::isdigit(static_cast<unsigned char>(b[0]));
+  if (da && db && a.size() != b.size()) return a.size() < b.size();  // numeric order
+  return a < b;
+}
+
+StatusOr<std::map<std::string, std::string>> KeyedFiles(const std::string& dir) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<std::string> files, io::ListFiles(dir, ".png"));
+  std::map<std::string, std::string> keyed;
+  for (const std::string& name : files) {
+    const std::string path = fs::path(name).is_absolute() ? name : dir + "/" + name;
+    const std::string key = PairKey(path);
+    const auto [it, inserted] = keyed.emplace(key, path);
+    if (!inserted) {
+      return Status::Error(path + " and " + it->second +
+                           " have the same frame number; keep one of them");
+    }
+  }
+  return keyed;
+}
+
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
+  const evaluation::ConfusionOptions& co = options.confusion;
+  if (co.num_classes <= 0 || co.num_classes > 65535) {
+    return Status::Error("--num_classes must be in 1..65535, got " +
+                         std::to_string(co.num_classes));
+  }
+  EvaluationResult result;
+  result.num_classes = co.num_classes;
+  result.ignore_value = co.EffectiveIgnore();
+  result.confusion = evaluation::ConfusionMatrix(co.num_classes);
+  ROUGHLABEL_ASSIGN_OR_RETURN(result.gt_dir,
+                              ResolveLabelDir(options.gt_dir, options.gt_subdir, "gt"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(result.pred_dir,
+                              ResolveLabelDir(options.pred_dir, options.pred_subdir, "pred"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto gt_files, KeyedFiles(result.gt_dir));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto pred_files, KeyedFiles(result.pred_dir));
+
+  std::vector<std::string> keys;
+  for (const auto& [key, path] : gt_files) {
+    if (pred_files.count(key)) {
+      keys.push_back(key);
+    } else if (options.allow_unpaired) {
+      result.unpaired.push_back(path);
+    } else {
+      return Status::Error(path + " has no prediction " + result.pred_dir + "/" +
+                           fs::path(path).filename().string() +
+                           "; pass --allow_unpaired to evaluate only the pairs");
+    }
+  }
+  for (const auto& [key, path] : pred_files) {
+    if (gt_files.count(key)) continue;
+    if (!options.allow_unpaired) {
+      return Status::Error(path + " has no ground truth " + result.gt_dir + "/" +
+                           fs::path(path).filename().string() +
+                           "; pass --allow_unpaired to evaluate only the pairs");
+    }
+    result.unpaired.push_back(path);
+  }
+  if (keys.empty()) {
+    return Status::Error("no image pairs with the same name in " + result.gt_dir + " and " +
+                         result.pred_dir);
+  }
+  std::sort(keys.begin(), keys.end(), KeyLess);
+  for (const std::string& key : keys) {
+    ImageEvaluation image;
+    image.name = key;
+    image.gt_path = gt_files.at(key);
+    image.pred_path = pred_files.at(key);
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat gt, io::ReadImage(image.gt_path));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat pred, io::ReadImage(image.pred_path));
+    auto counts = evaluation::AccumulateConfusion(gt, pred, co, &result.confusion);
+    if (!counts.ok()) {
+      return counts.status().WithContext("ground truth " + image.gt_path + " vs prediction " +
+                                         image.pred_path);
+    }
+    image.counts = *counts;
+    result.images.push_back(image);
+  }
+  result.metrics = evaluation::ComputeMetrics(result.confusion);
+  return result;
+}
+
+std::string FormatEvaluation(const EvaluationResult& r) {
+  std::string out = "ground truth " + r.gt_dir + "\nprediction   " + r.pred_dir + "\n" +
+                    std::to_string(r.images.size()) + " image pairs";
+  if (!r.unpaired.empty()) out += ", " + std::to_string(r.unpaired.size()) + " unpaired skipped";
+  out += ", " + std::to_string(r.num_classes) + " classes, ignore value " +
+         std::to_string(r.ignore_value) + "\n";
+  return out + evaluation::FormatMetricsReport(r.metrics);
+}
+
+std::string EvaluationToJson(const EvaluationResult& r) {
+  const evaluation::EvaluationMetrics& m = r.metrics;
+  nlohmann::json j;
+  j["global_acc"] = Optional(m.global_accuracy);
+  j["class_avg_acc"] = Optional(m.class_average_accuracy);
+  j["mean_iou"] = Optional(m.mean_iou);
+  j["pixels"] = m.pixels;
+  j["correct"] = m.correct;
+  j["unpredicted"] = m.unpredicted;
+  j["num_classes"] = m.num_classes;
+  j["ignore"] = r.ignore_value;
+  j["per_class_iou"] = nlohmann::json::array();
+  j["per_class_acc"] = nlohmann::json::array();
+  j["unpredicted_per_class"] = nlohmann::json::array();
+  j["gt_pixels_per_class"] = nlohmann::json::array();
+  j["absent_classes"] = nlohmann::json::array();
+  for (int i = 0; i < m.num_classes; ++i) {
+    const evaluation::ClassMetrics& c = m.classes[i];
+    j["per_class_iou"].push_back(Optional(c.iou));
+    j["per_class_acc"].push_back(Optional(c.accuracy));
+    j["unpredicted_per_class"].push_back(c.unpredicted);
+    j["gt_pixels_per_class"].push_back(c.gt_pixels);
+    if (c.absent) j["absent_classes"].push_back(i);
+  }
+  j["confusion"] = m.confusion;
+  j["confusion_normalized"] = nlohmann::json::array();
+  for (const auto& row : m.confusion_normalized) {
+    nlohmann::json jr = nlohmann::json::array();
+    for (const auto& v : row) jr.push_back(Optional(v));
+    j["confusion_normalized"].push_back(jr);
+  }
+  j["gt_dir"] = r.gt_dir;
+  j["pred_dir"] = r.pred_dir;
+  j["images"] = r.images.size();
+  j["per_image"] = nlohmann::json::array();
+  for (const ImageEvaluation& image : r.images) {
+    j["per_image"].push_back({{"name", image.name},
+                              {"gt", image.gt_path},
+                              {"pred", image.pred_path},
+                              {"pixels", image.counts.pixels},
+                              {"correct", image.counts.correct},
+                              {"ignored", image.counts.ignored},
+                              {"unpredicted", image.counts.unpredicted}});
+  }
+  j["unpaired"] = r.unpaired;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace roughlabel::pipeline
