@@ -426,8 +426,15 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
   std::vector<Frame> frames;
   for (const dataset::FrameRecord& r : records) {
     const auto label = label_files.find(r.index);
+    // frames.csv is authoritative: a frame with a reason has no label (even if a stale label
+    // file is there). Only labels_imu is promised for every labeled frame; other label kinds
+    // (labels_p2p needs depth) may be missing for some.
+    if (!r.reason.empty() || r.labeled_pixels == 0) {
+      ++summary.frames_unlabeled;
+      continue;
+    }
     if (label == label_files.end()) {
-      if (r.labeled_pixels == 0 || !r.reason.empty()) {
+      if (o.label_subdir != "labels_imu") {
         ++summary.frames_unlabeled;
         continue;
       }
