@@ -109,6 +109,23 @@ TEST(EvaluateE2eTest, LibraryCallAndSubdir) {
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.stdout_text)["global_acc"].get<double>(), 0.6);
 }
 
+TEST(EvaluateE2eTest, SimulateOutputUsesTruthDirectory) {
+  const Fixture f = MakeFixture("sim");
+  const std::string sim = f.gt + "/../sim";
+  Write(sim + "/truth/terrain_p2p_class/0.png", Labels(2, 3, {0, 0, 1, 1, 2, 4}));
+  pipeline::EvaluateOptions options;
+  options.gt_dir = sim;
+  options.pred_dir = f.pred;
+  options.allow_unpaired = true;  // the prediction also has frame 1
+  auto result = pipeline::EvaluateDirectories(options);
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  EXPECT_NE(result->gt_dir.find("truth/terrain_p2p_class"), std::string::npos);
+  EXPECT_EQ(result->images.size(), 1u);
+  ASSERT_EQ(result->unpaired.size(), 1u);
+  EXPECT_NE(result->unpaired[0].find("1.png"), std::string::npos);
+  EXPECT_DOUBLE_EQ(*result->metrics.global_accuracy, 0.6);
+}
+
 TEST(EvaluateE2eTest, AllIgnoredGivesNullMetrics) {
   const std::string root = MakeTempDir("ignored");
   Write(root + "/gt/000003.png", Labels(1, 2, {4, 4}));
