@@ -1,0 +1,35 @@
+#include "roughlabel/pipeline/roughness_file.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "roughlabel/io/cloud_io.h"
+
+namespace roughlabel::pipeline {
+
+StatusOr<RoughnessFileSummary> ComputeRoughnessFile(const RoughnessFileOptions& options) {
+  if (options.input_path.empty()) return Status::Error("no input cloud: pass --input FILE");
+  if (options.output_path.empty()) return Status::Error("no output file: pass --output FILE");
+  ROUGHLABEL_RETURN_IF_ERROR(pointcloud::ValidateRoughnessOptions(options.roughness));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> points,
+                              io::ReadPointCloud(options.input_path));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<double> values = pointcloud::ComputeRoughness(points, options.roughness);
+  const auto t1 = std::chrono::steady_clock::now();
+  RoughnessFileSummary summary;
+  summary.points = points.size();
+  summary.compute_s = std::chrono::duration<double>(t1 - t0).count();
+  double sum = 0.0;
+  for (double v : values) {
+    if (std::isnan(v)) continue;
+    ++summary.with_value;
+    sum += v;
+    summary.max_m = std::max(summary.max_m, v);
+  }
+  if (summary.with_value > 0) summary.mean_m = sum / static_cast<double>(summary.with_value);
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteRoughnessCloud(options.output_path, points, values));
+  return summary;
+}
+
+}  // namespace roughlabel::pipeline
