@@ -14,6 +14,7 @@ const cv::Scalar kDarkGrey(90, 90, 90);
 
 std::string Format(double v) {
   char buf[32];
+  if (std::fabs(v) < 1e-9) v = 0.0;  // no "-0.00"
   const double a = std::fabs(v);
   if (a != 0.0 && (a >= 1e4 || a < 1e-2)) {
     std::snprintf(buf, sizeof(buf), "%.2g", v);
@@ -132,10 +133,10 @@ cv::Mat RenderTimeSeriesPlot(const std::vector<PlotPanel>& panels, int width, in
       Text(img, Format(v), {6, y + 4}, 0.4);
     }
     const double tstep = NiceStep(t1 - t0, 10);
-    for (double t = std::ceil(t0 / tstep) * tstep; t <= t1; t += tstep) {
-      const int x = static_cast<int>(std::lround(X(t)));
+    for (double dt = 0.0; dt <= t1 - t0; dt += tstep) {  // ticks at round times since t0
+      const int x = static_cast<int>(std::lround(X(t0 + dt)));
       cv::line(img, {x, y0}, {x, y0 + ph}, kGrey, 1);
-      Text(img, Format(t - t0), {x - 12, y0 + ph + 16}, 0.4);
+      Text(img, Format(dt), {x - 12, y0 + ph + 16}, 0.4);
     }
     cv::rectangle(img, {left, y0}, {left + pw, y0 + ph}, kDarkGrey, 1);
     Text(img, p.title, {left, y0 - 8}, 0.5);

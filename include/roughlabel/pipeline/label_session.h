@@ -1,0 +1,111 @@
+// `roughlabel label`: IMU roughness labels for every camera frame of a bag (SPEC §3-6, §10;
+// thesis chapters 3.1 and 4). Joins io (bag, rig, files) to the pure modules imu,
+// trajectory, labeling (and pointcloud for --p2p).
+//
+// Output tree (SPEC §10), written atomically, frame files skipped when already present:
+//   images/NNNNNN.png  labels_imu/NNNNNN.png  labels_imu_value/NNNNNN.tiff
+//   velocity_mask/NNNNNN.tiff  overlays/NNNNNN.jpg  [labels_p2p/, p2p_distance/ with --p2p]
+//   frames.csv  path.csv  metric.csv  plots/imu_signal.png  plots/path.png  manifest.json
+// With no_images only metric.csv, path.csv, the plots and the manifest are written (for a
+// bag without a camera, e.g. the real Jackal bag).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "roughlabel/core/rig.h"
+#include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
+#include "roughlabel/imu/roughness_metric.h"
+#include "roughlabel/labeling/path_projection.h"
+#include "roughlabel/labeling/perspective_labeler.h"
+#include "roughlabel/trajectory/dead_reckoning.h"
+
+namespace roughlabel::pipeline {
+
+enum class YawRateSource { kGyro, kOdom };
+enum class P2PNeighbors { kLabeled, kAllValid };
+
+struct LabelOptions {
+  // Inputs.
+  std::string bag_path;
+  // Rig YAML (SPEC §2). May be empty only with no_images (then the default Rig is used:
+  // identity imu_from_robot, g = 9.81, topics from the topic_* fields).
+  std::string rig_path;
+  // Calibration YAML (same keys as a rig): its cam_from_robot, imu_from_robot and
+  // time_offset_s replace the rig's. Empty = none.
+  std::string calibration_path;
+  // CSV t,x,y,theta replacing dead reckoning (SPEC §4), resampled at the IMU stamps.
+  std::string trajectory_path;
+  std::string out_dir;
+  // Topic overrides; empty = the rig's topic.
+  std::string topic_imu, topic_odom, topic_image, topic_depth, topic_camera_info;
+
+  // IMU metric (SPEC §3).
+  imu::ImuMetricOptions metric;
+  imu::ImuClasses classes = imu::ImuClasses::kCoarse;
+  // Dead reckoning (SPEC §4).
+  YawRateSource yaw_rate_source = YawRateSource::kGyro;
+  // Sync (SPEC §5). sync.time_offset_s is replaced by the rig's / calibration's unless
+  // time_offset_override_s is set.
+  trajectory::SyncOptions sync;
+  std::optional<double> time_offset_override_s;
+  // Projection (SPEC §5); projection.path_height_m is replaced by the rig's.
+  labeling::ProjectionOptions projection;
+  // Labeler (SPEC §6); width, height and classes are set from the camera and `classes`.
+  labeling::LabelerOptions labeler;
+  // A frame whose mean speed over the labeled path is below this gets no label ("robot
+  // stopped"): its footprint would be the robot's own position smeared over the image.
+  double min_speed_mps = 0.3;
+
+  // Output.
+  bool no_images = false;              // IMU-only: metric, path and plots; frames are not read
+  bool write_overlays = true;          // overlays/NNNNNN.<overlay_format>
+  std::string overlay_format = "jpg";  // jpg (small) | png (lossless)
+  bool write_plots = true;             // plots/imu_signal.png, plots/path.png
+  int max_frames = 0;                  // stop after this many frames (0 = all)
+  bool progress = true;                // frames done, frames/s, ETA on stderr every ~2 s
+
+  // Point-to-plane labels on the IMU mask (SPEC §7).
+  bool p2p = false;
+  double p2p_radius_m = 0.2;
+  std::string p2p_mode = "abs";  // abs | max | mean
+  bool p2p_include_query = false;
+  P2PNeighbors p2p_neighbors = P2PNeighbors::kLabeled;
+  int threads = 1;
+
+  // For the manifest: the command line and every flag (name -> value).
+  std::string command_line;
+  std::map<std::string, std::string> flags;
+};
+
+struct LabelSummary {
+  std::string out_dir;
+  int imu_samples = 0;
+  int odom_samples = 0;
+  double duration_s = 0.0;     // IMU time span
+  double path_length_m = 0.0;  // of the path used
+  int frames = 0;              // frames seen
+  int frames_labeled = 0;
+  int frames_already_done = 0;         // skipped because their files existed (rerun)
+  std::map<std::string, int> reasons;  // why frames got no label, with counts
+  StampStats imu_stamps, odom_stamps, image_stamps;
+  uint64_t bag_bytes = 0;
+  double seconds = 0.0;           // wall time of LabelSession
+  bool used_camera_info = false;  // P from CameraInfo (else from the rig's camera:)
+};
+
+// Parsers for the command-line spellings.
+StatusOr<YawRateSource> ParseYawRateSource(const std::string& name);  // gyro | odom
+StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name);    // labeled | all_valid
+
+// Runs the whole labeler. Frames that cannot be labeled get a reason in frames.csv and the
+// run goes on; bad inputs (missing files, topics, rig keys) are errors naming what and where.
+StatusOr<LabelSummary> LabelSession(const LabelOptions& options);
+
+// One line for people, e.g. "labeled 87 of 90 frames (3 path_not_in_view) in 4.2 s".
+std::string FormatLabelSummary(const LabelSummary& summary);
+
+}  // namespace roughlabel::pipeline
