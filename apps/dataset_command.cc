@@ -1,4 +1,5 @@
 // roughlabel dataset --labels DIR --out DIR [...]  (SPEC §12, docs/evaluation.md)
+#include <algorithm>
 #include <iostream>
 
 #include "commands.h"
@@ -8,7 +9,9 @@
 DECLARE_int32(num_classes);  // evaluate_command.cc
 DECLARE_int32(ignore);
 
-DEFINE_string(labels, "", "dataset: a `roughlabel label` output directory (SPEC §10).");
+DEFINE_string(labels, "",
+              "dataset: a `roughlabel label` output directory (SPEC §10), or several separated "
+              "by commas (one per session).");
 DEFINE_string(label_subdir, "labels_imu", "dataset: class-image subdirectory (labels_p2p, ...).");
 DEFINE_string(split_by, "run",
               "dataset: 'run' keeps blocks of consecutive frames in one split; "
@@ -54,7 +57,11 @@ int RunDataset(const Args& args) {
                 "positive");
   }
   pipeline::DatasetOptions o;
-  o.labels_dir = FLAGS_labels;
+  for (size_t start = 0; start <= FLAGS_labels.size() && !FLAGS_labels.empty();) {
+    const size_t comma = std::min(FLAGS_labels.find(',', start), FLAGS_labels.size());
+    if (comma > start) o.labels_dirs.push_back(FLAGS_labels.substr(start, comma - start));
+    start = comma + 1;
+  }
   o.out_dir = FLAGS_out;
   o.label_subdir = FLAGS_label_subdir;
   o.num_classes = FLAGS_num_classes;

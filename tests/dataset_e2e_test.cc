@@ -191,6 +191,22 @@ TEST(DatasetE2eTest, FrameSplitAndFiveKmhBrackets) {
   EXPECT_FALSE(fs::exists(out + "/patches"));
 }
 
+TEST(DatasetE2eTest, SeveralSessionsNeverShareABlock) {
+  const std::string a = MakeSession("two_a", 160, 120);
+  const std::string b = MakeSession("two_b", 160, 120);
+  const std::string out = a + "/../dataset";
+  const auto r = RunRoughlabel("dataset --labels " + a + "," + b + " --out " + out + kSmallFlags);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out + "/dataset.json"));
+  EXPECT_EQ(j["frames_used"].get<int>(), 22);
+  EXPECT_EQ(j["split"]["blocks"].get<int>(), 8);  // 4 per session
+  EXPECT_EQ(j["labels_dirs"].size(), 2u);
+  EXPECT_TRUE(fs::exists(out + "/resized/labels/s1_000011.png"));
+  const std::vector<std::string> manifest = Lines(out + "/manifest.csv");
+  ASSERT_EQ(manifest.size(), 23u);
+  EXPECT_EQ(dataset::SplitCsvLine(manifest.back()).back(), "1");  // session column
+}
+
 TEST(DatasetE2eTest, DefaultGeometryFitsTheCameraImage) {
   const std::string session = MakeSession("full", 1024, 544);
   const std::string out = session + "/../dataset";

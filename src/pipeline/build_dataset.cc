@@ -24,7 +24,9 @@ namespace {
 using dataset::Split;
 
 struct Frame {
+  int session = 0;  // position in DatasetOptions::labels_dirs
   int64_t index = 0;
+  std::string name;  // output file stem: NNNNNN, or s<session>_NNNNNN with several sessions
   double speed_mps = 0.0;
   std::string image_path;
   std::string label_path;
@@ -131,7 +133,7 @@ class Builder {
   const DatasetOptions& o_;
   std::vector<Frame>& frames_;
   DatasetSummary& s_;
-  std::map<int64_t, cv::Rect> windows_;
+  std::map<std::string, cv::Rect> windows_;
 };
 
 Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstream& patches_csv) {
@@ -146,7 +148,7 @@ Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstr
       << " but label " << f.label_path << " is " << labels.cols << "x" << labels.rows;
     return Status::Error(s.str());
   }
-  const std::string name = FrameName(f.index) + ".png";
+  const std::string name = f.name + ".png";
   if (o_.write_resized) {
     ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
         partial + "/resized/images/" + name, dataset::ResizeNearest(image, o_.resized_size)));
@@ -157,7 +159,7 @@ Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstr
     auto window =
         dataset::BottomCentredWindow(image.size(), o_.subimage_width_px, o_.subimage_height_px);
     if (!window.ok()) return window.status().WithContext(f.image_path);
-    windows_[f.index] = *window;
+    windows_[f.name] = *window;
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteImageAtomic(partial + "/subimage/images/" + name, image(*window).clone()));
     ROUGHLABEL_RETURN_IF_ERROR(
@@ -171,15 +173,14 @@ Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstr
     if (!patches.ok()) return patches.status().WithContext(f.label_path);
     for (const dataset::Patch& p : *patches) {
       char buf[64];
-      std::snprintf(buf, sizeof(buf), "%s_y%04d_x%04d.png", FrameName(f.index).c_str(), p.centre_y,
-                    p.centre_x);
+      std::snprintf(buf, sizeof(buf), "%s_y%04d_x%04d.png", f.name.c_str(), p.centre_y, p.centre_x);
       const std::string rel = std::string("patches/images/") + buf;
       ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(partial + "/" + rel, image(p.rect).clone()));
       char row[256];
-      std::snprintf(row, sizeof(row), "%s,%lld,%s,%d,%d,%.4f,%.6f,%ld,%.6f\n", rel.c_str(),
+      std::snprintf(row, sizeof(row), "%s,%lld,%s,%d,%d,%.4f,%.6f,%ld,%.6f,%d\n", rel.c_str(),
                     static_cast<long long>(f.index), dataset::SplitName(f.split), p.centre_x,
                     p.centre_y, p.labeled_fraction, p.mean_label, std::lround(p.mean_label),
-                    f.speed_mps);
+                    f.speed_mps, f.session);
       patches_csv << row;
       ++s_.patches;
     }
@@ -197,7 +198,7 @@ Status Builder::WriteLists(const std::string& dir, const std::string& final_out,
       std::string text;
       for (const Frame* f : frames) {
         if (f->split != split) continue;
-        const std::string name = FrameName(f->index) + ".png";
+        const std::string name = f->name + ".png";
         if (std::string(kind.name) == "full") {
           text += f->image_path + " " + f->label_path + "\n";
         } else {
@@ -224,15 +225,15 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
   }
   std::ostringstream patches_csv;
   patches_csv << "patch,index,split,centre_x,centre_y,labeled_fraction,mean_label,"
-                 "class_of_mean,speed_mps\n";
+                 "class_of_mean,speed_mps,session\n";
   std::ostringstream manifest;
   manifest << "index,split,speed_mps,speed_kmh,bracket,labeled_pixels,image,label,"
               "resized_image,resized_label,subimage_image,subimage_label,subimage_x,"
-              "subimage_y\n";
+              "subimage_y,session\n";
   const std::vector<dataset::SpeedBracket> brackets = dataset::MakeSpeedBrackets(o_.brackets);
   for (Frame& f : frames_) {
     ROUGHLABEL_RETURN_IF_ERROR(WriteFrame(f, partial, patches_csv));
-    const std::string name = FrameName(f.index) + ".png";
+    const std::string name = f.name + ".png";
     char speed[64];
     std::snprintf(speed, sizeof(speed), "%.4f,%.3f", f.speed_mps, f.speed_mps * 3.6);
     manifest << f.index << "," << dataset::SplitName(f.split) << "," << speed << ","
@@ -244,13 +245,13 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
       manifest << ",";
     manifest << ",";
     if (o_.write_subimage) {
-      const cv::Rect w = windows_.at(f.index);
+      const cv::Rect w = windows_.at(f.name);
       manifest << "subimage/images/" << name << ",subimage/labels/" << name << "," << w.x << ","
                << w.y;
     } else {
       manifest << ",,,";
     }
-    manifest << "\n";
+    manifest << "," << f.session << "\n";
   }
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(partial + "/manifest.csv", manifest.str()));
   if (o_.write_patches) {
@@ -323,7 +324,8 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
 
   nlohmann::json j;
   j["version"] = kVersion;
-  j["labels_dir"] = Absolute(o_.labels_dir);
+  j["labels_dirs"] = nlohmann::json::array();
+  for (const std::string& dir : o_.labels_dirs) j["labels_dirs"].push_back(Absolute(dir));
   j["label_subdir"] = o_.label_subdir;
   j["num_classes"] = o_.num_classes;
   j["ignore_label"] = ignore;
@@ -367,19 +369,14 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
   return io::WriteFileAtomic(partial + "/dataset.json", j.dump(2) + "\n");
 }
 
-}  // namespace
-
-StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
-  if (o.num_classes <= 0 || o.num_classes > 65535) {
-    return Status::Error("--num_classes must be in 1..65535, got " + std::to_string(o.num_classes));
-  }
-  if (o.labels_dir.empty()) return Status::Error("--labels DIR is required");
-  if (o.out_dir.empty()) return Status::Error("--out DIR is required");
-  if (!IsDirectory(o.labels_dir)) {
-    return Status::Error("--labels " + o.labels_dir + " is not a directory");
-  }
-  const std::string label_dir = o.labels_dir + "/" + o.label_subdir;
-  const std::string image_dir = o.labels_dir + "/" + o.image_subdir;
+// Pass 1 for one session: reads its labels (class counts, validity) and appends its frames.
+// Nothing is written.
+Status ReadSession(const DatasetOptions& o, int session, bool multi, DatasetSummary* summary,
+                   std::vector<Frame>* frames) {
+  const std::string& dir = o.labels_dirs[session];
+  if (!IsDirectory(dir)) return Status::Error("--labels " + dir + " is not a directory");
+  const std::string label_dir = dir + "/" + o.label_subdir;
+  const std::string image_dir = dir + "/" + o.image_subdir;
   for (const std::string& d : {label_dir, image_dir}) {
     if (!IsDirectory(d)) {
       return Status::Error(d +
@@ -387,22 +384,16 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
                            "directory (SPEC §10)");
     }
   }
-  const std::string out = Absolute(o.out_dir);
-  if (out == Absolute(o.labels_dir)) return Status::Error("--out must differ from --labels");
-  ROUGHLABEL_RETURN_IF_ERROR(CheckReplaceable(out));
   const int ignore = o.EffectiveIgnore();
-
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto label_files, NumberedPngs(label_dir));
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto image_files, NumberedPngs(image_dir));
-  DatasetSummary summary;
-  summary.out_dir = out;
   std::vector<dataset::FrameRecord> records;
-  const std::string frames_csv = o.labels_dir + "/frames.csv";
+  const std::string frames_csv = dir + "/frames.csv";
   if (io::FileExists(frames_csv)) {
     ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, io::ReadFile(frames_csv));
     ROUGHLABEL_ASSIGN_OR_RETURN(dataset::FramesTable table,
                                 dataset::ParseFramesCsv(text, frames_csv));
-    summary.has_speed = table.has_speed;
+    summary->has_speed = summary->has_speed || table.has_speed;
     records = std::move(table.frames);
   } else {
     for (const auto& [index, path] : label_files) {
@@ -420,22 +411,20 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
                            " is listed twice");
     }
   }
-  summary.frames_listed = static_cast<int>(records.size());
-
-  // Pass 1: labels only (class counts, validity); nothing is written yet.
-  std::vector<Frame> frames;
+  summary->frames_listed += static_cast<int>(records.size());
+  const size_t first = frames->size();
   for (const dataset::FrameRecord& r : records) {
     const auto label = label_files.find(r.index);
     // frames.csv is authoritative: a frame with a reason has no label (even if a stale label
     // file is there). Only labels_imu is promised for every labeled frame; other label kinds
     // (labels_p2p needs depth) may be missing for some.
     if (!r.reason.empty() || r.labeled_pixels == 0) {
-      ++summary.frames_unlabeled;
+      ++summary->frames_unlabeled;
       continue;
     }
     if (label == label_files.end()) {
       if (o.label_subdir != "labels_imu") {
-        ++summary.frames_unlabeled;
+        ++summary->frames_unlabeled;
         continue;
       }
       return Status::Error(frames_csv + " lists frame " + std::to_string(r.index) +
@@ -443,7 +432,9 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
                            ".png is missing");
     }
     Frame f;
+    f.session = session;
     f.index = r.index;
+    f.name = (multi ? "s" + std::to_string(session) + "_" : std::string()) + FrameName(r.index);
     f.speed_mps = r.mean_speed_mps;
     f.label_path = label->second;
     ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat labels, io::ReadImage(f.label_path));
@@ -454,7 +445,7 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
         dataset::AddLabelImage(labels, ignore, &f.frequencies).WithContext(f.label_path));
     for (int64_t n : f.frequencies.class_pixels) f.labeled_pixels += n;
     if (f.labeled_pixels == 0) {
-      ++summary.frames_unlabeled;
+      ++summary->frames_unlabeled;
       continue;
     }
     const auto image = image_files.find(r.index);
@@ -464,17 +455,45 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
     }
     f.image_path = image->second;
     f.bracket = dataset::SpeedBracketIndex(f.speed_mps, o.brackets);
-    if (f.bracket < 0) ++summary.frames_without_speed;
-    frames.push_back(std::move(f));
+    if (f.bracket < 0) ++summary->frames_without_speed;
+    frames->push_back(std::move(f));
   }
-  if (frames.empty()) {
+  if (frames->size() == first) {
     return Status::Error("no labeled frames in " + label_dir + " (" +
-                         std::to_string(summary.frames_listed) + " listed, " +
-                         std::to_string(summary.frames_unlabeled) + " without labels)");
+                         std::to_string(records.size()) + " listed)");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
+  if (o.num_classes <= 0 || o.num_classes > 65535) {
+    return Status::Error("--num_classes must be in 1..65535, got " + std::to_string(o.num_classes));
+  }
+  if (o.labels_dirs.empty()) return Status::Error("--labels DIR[,DIR...] is required");
+  if (o.out_dir.empty()) return Status::Error("--out DIR is required");
+  const std::string out = Absolute(o.out_dir);
+  for (const std::string& dir : o.labels_dirs) {
+    if (out == Absolute(dir)) return Status::Error("--out must differ from --labels " + dir);
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(CheckReplaceable(out));
+  DatasetSummary summary;
+  summary.out_dir = out;
+  std::vector<Frame> frames;
+  const bool multi = o.labels_dirs.size() > 1;
+  for (size_t session = 0; session < o.labels_dirs.size(); ++session) {
+    ROUGHLABEL_RETURN_IF_ERROR(ReadSession(o, static_cast<int>(session), multi, &summary, &frames));
   }
   summary.frames_used = static_cast<int>(frames.size());
+  // Split on indices made increasing over the sessions, with a gap between sessions so that
+  // no run spans two of them.
   std::vector<int64_t> indices;
-  for (const Frame& f : frames) indices.push_back(f.index);
+  int64_t offset = 0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (k > 0 && frames[k].session != frames[k - 1].session) offset = indices.back() + 2;
+    indices.push_back(offset + frames[k].index);
+  }
   ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<Split> splits,
                               dataset::AssignSplits(indices, o.split));
   summary.split_blocks = static_cast<int>(dataset::MakeSplitBlocks(indices, o.split).size());
@@ -509,6 +528,10 @@ std::string FormatDatasetSummary(const DatasetSummary& s) {
       << s.frames_unlabeled << " without labels)\n"
       << "split in " << s.split_blocks << " blocks: train " << s.split_frames[0] << ", val "
       << s.split_frames[1] << ", test " << s.split_frames[2] << "\n";
+  if (s.split_frames[1] == 0 || s.split_frames[2] == 0) {
+    out << "warning: an empty split; too few blocks for the fractions: lower "
+           "--split_block_frames, add sessions, or use --split_by=frame\n";
+  }
   char buf[64];
   out << "class weights (eq. 5.3, training frames):";
   for (size_t c = 0; c < s.weights.weight.size(); ++c) {

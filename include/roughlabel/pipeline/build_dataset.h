@@ -17,8 +17,10 @@
 namespace roughlabel::pipeline {
 
 struct DatasetOptions {
-  std::string labels_dir;  // a `roughlabel label` output directory
-  std::string out_dir;     // created; replaced only if it holds an earlier dataset
+  // `roughlabel label` output directories (one per session). With several, output names get
+  // an s<k>_ prefix and no split block spans two sessions.
+  std::vector<std::string> labels_dirs;
+  std::string out_dir;  // created; replaced only if it holds an earlier dataset
   std::string label_subdir = "labels_imu";
   std::string image_subdir = "images";
   int num_classes = 4;
@@ -45,7 +47,7 @@ struct BracketSummary {
 
 struct DatasetSummary {
   std::string out_dir;
-  int frames_listed = 0;     // rows of frames.csv (or label files without it)
+  int frames_listed = 0;     // rows of the frames.csv files (or label files without one)
   int frames_used = 0;       // with at least one labeled pixel
   int frames_unlabeled = 0;  // skipped: no labeled pixel / a reason in frames.csv
   int frames_without_speed = 0;
