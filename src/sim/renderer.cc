@@ -1,0 +1,130 @@
+#include "roughlabel/sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "roughlabel/sim/random.h"
+
+namespace roughlabel::sim {
+
+Renderer::Renderer(const World& world, const CameraIntrinsics& intrinsics,
+                   const RenderOptions& options)
+    : world_(world), intrinsics_(intrinsics), options_(options) {
+  CHECK(intrinsics_.valid());
+}
+
+RenderedFrame Renderer::Render(const Eigen::Isometry3d& world_from_cam) const {
+  RenderedFrame frame;
+  frame.rgb.create(intrinsics_.height, intrinsics_.width, CV_8UC3);
+  frame.depth.create(intrinsics_.height, intrinsics_.width, CV_32FC1);
+  const int threads = std::max(1, std::min(options_.threads, intrinsics_.width));
+  if (threads == 1) {
+    RenderColumns(world_from_cam, 0, intrinsics_.width, &frame);
+    return frame;
+  }
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) {
+    const int begin = intrinsics_.width * i / threads;
+    const int end = intrinsics_.width * (i + 1) / threads;
+    pool.emplace_back([&, begin, end] { RenderColumns(world_from_cam, begin, end, &frame); });
+  }
+  for (std::thread& t : pool) t.join();
+  return frame;
+}
+
+void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begin, int u_end,
+                             RenderedFrame* frame) const {
+  const CameraIntrinsics& K = intrinsics_;
+  const RenderOptions& o = options_;
+  const Eigen::Matrix3d R = world_from_cam.linear();
+  const Eigen::Vector3d origin = world_from_cam.translation();
+  const double top = world_.max_height_m() + 0.01;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Eigen::Vector3d sky_zenith(0.33, 0.52, 0.85), sky_horizon(0.78, 0.84, 0.92);
+  for (int u = u_begin; u < u_end; ++u) {
+    double t_prev = -1.0;  // hit parameter (= camera z) of the ray below, < 0: none
+    for (int v = K.height - 1; v >= 0; --v) {
+      // Ray with camera-frame direction ((u - cx) / fx, (v - cy) / fy, 1): parameter t is z.
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+      const double horizontal = std::hypot(d.x(), d.y());
+      const double length = d.norm();
+      double t_hit = -1.0;
+      if (!(d.z() >= 0.0 && origin.z() >= top)) {
+        // Start just short of the hit below (or near the camera).
+        double t = t_prev > 0.0 ? o.start_fraction * t_prev : 0.05;
+        auto gap = [&](double tt) {
+          const Eigen::Vector3d p = origin + tt * d;
+          return p.z() - world_.Height(p.x(), p.y());
+        };
+        double f = gap(t);
+        while (f < 0.0 && t > 0.05) {  // started below ground: back off
+          t *= 0.7;
+          f = gap(t);
+        }
+        if (f >= 0.0) {
+          const double t_max = o.max_range_m / length;
+          while (t < t_max) {
+            const double dist = t * length;
+            const double step =
+                std::max(o.min_step_m, o.step_relative * dist) / std::max(horizontal, 0.2);
+            const double t_next = t + step;
+            const Eigen::Vector3d p = origin + t_next * d;
+            if (d.z() > 0.0 && p.z() > top) break;  // climbing above every hill: sky
+            const double f_next = p.z() - world_.Height(p.x(), p.y());
+            if (f_next < 0.0) {
+              // Bracketed: refine by false position.
+              double a = t, fa = f, b = t_next, fb = f_next;
+              for (int it = 0; it < 6; ++it) {
+                const double m = a + (b - a) * fa / (fa - fb);
+                const double fm = gap(m);
+                if (fm >= 0.0) {
+                  a = m;
+                  fa = fm;
+                } else {
+                  b = m;
+                  fb = fm;
+                }
+              }
+              t_hit = a + (b - a) * fa / (fa - fb);
+              break;
+            }
+            t = t_next;
+            f = f_next;
+          }
+        }
+      }
+      cv::Vec3b& pixel = frame->rgb.at<cv::Vec3b>(v, u);
+      float& depth = frame->depth.at<float>(v, u);
+      if (t_hit < 0.0) {
+        const double elevation = std::clamp(d.z() / length, 0.0, 1.0);
+        const Eigen::Vector3d c = sky_horizon + std::sqrt(elevation) * (sky_zenith - sky_horizon);
+        for (int k = 0; k < 3; ++k) pixel[k] = static_cast<uint8_t>(c[k] * 255.0 + 0.5);
+        depth = nan;
+        // Keep t_prev: the next ray up starts from the last ground hit.
+        continue;
+      }
+      t_prev = t_hit;
+      const Eigen::Vector3d p = origin + t_hit * d;
+      const Eigen::Vector3f albedo = world_.Albedo(p.x(), p.y());
+      const Eigen::Vector3d n = world_.Normal(p.x(), p.y());
+      const double lambert = std::max(0.0, n.dot(o.sun_direction));
+      // Sub-cell grain: white noise on a 1.25 cm lattice, fixed to the ground.
+      const double grain =
+          1.0 + o.grain * LatticeValue(static_cast<int64_t>(std::floor(p.x() * 80.0)),
+                                       static_cast<int64_t>(std::floor(p.y() * 80.0)), 4242);
+      const double shade = (o.ambient + (1.0 - o.ambient) * lambert) * grain * 1.25;
+      const double distance = t_hit * length;
+      const double haze = 1.0 - std::exp(-distance / o.haze_distance_m);
+      for (int k = 0; k < 3; ++k) {
+        const double c = albedo[k] * shade * (1.0 - haze) + sky_horizon[k] * haze;
+        pixel[k] = static_cast<uint8_t>(std::clamp(c, 0.0, 1.0) * 255.0 + 0.5);
+      }
+      depth = static_cast<float>(t_hit);
+    }
+  }
+}
+
+}  // namespace roughlabel::sim

@@ -1,0 +1,511 @@
+#include "roughlabel/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace roughlabel::sim {
+namespace {
+
+double Smoothstep(double edge0, double edge1, double x) {
+  const double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+using Rgb = Eigen::Vector3d;
+const Rgb kGrass(0.27, 0.38, 0.15);
+const Rgb kDryGrass(0.52, 0.49, 0.30);
+const Rgb kDirt(0.60, 0.49, 0.36);
+const Rgb kGravel(0.57, 0.56, 0.53);
+const Rgb kMud(0.40, 0.32, 0.24);
+const Rgb kRock(0.47, 0.46, 0.44);
+
+uint8_t ToByte(double v) { return static_cast<uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); }
+
+// A segment of the trail's centreline, for exact point-to-segment distances.
+struct CentreSegment {
+  Eigen::Vector2d a, b;
+  double s_a = 0.0, length = 0.0;
+};
+
+struct Blob {
+  Eigen::Vector2d centre;
+  double radius_m = 0.0;
+  Surface surface = Surface::kGravel;
+};
+
+// A bed of discrete rocks: on a 0.35 m lattice, each cell holds (with probability 0.7) a
+// domed rock of radius 8-16 cm and height 0.5-1 x `height_m` with steep sides. Sharp edges
+// are what give a surface large point-to-plane distances at r = 0.2 m (smooth random fields
+// saturate near 3 cm because the 3D ball drops the neighbours far above or below q).
+double Cobbles(double x, double y, double height_m, uint64_t seed) {
+  const double cell = 0.2;
+  const int64_t cx = static_cast<int64_t>(std::floor(x / cell));
+  const int64_t cy = static_cast<int64_t>(std::floor(y / cell));
+  double best = 0.0;
+  for (int64_t j = cy - 1; j <= cy + 1; ++j) {
+    for (int64_t i = cx - 1; i <= cx + 1; ++i) {
+      const uint64_t h = Mix64(Mix64(static_cast<uint64_t>(i) ^ seed) + static_cast<uint64_t>(j));
+      auto unit = [&](int k) { return static_cast<double>((Mix64(h + k) >> 11)) * 0x1.0p-53; };
+      if (unit(0) > 0.9) continue;
+      const double rx = (i + unit(1)) * cell, ry = (j + unit(2)) * cell;
+      const double radius = 0.05 + 0.04 * unit(3);
+      const double height = height_m * (0.5 + 0.5 * unit(4));
+      const double dist = std::hypot(x - rx, y - ry);
+      if (dist >= radius) continue;
+      const double q = dist / radius;
+      const double z = height * Smoothstep(radius, radius - 0.02, dist) * (1.0 - 0.35 * q * q);
+      best = std::max(best, z);
+    }
+  }
+  return best;
+}
+
+// Roughness detail (m) of one surface at (x, y); `lateral_m` is the signed offset from the
+// trail's centreline and `s_m` the arc length (ruts follow the wheel tracks).
+double Detail(Surface surface, const WorldOptions& o, double x, double y, double lateral_m,
+              double s_m, uint64_t seed, double* rockness) {
+  // Each surface: a smooth relief plus a near-white "grain" (lattice noise with a 7 cm
+  // spacing) whose amplitude sets its point-to-plane roughness (smooth fields saturate near
+  // 3 cm at r = 0.2 m; grain does not).
+  const double grain = ValueNoise(x / 0.07, y / 0.07, seed + 50);
+  // Relief: a fractal over wavelengths 4 m .. 0.5 m with gain 0.6 per octave (a road-like
+  // spectrum, so the body's vertical acceleration grows with speed).
+  const double relief = FractalNoise(x, y, 4.0, 4, 0.6, seed + 60);
+  switch (surface) {
+    case Surface::kTrail:
+      return o.trail_relief_m * relief + o.trail_amplitude_m * grain;
+    case Surface::kGravel:
+      return 0.6 * o.patch_relief_m * relief + o.gravel_amplitude_m * grain;
+    case Surface::kRuts: {
+      // Two wheel tracks (grooves at +-0.7 m) in rough mud.
+      const double track = std::abs(std::abs(lateral_m) - 0.7) / 0.22;
+      const double depth = 0.75 + 0.25 * ValueNoise(s_m / 4.0, 0.5, seed + 401);
+      return -o.rut_depth_m * std::exp(-track * track) * depth + o.patch_relief_m * relief +
+             o.ruts_amplitude_m * grain;
+    }
+    case Surface::kRocks: {
+      const double r = Cobbles(x, y, o.rocks_amplitude_m, seed + 500);
+      if (rockness) *rockness = std::min(1.0, r / std::max(o.rocks_amplitude_m, 1e-6));
+      return 1.2 * o.patch_relief_m * relief + r + 0.03 * grain;
+    }
+    case Surface::kGrass:
+      return o.grass_relief_m * relief + o.grass_amplitude_m * grain;
+  }
+  return 0.0;
+}
+
+Rgb Colour(Surface surface, double x, double y, double rockness, uint64_t seed) {
+  switch (surface) {
+    case Surface::kTrail:
+      return kDirt;
+    case Surface::kGravel:
+      return kGravel;
+    case Surface::kRuts:
+      return kMud;
+    case Surface::kRocks:
+      return kRock * (0.8 + 0.6 * rockness);
+    case Surface::kGrass: {
+      const double dry = Smoothstep(-0.3, 0.5, FractalNoise(x, y, 6.0, 2, 0.5, seed + 600));
+      return kGrass + dry * (kDryGrass - kGrass);
+    }
+  }
+  return kGrass;
+}
+
+}  // namespace
+
+const char* SurfaceName(Surface surface) {
+  switch (surface) {
+    case Surface::kTrail:
+      return "trail";
+    case Surface::kGravel:
+      return "gravel";
+    case Surface::kRuts:
+      return "ruts";
+    case Surface::kRocks:
+      return "rocks";
+    case Surface::kGrass:
+      return "grass";
+  }
+  return "?";
+}
+
+double World::FarHeight(double x, double y) const {
+  double gx = std::clamp((x - fx0_) / fcell_, 0.0, fnx_ - 1.001);
+  double gy = std::clamp((y - fy0_) / fcell_, 0.0, fny_ - 1.001);
+  const int ix = static_cast<int>(gx), iy = static_cast<int>(gy);
+  const double fx = gx - ix, fy = gy - iy;
+  const float* p = &far_height_[static_cast<size_t>(iy) * fnx_ + ix];
+  const double a = p[0] + fx * (p[1] - p[0]);
+  const double b = p[fnx_] + fx * (p[fnx_ + 1] - p[fnx_]);
+  return a + fy * (b - a);
+}
+
+const World::Tile* World::TileAt(int ix, int iy, int* lx, int* ly) const {
+  if (ix < 0 || iy < 0 || ix >= ntx_ * kTileCells + 1 || iy >= nty_ * kTileCells + 1) {
+    return nullptr;
+  }
+  const int tx = std::min(ix / kTileCells, ntx_ - 1), ty = std::min(iy / kTileCells, nty_ - 1);
+  const Tile& tile = tiles_[static_cast<size_t>(ty) * ntx_ + tx];
+  if (tile.height.empty()) return nullptr;
+  *lx = ix - tx * kTileCells;
+  *ly = iy - ty * kTileCells;
+  return &tile;
+}
+
+float World::LatticeHeight(int ix, int iy) const {
+  int lx, ly;
+  const Tile* t = TileAt(ix, iy, &lx, &ly);
+  return t ? t->height[static_cast<size_t>(ly) * kTileStride + lx]
+           : std::numeric_limits<float>::quiet_NaN();
+}
+
+Surface World::LatticeSurface(int ix, int iy) const {
+  int lx, ly;
+  const Tile* t = TileAt(ix, iy, &lx, &ly);
+  return t ? static_cast<Surface>(t->surface[static_cast<size_t>(ly) * kTileStride + lx])
+           : Surface::kGrass;
+}
+
+size_t World::num_cells() const {
+  size_t n = 0;
+  for (const Tile& t : tiles_) n += t.height.size();
+  return n;
+}
+
+bool World::InFineGrid(double x, double y) const {
+  const double gx = (x - x0_) * inv_cell_, gy = (y - y0_) * inv_cell_;
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < max_gx_ && gy < max_gy_)) return false;
+  int lx, ly;
+  return TileAt(static_cast<int>(gx), static_cast<int>(gy), &lx, &ly) != nullptr;
+}
+
+Eigen::Vector3f World::Albedo(double x, double y) const {
+  const double gx = (x - x0_) * inv_cell_, gy = (y - y0_) * inv_cell_;
+  if (gx >= 0.0 && gy >= 0.0 && gx < max_gx_ && gy < max_gy_) {
+    int lx, ly;
+    const int ix = static_cast<int>(gx), iy = static_cast<int>(gy);
+    const Tile* t = TileAt(ix, iy, &lx, &ly);
+    if (t) {
+      const float fx = static_cast<float>(gx - ix), fy = static_cast<float>(gy - iy);
+      const uint8_t* p = &t->albedo[(static_cast<size_t>(ly) * kTileStride + lx) * 3];
+      const size_t row = kTileStride * 3;
+      Eigen::Vector3f c;
+      for (int k = 0; k < 3; ++k) {
+        const float a = p[k] + fx * (p[3 + k] - p[k]);
+        const float b = p[row + k] + fx * (p[row + 3 + k] - p[row + k]);
+        c[k] = (a + fy * (b - a)) * (1.0f / 255.0f);
+      }
+      return c;
+    }
+  }
+  const double fgx = std::clamp((x - fx0_) / fcell_, 0.0, fnx_ - 1.001);
+  const double fgy = std::clamp((y - fy0_) / fcell_, 0.0, fny_ - 1.001);
+  const int ix = static_cast<int>(fgx), iy = static_cast<int>(fgy);
+  const float fx = static_cast<float>(fgx - ix), fy = static_cast<float>(fgy - iy);
+  const uint8_t* p = &far_albedo_[(static_cast<size_t>(iy) * fnx_ + ix) * 3];
+  const size_t row = static_cast<size_t>(fnx_) * 3;
+  Eigen::Vector3f c;
+  for (int k = 0; k < 3; ++k) {
+    const float a = p[k] + fx * (p[3 + k] - p[k]);
+    const float b = p[row + k] + fx * (p[row + 3 + k] - p[row + k]);
+    c[k] = (a + fy * (b - a)) * (1.0f / 255.0f);
+  }
+  return c;
+}
+
+Eigen::Vector3d World::Normal(double x, double y) const {
+  const double h = InFineGrid(x, y) ? cell_ : fcell_;
+  const double dzdx = (Height(x + h, y) - Height(x - h, y)) / (2.0 * h);
+  const double dzdy = (Height(x, y + h) - Height(x, y - h)) / (2.0 * h);
+  return Eigen::Vector3d(-dzdx, -dzdy, 1.0).normalized();
+}
+
+Surface World::SurfaceAt(double x, double y) const {
+  const int ix = static_cast<int>(std::lround((x - x0_) * inv_cell_));
+  const int iy = static_cast<int>(std::lround((y - y0_) * inv_cell_));
+  return LatticeSurface(ix, iy);
+}
+
+StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint64_t seed) {
+  if (plan.size() < 2) return Status::Error("world: the planned drive is empty");
+  if (!(o.cell_m > 0.0) || !(o.far_cell_m > 0.0) || o.margin_m < 1.0) {
+    return Status::Error("world: --world_cell_m, far cell and margin must be positive");
+  }
+  World w;
+  w.trail_ = ResamplePath(plan, 0.5);
+  const double s_total = w.trail_.back().s_m;
+  double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
+  for (const PathPoint& p : w.trail_) {
+    min_x = std::min(min_x, p.x_m);
+    max_x = std::max(max_x, p.x_m);
+    min_y = std::min(min_y, p.y_m);
+    max_y = std::max(max_y, p.y_m);
+  }
+  std::vector<CentreSegment> centre;
+  for (size_t i = 0; i + 1 < w.trail_.size(); ++i) {
+    CentreSegment c;
+    c.a = {w.trail_[i].x_m, w.trail_[i].y_m};
+    c.b = {w.trail_[i + 1].x_m, w.trail_[i + 1].y_m};
+    c.s_a = w.trail_[i].s_m;
+    c.length = (c.b - c.a).norm();
+    centre.push_back(c);
+  }
+  if (centre.empty()) {  // standing still: a single point
+    CentreSegment c;
+    c.a = c.b = {w.trail_[0].x_m, w.trail_[0].y_m};
+    centre.push_back(c);
+  }
+
+  // Far grid: hills only.
+  w.fcell_ = o.far_cell_m;
+  w.fx0_ = std::floor((min_x - o.far_margin_m) / w.fcell_) * w.fcell_;
+  w.fy0_ = std::floor((min_y - o.far_margin_m) / w.fcell_) * w.fcell_;
+  w.fnx_ = static_cast<int>(std::ceil((max_x + o.far_margin_m - w.fx0_) / w.fcell_)) + 2;
+  w.fny_ = static_cast<int>(std::ceil((max_y + o.far_margin_m - w.fy0_) / w.fcell_)) + 2;
+  w.far_height_.resize(static_cast<size_t>(w.fnx_) * w.fny_);
+  w.far_albedo_.resize(w.far_height_.size() * 3);
+  double max_h = -1e300, min_h = 1e300;
+  for (int iy = 0; iy < w.fny_; ++iy) {
+    for (int ix = 0; ix < w.fnx_; ++ix) {
+      const double x = w.fx0_ + ix * w.fcell_, y = w.fy0_ + iy * w.fcell_;
+      const double h =
+          o.hill_amplitude_m * FractalNoise(x, y, o.hill_wavelength_m, 3, 0.4, seed + 10);
+      const size_t i = static_cast<size_t>(iy) * w.fnx_ + ix;
+      w.far_height_[i] = static_cast<float>(h);
+      max_h = std::max(max_h, h);
+      min_h = std::min(min_h, h);
+      const Rgb c = Colour(Surface::kGrass, x, y, 0.0, seed) *
+                    (1.0 + 0.15 * FractalNoise(x, y, 2.0, 2, 0.5, seed + 700));
+      for (int k = 0; k < 3; ++k) w.far_albedo_[i * 3 + k] = ToByte(c[k]);
+    }
+  }
+
+  // Layout of the patches along the trail.
+  if (!o.segments.empty()) {
+    w.segments_ = o.segments;
+  } else {
+    Rng rng = Rng::Stream(seed, 77);
+    const Surface kinds[3] = {Surface::kGravel, Surface::kRuts, Surface::kRocks};
+    int order[3] = {0, 1, 2};
+    int next = 3;
+    double s = o.first_patch_m;
+    while (s < s_total) {
+      if (next == 3) {  // a new shuffled round: every kind appears in every three patches
+        for (int i = 2; i > 0; --i) std::swap(order[i], order[rng.Next() % (i + 1)]);
+        next = 0;
+      }
+      const double length = rng.Uniform(o.patch_min_m, o.patch_max_m);
+      w.segments_.push_back({s, s + length, kinds[order[next++]]});
+      s += length + rng.Uniform(o.gap_min_m, o.gap_max_m);
+    }
+  }
+  std::sort(w.segments_.begin(), w.segments_.end(),
+            [](const TrailSegment& a, const TrailSegment& b) { return a.begin_m < b.begin_m; });
+
+  // Fine grid: tiles within the margin of the trail.
+  w.cell_ = o.cell_m;
+  w.inv_cell_ = 1.0 / o.cell_m;
+  const double tile_m = World::kTileCells * w.cell_;
+  w.x0_ = std::floor((min_x - o.margin_m) / tile_m) * tile_m;
+  w.y0_ = std::floor((min_y - o.margin_m) / tile_m) * tile_m;
+  w.ntx_ = static_cast<int>(std::ceil((max_x + o.margin_m - w.x0_) / tile_m));
+  w.nty_ = static_cast<int>(std::ceil((max_y + o.margin_m - w.y0_) / tile_m));
+  w.max_gx_ = w.ntx_ * World::kTileCells;
+  w.max_gy_ = w.nty_ * World::kTileCells;
+  w.tiles_.resize(static_cast<size_t>(w.ntx_) * w.nty_);
+  const double half_diag = tile_m * 0.7072;
+  auto distance_to_trail = [&](double x, double y) {
+    double best = 1e300;
+    for (const PathPoint& p : w.trail_) best = std::min(best, std::hypot(x - p.x_m, y - p.y_m));
+    return best;
+  };
+  // Distance to the trail at tile corners (shared by neighbouring tiles, so the bilinear
+  // interpolation below is continuous across tile edges).
+  std::vector<double> corner_distance(static_cast<size_t>(w.ntx_ + 1) * (w.nty_ + 1));
+  for (int ty = 0; ty <= w.nty_; ++ty) {
+    for (int tx = 0; tx <= w.ntx_; ++tx) {
+      corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx] =
+          distance_to_trail(w.x0_ + tx * tile_m, w.y0_ + ty * tile_m);
+    }
+  }
+  std::vector<int> wanted;
+  std::vector<double> tile_centre_distance(w.tiles_.size());
+  for (int ty = 0; ty < w.nty_; ++ty) {
+    for (int tx = 0; tx < w.ntx_; ++tx) {
+      const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
+      const size_t i = static_cast<size_t>(ty) * w.ntx_ + tx;
+      tile_centre_distance[i] = distance_to_trail(cx, cy);
+      // One ring of tiles beyond the margin, where the detail has tapered to zero, so that
+      // the fine grid meets the far field without a step.
+      if (tile_centre_distance[i] <= o.margin_m + half_diag + tile_m) {
+        wanted.push_back(static_cast<int>(i));
+      }
+    }
+  }
+  const int64_t cells =
+      static_cast<int64_t>(wanted.size()) * World::kTileStride * World::kTileStride;
+  if (cells > o.max_cells) {
+    return Status::Error("world: the drive needs " + std::to_string(cells) +
+                         " fine height-map cells, more than the limit " +
+                         std::to_string(o.max_cells) +
+                         "; shorten --duration_s or coarsen --world_cell_m");
+  }
+
+  // Off-trail blobs of gravel and rocks.
+  std::vector<Blob> blobs;
+  {
+    Rng rng = Rng::Stream(seed, 78);
+    const double area_ha = wanted.size() * tile_m * tile_m / 1e4;
+    const int count = static_cast<int>(std::lround(area_ha * o.offtrail_patches_per_ha));
+    for (int i = 0; i < count; ++i) {
+      const int tile = wanted[rng.Next() % wanted.size()];
+      const int tx = tile % w.ntx_, ty = tile / w.ntx_;
+      Blob b;
+      b.centre = {w.x0_ + (tx + rng.Uniform()) * tile_m, w.y0_ + (ty + rng.Uniform()) * tile_m};
+      b.radius_m = rng.Uniform(1.5, 5.0);
+      b.surface = rng.Bernoulli(0.5) ? Surface::kGravel : Surface::kRocks;
+      if (distance_to_trail(b.centre.x(), b.centre.y()) < o.trail_half_width_m + b.radius_m + 1.0) {
+        continue;
+      }
+      blobs.push_back(b);
+    }
+  }
+
+  const double hw = o.trail_half_width_m;
+  const double reach = hw + 1.5;  // beyond this the trail and its patches do not matter
+  max_h = std::max(max_h, 0.0);
+  for (int tile_index : wanted) {
+    const int tx = tile_index % w.ntx_, ty = tile_index / w.ntx_;
+    World::Tile& tile = w.tiles_[tile_index];
+    const size_t n = static_cast<size_t>(World::kTileStride) * World::kTileStride;
+    tile.height.resize(n);
+    tile.albedo.resize(n * 3);
+    tile.surface.resize(n);
+    const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
+    std::vector<const CentreSegment*> near_segments;
+    for (const CentreSegment& c : centre) {
+      const double d = std::hypot(cx - c.a.x(), cy - c.a.y()) - c.length;
+      if (d <= reach + half_diag + 0.1) near_segments.push_back(&c);
+    }
+    std::vector<const Blob*> near_blobs;
+    for (const Blob& b : blobs) {
+      if (std::hypot(cx - b.centre.x(), cy - b.centre.y()) <= b.radius_m * 1.4 + half_diag) {
+        near_blobs.push_back(&b);
+      }
+    }
+    const double* cd = &corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx];
+    const double d00 = cd[0], d10 = cd[1], d01 = cd[w.ntx_ + 1], d11 = cd[w.ntx_ + 2];
+    for (int ly = 0; ly < World::kTileStride; ++ly) {
+      for (int lx = 0; lx < World::kTileStride; ++lx) {
+        const int ix = tx * World::kTileCells + lx, iy = ty * World::kTileCells + ly;
+        const double x = w.x0_ + ix * w.cell_, y = w.y0_ + iy * w.cell_;
+        // Nearest centreline point (exact over the segments that can be within reach).
+        double d = 1e300, s = 0.0, lateral = 0.0;
+        const Eigen::Vector2d q(x, y);
+        for (const CentreSegment* c : near_segments) {
+          const Eigen::Vector2d ab = c->b - c->a;
+          const double len2 = ab.squaredNorm();
+          const double u = len2 > 0.0 ? std::clamp((q - c->a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+          const Eigen::Vector2d foot = c->a + u * ab;
+          const double dist = (q - foot).norm();
+          if (dist < d) {
+            d = dist;
+            s = c->s_a + u * c->length;
+            const Eigen::Vector2d dir =
+                len2 > 0.0 ? Eigen::Vector2d(ab / std::sqrt(len2)) : Eigen::Vector2d(1.0, 0.0);
+            lateral = dir.x() * (q.y() - foot.y()) - dir.y() * (q.x() - foot.x());
+          }
+        }
+        // Taper the detail to zero at the margin (it is zero where a tile borders the far
+        // field: those tiles' points lie beyond margin + 0.29 tile).
+        const double fx = static_cast<double>(lx) / World::kTileCells;
+        const double fy = static_cast<double>(ly) / World::kTileCells;
+        const double d_coarse =
+            (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
+        const double taper = Smoothstep(o.margin_m, std::max(0.5 * o.margin_m, o.margin_m - 8.0),
+                                        std::min(d, d_coarse));
+        // Weights: trail, patch on the trail, off-trail blob.
+        const double w_trail = Smoothstep(hw + 0.5, hw - 0.3, d);
+        double w_patch = 0.0;
+        Surface patch = Surface::kTrail;
+        if (d < reach && !w.segments_.empty()) {
+          auto it = std::upper_bound(
+              w.segments_.begin(), w.segments_.end(), s,
+              [](double value, const TrailSegment& seg) { return value < seg.begin_m; });
+          if (it != w.segments_.begin()) {
+            const TrailSegment& seg = *(it - 1);
+            if (s < seg.end_m) {
+              patch = seg.surface;
+              w_patch = std::min(Smoothstep(seg.begin_m, seg.begin_m + 1.5, s),
+                                 Smoothstep(seg.end_m, seg.end_m - 1.5, s)) *
+                        Smoothstep(hw + 1.2, hw + 0.2, d);
+            }
+          }
+        }
+        double w_blob = 0.0;
+        Surface blob = Surface::kGravel;
+        for (const Blob* b : near_blobs) {
+          const double r = b->radius_m * (1.0 + 0.3 * FractalNoise(x, y, 2.5, 2, 0.5, seed + 800));
+          const double wb = Smoothstep(r, r - 0.8, (q - b->centre).norm());
+          if (wb > w_blob) {
+            w_blob = wb;
+            blob = b->surface;
+          }
+        }
+        double rockness = 0.0;
+        double detail = 0.0;
+        Rgb colour = Rgb::Zero();
+        if (w_trail < 1.0) {
+          detail = Detail(Surface::kGrass, o, x, y, lateral, s, seed, nullptr);
+          colour = Colour(Surface::kGrass, x, y, 0.0, seed);
+        }
+        if (w_trail > 0.0) {
+          const double dt =
+              Detail(Surface::kTrail, o, x, y, lateral, s, seed, nullptr) - o.trail_depression_m;
+          detail += w_trail * (dt - detail);
+          colour += w_trail * (kDirt - colour);
+        }
+        if (w_patch > 0.0) {
+          double rk = 0.0;
+          const double dp = Detail(patch, o, x, y, lateral, s, seed, &rk) - o.trail_depression_m;
+          detail += w_patch * (dp - detail);
+          colour += w_patch * (Colour(patch, x, y, rk, seed) - colour);
+          rockness = std::max(rockness, w_patch * rk);
+        }
+        if (w_blob > 0.0) {
+          double rk = 0.0;
+          const double db = Detail(blob, o, x, y, lateral, s, seed, &rk);
+          detail += w_blob * (db - detail);
+          colour += w_blob * (Colour(blob, x, y, rk, seed) - colour);
+        }
+        Surface label = Surface::kGrass;
+        if (w_blob > 0.5) {
+          label = blob;
+        } else if (w_patch > 0.5) {
+          label = patch;
+        } else if (w_trail > 0.5) {
+          label = Surface::kTrail;
+        }
+        // Texture: large-scale shading variation and per-cell grain (stones, clumps).
+        const double grain = (label == Surface::kGravel || label == Surface::kRocks) ? 0.3 : 0.2;
+        colour *= (1.0 + 0.18 * FractalNoise(x, y, 1.2, 2, 0.5, seed + 900)) *
+                  (1.0 + grain * LatticeValue(ix, iy, seed + 901));
+        const double h = w.FarHeight(x, y) + taper * detail;
+        const size_t i = static_cast<size_t>(ly) * World::kTileStride + lx;
+        tile.height[i] = static_cast<float>(h);
+        for (int k = 0; k < 3; ++k) tile.albedo[i * 3 + k] = ToByte(colour[k]);
+        tile.surface[i] = static_cast<uint8_t>(label);
+        max_h = std::max(max_h, h);
+        min_h = std::min(min_h, h);
+      }
+    }
+  }
+  w.max_height_ = max_h;
+  w.min_height_ = min_h;
+  return w;
+}
+
+}  // namespace roughlabel::sim
