@@ -1,6 +1,9 @@
 #include "moment_tree.h"
 
 #include <Eigen/Eigenvalues>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -9,31 +12,23 @@
 namespace roughlabel::pointcloud::internal {
 namespace {
 
-// Squared distance from q to the nearest point of the box. Exact as a bound: for any point p
-// in the box, the rounded |p - q|^2 (computed as dx*dx + dy*dy + dz*dz, the reference's
-// formula) is >= this value, since rounding is monotone.
-inline double MinDist2(const Node& n, const double q[3]) {
-  double d2 = 0.0;
+// Squared distances from q to the nearest point and to the farthest corner of the box. Exact
+// as bounds: for any point p in the box, the rounded |p - q|^2 (computed as dx*dx + dy*dy +
+// dz*dz, the reference's formula) lies between the two, since rounding is monotone.
+inline void BoxDist2(const NodeBox& n, const double q[3], double* near2, double* far2) {
+  double a = 0.0, b = 0.0;
   for (int k = 0; k < 3; ++k) {
-    double d = 0.0;
-    if (q[k] < n.lo[k]) d = n.lo[k] - q[k];
-    if (q[k] > n.hi[k]) d = q[k] - n.hi[k];
-    d2 += d * d;
+    const double lo = q[k] - n.lo[k], hi = n.hi[k] - q[k];  // both >= 0 inside the slab
+    const double dn = lo < 0.0 ? -lo : (hi < 0.0 ? -hi : 0.0);
+    const double df = std::max(lo, hi);
+    a += dn * dn;
+    b += df * df;
   }
-  return d2;
+  *near2 = a;
+  *far2 = b;
 }
 
-// Squared distance from q to the farthest corner: an upper bound, in the same exact sense.
-inline double MaxDist2(const Node& n, const double q[3]) {
-  double d2 = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = std::max(q[k] - n.lo[k], n.hi[k] - q[k]);
-    d2 += d * d;
-  }
-  return d2;
-}
-
-inline bool OutsideWindow(const Node& n, const Query& w) {
+inline bool OutsideWindow(const NodeBox& n, const Query& w) {
   return n.u_hi < w.u_lo || n.u_lo > w.u_hi || n.v_hi < w.v_lo || n.v_lo > w.v_hi;
 }
 
@@ -41,7 +36,7 @@ struct Moments {
   double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
 
   // Adds a whole node (moments about its centroid shifted to q: parallel-axis theorem).
-  void AddNode(const Node& node, const double q[3]) {
+  void AddNode(const NodeMoments& node, const double q[3]) {
     const double c = node.count;
     const double dx = node.mean[0] - q[0], dy = node.mean[1] - q[1], dz = node.mean[2] - q[2];
     n += c;
@@ -56,38 +51,81 @@ struct Moments {
     szz += node.m2[5] + c * dz * dz;
   }
 
-  // Adds the points of [b, e) within r (exact test, the reference's formula).
+  // The same sums about q instead of o.
+  Moments ShiftedTo(const double o[3], const double q[3]) const {
+    const double dx = o[0] - q[0], dy = o[1] - q[1], dz = o[2] - q[2];
+    Moments r;
+    r.n = n;
+    r.sx = sx + n * dx;
+    r.sy = sy + n * dy;
+    r.sz = sz + n * dz;
+    r.sxx = sxx + 2.0 * sx * dx + n * dx * dx;
+    r.sxy = sxy + sx * dy + sy * dx + n * dx * dy;
+    r.sxz = sxz + sx * dz + sz * dx + n * dx * dz;
+    r.syy = syy + 2.0 * sy * dy + n * dy * dy;
+    r.syz = syz + sy * dz + sz * dy + n * dy * dz;
+    r.szz = szz + 2.0 * sz * dz + n * dz * dz;
+    return r;
+  }
+
+  // Adds the points of [b, e) within r (exact test, the reference's formula). Branch-free:
+  // the comparison mask selects the terms; two points at a time with SSE2.
   void AddPoints(const SortedCloud& cl, uint32_t b, uint32_t e, const double q[3], double r2) {
     const double* X = cl.x.data();
     const double* Y = cl.y.data();
     const double* Z = cl.z.data();
-    double an = 0, ax = 0, ay = 0, az = 0, axx = 0, axy = 0, axz = 0, ayy = 0, ayz = 0, azz = 0;
-    for (uint32_t i = b; i < e; ++i) {
-      const double dx = X[i] - q[0], dy = Y[i] - q[1], dz = Z[i] - q[2];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double w = d2 <= r2 ? 1.0 : 0.0;
-      const double wx = w * dx, wy = w * dy, wz = w * dz;
-      an += w;
-      ax += wx;
-      ay += wy;
-      az += wz;
-      axx += wx * dx;
-      axy += wx * dy;
-      axz += wx * dz;
-      ayy += wy * dy;
-      ayz += wy * dz;
-      azz += wz * dz;
+    uint32_t i = b;
+#if defined(__SSE2__)
+    const __m128d qx = _mm_set1_pd(q[0]), qy = _mm_set1_pd(q[1]), qz = _mm_set1_pd(q[2]);
+    const __m128d rr = _mm_set1_pd(r2), one = _mm_set1_pd(1.0);
+    __m128d vn = _mm_setzero_pd(), vx = vn, vy = vn, vz = vn, vxx = vn, vxy = vn, vxz = vn,
+            vyy = vn, vyz = vn, vzz = vn;
+    for (; i + 2 <= e; i += 2) {
+      const __m128d dx = _mm_sub_pd(_mm_loadu_pd(X + i), qx);
+      const __m128d dy = _mm_sub_pd(_mm_loadu_pd(Y + i), qy);
+      const __m128d dz = _mm_sub_pd(_mm_loadu_pd(Z + i), qz);
+      const __m128d d2 =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+      const __m128d m = _mm_cmple_pd(d2, rr);
+      const __m128d wx = _mm_and_pd(m, dx), wy = _mm_and_pd(m, dy), wz = _mm_and_pd(m, dz);
+      vn = _mm_add_pd(vn, _mm_and_pd(m, one));
+      vx = _mm_add_pd(vx, wx);
+      vy = _mm_add_pd(vy, wy);
+      vz = _mm_add_pd(vz, wz);
+      vxx = _mm_add_pd(vxx, _mm_mul_pd(wx, dx));
+      vxy = _mm_add_pd(vxy, _mm_mul_pd(wx, dy));
+      vxz = _mm_add_pd(vxz, _mm_mul_pd(wx, dz));
+      vyy = _mm_add_pd(vyy, _mm_mul_pd(wy, dy));
+      vyz = _mm_add_pd(vyz, _mm_mul_pd(wy, dz));
+      vzz = _mm_add_pd(vzz, _mm_mul_pd(wz, dz));
     }
-    n += an;
-    sx += ax;
-    sy += ay;
-    sz += az;
-    sxx += axx;
-    sxy += axy;
-    sxz += axz;
-    syy += ayy;
-    syz += ayz;
-    szz += azz;
+    auto hsum = [](__m128d v) { return _mm_cvtsd_f64(_mm_add_sd(v, _mm_unpackhi_pd(v, v))); };
+    n += hsum(vn);
+    sx += hsum(vx);
+    sy += hsum(vy);
+    sz += hsum(vz);
+    sxx += hsum(vxx);
+    sxy += hsum(vxy);
+    sxz += hsum(vxz);
+    syy += hsum(vyy);
+    syz += hsum(vyz);
+    szz += hsum(vzz);
+#endif
+    for (; i < e; ++i) {
+      const double dx = X[i] - q[0], dy = Y[i] - q[1], dz = Z[i] - q[2];
+      if (dx * dx + dy * dy + dz * dz <= r2) {
+        n += 1.0;
+        sx += dx;
+        sy += dy;
+        sz += dz;
+        sxx += dx * dx;
+        sxy += dx * dy;
+        sxz += dx * dz;
+        syy += dy * dy;
+        syz += dy * dz;
+        szz += dz * dz;
+      }
+    }
   }
 };
 
@@ -101,7 +139,7 @@ struct DistancePass {
   int64_t skip_id = -1;
 
   // Signed distance interval of a node's box: centre a, half-width h.
-  void Interval(const Node& node, const double q[3], double* a, double* h) const {
+  void Interval(const NodeBox& node, const double q[3], double* a, double* h) const {
     *a = 0.0;
     *h = 0.0;
     for (int k = 0; k < 3; ++k) {
@@ -155,6 +193,38 @@ MomentTree::MomentTree(SortedCloud cloud, int bits_per_level, int levels, int le
   nodes_.reserve(2 * (n / std::max(1, leaf_size_)) + 16);
   nodes_.emplace_back();
   BuildNode(0, 0, n, 0);
+  auto down = [](double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+  };
+  auto up = [](double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+  };
+  boxes_.resize(nodes_.size());
+  moments_.resize(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& nd = nodes_[i];
+    NodeBox& b = boxes_[i];
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = n == 0 ? 0.0f : down(nd.lo[k]);
+      b.hi[k] = n == 0 ? 0.0f : up(nd.hi[k]);
+    }
+    b.u_lo = nd.u_lo;
+    b.u_hi = nd.u_hi;
+    b.v_lo = nd.v_lo;
+    b.v_hi = nd.v_hi;
+    b.begin = nd.begin;
+    b.end = nd.end;
+    b.child_begin = nd.child_begin;
+    b.child_end = nd.child_end;
+    NodeMoments& m = moments_[i];
+    for (int k = 0; k < 3; ++k) m.mean[k] = nd.mean[k];
+    for (int k = 0; k < 6; ++k) m.m2[k] = nd.m2[k];
+    m.count = nd.count;
+  }
 }
 
 uint32_t MomentTree::BuildNode(uint32_t slot, uint32_t begin, uint32_t end, int level) {
@@ -278,31 +348,17 @@ void MomentTree::MergeStats(Node* node) const {
   }
 }
 
-double EvaluateQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
-                     std::vector<uint32_t>* stack) {
-  const std::vector<Node>& nodes = tree.nodes();
+namespace {
+
+// From the moments about q to the roughness value (plane, eq. 3.9, or pass 2 for eq. 3.10/3.11).
+double FinishQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
+                   const Moments& m, std::vector<uint32_t>* stack) {
+  const NodeBox* boxes = tree.boxes().data();
+  const NodeMoments* moments = tree.moments().data();
   const SortedCloud& cloud = tree.cloud();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (cloud.x.empty()) return nan;
   const double r2 = options.radius_m * options.radius_m;
   const double q[3] = {query.q[0], query.q[1], query.q[2]};
-
-  // Pass 1: moments about q of every cloud point within r (q itself adds zeros).
-  Moments m;
-  stack->clear();
-  stack->push_back(0);
-  while (!stack->empty()) {
-    const Node& node = nodes[stack->back()];
-    stack->pop_back();
-    if (OutsideWindow(node, query) || MinDist2(node, q) > r2) continue;
-    if (MaxDist2(node, q) <= r2) {
-      m.AddNode(node, q);
-    } else if (node.child_begin == node.child_end) {
-      m.AddPoints(cloud, node.begin, node.end, q, r2);
-    } else {
-      for (uint32_t c = node.child_begin; c < node.child_end; ++c) stack->push_back(c);
-    }
-  }
   // Neighbourhood size: q is excluded (CloudCompare) or included (thesis eq. 3.6).
   const double count = m.n - (query.in_cloud ? 1.0 : 0.0) + (options.include_query ? 1.0 : 0.0);
   if (count < 3.0) return nan;
@@ -323,18 +379,23 @@ double EvaluateQuery(const MomentTree& tree, const Query& query, const Roughness
   stack->clear();
   stack->push_back(0);
   while (!stack->empty()) {
-    const Node& node = nodes[stack->back()];
+    const uint32_t id = stack->back();
     stack->pop_back();
-    if (OutsideWindow(node, query) || MinDist2(node, q) > r2) continue;
+    const NodeBox& node = boxes[id];
+    if (OutsideWindow(node, query)) continue;
+    double near2, far2;
+    BoxDist2(node, q, &near2, &far2);
+    if (near2 > r2) continue;
     double a, h;
     pass.Interval(node, q, &a, &h);
     if (pass.want_max && std::abs(a) + h <= pass.max) continue;  // cannot raise the max
-    const bool inside = MaxDist2(node, q) <= r2;
+    const bool inside = far2 <= r2;
     if (inside && !pass.want_max && (a - h > 0.0 || a + h < 0.0)) {
       // Whole node on one side of the plane: sum |n.(p - q - c)| from its centroid.
-      const double s = normal[0] * (node.mean[0] - q[0]) + normal[1] * (node.mean[1] - q[1]) +
-                       normal[2] * (node.mean[2] - q[2]) - normal.dot(c);
-      pass.sum += node.count * std::abs(s);
+      const NodeMoments& nm = moments[id];
+      const double s = normal[0] * (nm.mean[0] - q[0]) + normal[1] * (nm.mean[1] - q[1]) +
+                       normal[2] * (nm.mean[2] - q[2]) - normal.dot(c);
+      pass.sum += nm.count * std::abs(s);
       continue;
     }
     if (node.child_begin != node.child_end) {
@@ -354,8 +415,132 @@ double EvaluateQuery(const MomentTree& tree, const Query& query, const Roughness
   return std::max(0.0, sum) / count;
 }
 
+}  // namespace
+
+double EvaluateQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
+                     std::vector<uint32_t>* stack) {
+  const NodeBox* boxes = tree.boxes().data();
+  const NodeMoments* moments = tree.moments().data();
+  const SortedCloud& cloud = tree.cloud();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (cloud.x.empty()) return nan;
+  const double r2 = options.radius_m * options.radius_m;
+  const double q[3] = {query.q[0], query.q[1], query.q[2]};
+
+  // Pass 1: moments about q of every cloud point within r (q itself adds zeros).
+  Moments m;
+  stack->clear();
+  stack->push_back(0);
+  while (!stack->empty()) {
+    const uint32_t id = stack->back();
+    stack->pop_back();
+    const NodeBox& node = boxes[id];
+    if (OutsideWindow(node, query)) continue;
+    double near2, far2;
+    BoxDist2(node, q, &near2, &far2);
+    if (near2 > r2) continue;
+    if (far2 <= r2) {
+      m.AddNode(moments[id], q);
+    } else if (node.child_begin == node.child_end) {
+      m.AddPoints(cloud, node.begin, node.end, q, r2);
+    } else {
+      for (uint32_t c = node.child_begin; c < node.child_end; ++c) stack->push_back(c);
+    }
+  }
+  return FinishQuery(tree, query, options, m, stack);
+}
+
+void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_queries,
+                   const RoughnessOptions& options, BlockScratch* scratch, double* out) {
+  const NodeBox* boxes = tree.boxes().data();
+  const NodeMoments* moments = tree.moments().data();
+  const SortedCloud& cloud = tree.cloud();
+  if (num_queries == 0) return;
+  if (cloud.x.empty()) {
+    for (size_t j = 0; j < num_queries; ++j) out[j] = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  const double r2 = options.radius_m * options.radius_m;
+  // The block's box and the union of its pixel windows.
+  Query all = queries[0];
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = queries[0].q[k];
+  for (size_t j = 1; j < num_queries; ++j) {
+    const Query& qj = queries[j];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], qj.q[k]);
+      hi[k] = std::max(hi[k], qj.q[k]);
+    }
+    all.u_lo = std::min(all.u_lo, qj.u_lo);
+    all.u_hi = std::max(all.u_hi, qj.u_hi);
+    all.v_lo = std::min(all.v_lo, qj.v_lo);
+    all.v_hi = std::max(all.v_hi, qj.v_hi);
+  }
+  const double o[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  // Nodes inside the sphere of every query of the block go into shared moments about o;
+  // leaves that only some spheres may reach become per-query candidates.
+  Moments shared;
+  std::vector<uint32_t>& stack = scratch->stack;
+  std::vector<uint32_t>& cand = scratch->candidates;
+  cand.clear();
+  stack.clear();
+  stack.push_back(0);
+  while (!stack.empty()) {
+    const uint32_t id = stack.back();
+    stack.pop_back();
+    const NodeBox& node = boxes[id];
+    if (OutsideWindow(node, all)) continue;
+    double near2 = 0.0, far2 = 0.0;  // box-to-box bounds, exact as in BoxDist2
+    for (int k = 0; k < 3; ++k) {
+      const double g1 = node.lo[k] - hi[k], g2 = lo[k] - node.hi[k];
+      const double dn = g1 > 0.0 ? g1 : (g2 > 0.0 ? g2 : 0.0);
+      const double df = std::max(node.hi[k] - lo[k], hi[k] - node.lo[k]);
+      near2 += dn * dn;
+      far2 += df * df;
+    }
+    if (near2 > r2) continue;
+    if (far2 <= r2) {
+      shared.AddNode(moments[id], o);
+    } else if (node.child_begin == node.child_end) {
+      cand.push_back(id);
+    } else {
+      for (uint32_t c = node.child_begin; c < node.child_end; ++c) stack.push_back(c);
+    }
+  }
+  for (size_t j = 0; j < num_queries; ++j) {
+    const Query& query = queries[j];
+    const double q[3] = {query.q[0], query.q[1], query.q[2]};
+    Moments m = shared.ShiftedTo(o, q);
+    for (uint32_t id : cand) {
+      const NodeBox& node = boxes[id];
+      if (OutsideWindow(node, query)) continue;
+      double near2, far2;
+      BoxDist2(node, q, &near2, &far2);
+      if (near2 > r2) continue;
+      if (far2 <= r2) {
+        m.AddNode(moments[id], q);
+      } else {
+        m.AddPoints(cloud, node.begin, node.end, q, r2);
+      }
+    }
+    out[j] = FinishQuery(tree, query, options, m, &stack);
+  }
+}
+
+std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, size_t max_size) {
+  std::vector<uint32_t> starts;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (starts.empty() || (keys[i] >> shift) != (keys[i - 1] >> shift) ||
+        i - starts.back() >= max_size) {
+      starts.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  starts.push_back(static_cast<uint32_t>(keys.size()));
+  return starts;
+}
+
 void ParallelChunks(size_t n, int num_threads, size_t chunk,
-                    const std::function<void(size_t, size_t, std::vector<uint32_t>*)>& fn) {
+                    const std::function<void(size_t, size_t, BlockScratch*)>& fn) {
   int threads = num_threads > 0
                     ? num_threads
                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -363,10 +548,11 @@ void ParallelChunks(size_t n, int num_threads, size_t chunk,
   threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, chunks)));
   std::atomic<size_t> next{0};
   auto worker = [&]() {
-    std::vector<uint32_t> stack;
-    stack.reserve(1024);
+    BlockScratch scratch;
+    scratch.stack.reserve(1024);
+    scratch.candidates.reserve(1024);
     for (size_t k = next.fetch_add(1); k < chunks; k = next.fetch_add(1)) {
-      fn(k * chunk, std::min(n, (k + 1) * chunk), &stack);
+      fn(k * chunk, std::min(n, (k + 1) * chunk), &scratch);
     }
   };
   if (threads <= 1) {

@@ -26,6 +26,19 @@ struct Node {
   int32_t u_lo, u_hi, v_lo, v_hi;   // pixel bounds (organized clouds), else 0
 };
 
+// Compact copies used by the queries: the box (in float, rounded outwards so that it still
+// contains every point), pixel window and ranges in one cache line, the moments apart.
+struct NodeBox {
+  float lo[3], hi[3];
+  int32_t u_lo, u_hi, v_lo, v_hi;
+  uint32_t begin, end, child_begin, child_end;
+};
+struct NodeMoments {
+  double mean[3];
+  double m2[6];
+  double count;
+};
+
 // Points sorted by key; `keys` holds `levels` digits of `bits_per_level` bits, most
 // significant first (2 for a pixel quadtree, 3 for a voxel octree).
 struct SortedCloud {
@@ -40,6 +53,8 @@ class MomentTree {
   MomentTree(SortedCloud cloud, int bits_per_level, int levels, int leaf_size);
 
   const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<NodeBox>& boxes() const { return boxes_; }
+  const std::vector<NodeMoments>& moments() const { return moments_; }
   const SortedCloud& cloud() const { return cloud_; }
 
  private:
@@ -52,6 +67,8 @@ class MomentTree {
   int levels_;
   int leaf_size_;
   std::vector<Node> nodes_;  // nodes_[0] is the root
+  std::vector<NodeBox> boxes_;
+  std::vector<NodeMoments> moments_;
 };
 
 struct Query {
@@ -67,6 +84,15 @@ struct Query {
 double EvaluateQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
                      std::vector<uint32_t>* stack);
 
+// Roughness of a block of nearby queries (e.g. one 4x4 pixel tile): the tree is walked once
+// for the block's bounding box; nodes inside every query's sphere are shared, and only the
+// leaves near the spheres' surfaces are tested per query.
+struct BlockScratch {
+  std::vector<uint32_t> stack, candidates;
+};
+void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_queries,
+                   const RoughnessOptions& options, BlockScratch* scratch, double* out);
+
 // Plane through the neighbourhood from its moments about q: count n, s1 = sum (p - q),
 // s2 = sum (p - q)(p - q)^T (xx xy xz yy yz zz). Returns false when the plane is undefined
 // (all points on a line or at one place). `centroid` is relative to q.
@@ -76,8 +102,12 @@ bool PlaneFromMoments(double n, const double s1[3], const double s2[6], Eigen::V
 // Relative size of the middle eigenvalue under which a neighbourhood counts as a line.
 constexpr double kDegenerateRatio = 1e-10;
 
-// Runs fn(begin, end, stack) over [0, n) in chunks on `num_threads` threads (0 = all cores).
+// Runs fn(begin, end, scratch) over [0, n) in chunks on `num_threads` threads (0 = all cores).
 void ParallelChunks(size_t n, int num_threads, size_t chunk,
-                    const std::function<void(size_t, size_t, std::vector<uint32_t>*)>& fn);
+                    const std::function<void(size_t, size_t, BlockScratch*)>& fn);
+
+// Splits keys (sorted) into blocks of consecutive entries sharing key >> shift, at most
+// max_size long: returns the block starts plus a final end.
+std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, size_t max_size);
 
 }  // namespace roughlabel::pointcloud::internal

@@ -11,14 +11,17 @@
 namespace roughlabel::pointcloud {
 namespace {
 
+using internal::BlockScratch;
 using internal::MomentTree;
 using internal::Query;
 using internal::SortedCloud;
 
-constexpr int kLeafSize = 8;            // points per leaf (tuned with bench/p2p_bench.cc)
+constexpr int kLeafSize = 16;           // points per leaf (tuned with bench/p2p_bench.cc)
 constexpr double kVoxelsPerRadius = 4;  // unorganized: finest voxel = r / 4
 constexpr int kMortonBits3 = 21;        // bits per axis of a 3-D Morton key (63 bits)
-constexpr size_t kChunk = 64;           // queries per work item
+constexpr size_t kChunk = 4;            // query blocks per work item
+constexpr int kPixelBlockShift = 2;     // organized query blocks: 2x2 pixel tiles
+constexpr int kVoxelBlockShift = 3;     // unorganized query blocks: 2x2x2 voxels
 
 uint64_t Spread2(uint64_t x) {  // 16 bits -> every other bit
   x &= 0xffff;
@@ -137,19 +140,33 @@ StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const Pinhol
 
   cv::Mat out(H, W, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   const double r = options.radius_m;
+  std::vector<uint64_t> query_keys(queries_order.size());
+  for (size_t k = 0; k < queries_order.size(); ++k) query_keys[k] = queries_order[k].first;
+  const std::vector<uint32_t> blocks = internal::BlockStarts(query_keys, kPixelBlockShift, 64);
   internal::ParallelChunks(
-      queries_order.size(), options.num_threads, kChunk,
-      [&](size_t b, size_t e, std::vector<uint32_t>* stack) {
-        for (size_t k = b; k < e; ++k) {
-          const int pix = queries_order[k].second, u = pix % W, v = pix / W;
-          Query query;
-          query.q = BackProject(u, v, depth_m.at<float>(v, u), K);
-          query.id = pix;
-          query.in_cloud = neighbor_mask.at<uint8_t>(v, u) != 0;
-          SphereWindow(query.q[0], query.q[2], r, K.fx, K.cx, W, &query.u_lo, &query.u_hi);
-          SphereWindow(query.q[1], query.q[2], r, K.fy, K.cy, H, &query.v_lo, &query.v_hi);
-          out.at<float>(v, u) =
-              static_cast<float>(internal::EvaluateQuery(tree, query, options, stack));
+      blocks.size() - 1, options.num_threads, kChunk,
+      [&](size_t b, size_t e, BlockScratch* scratch) {
+        std::vector<Query> queries;
+        std::vector<double> values;
+        for (size_t blk = b; blk < e; ++blk) {
+          queries.clear();
+          for (uint32_t k = blocks[blk]; k < blocks[blk + 1]; ++k) {
+            const int pix = queries_order[k].second, u = pix % W, v = pix / W;
+            Query query;
+            query.q = BackProject(u, v, depth_m.at<float>(v, u), K);
+            query.id = pix;
+            query.in_cloud = neighbor_mask.at<uint8_t>(v, u) != 0;
+            SphereWindow(query.q[0], query.q[2], r, K.fx, K.cx, W, &query.u_lo, &query.u_hi);
+            SphereWindow(query.q[1], query.q[2], r, K.fy, K.cy, H, &query.v_lo, &query.v_hi);
+            queries.push_back(query);
+          }
+          values.resize(queries.size());
+          internal::EvaluateBlock(tree, queries.data(), queries.size(), options, scratch,
+                                  values.data());
+          for (size_t j = 0; j < queries.size(); ++j) {
+            const int pix = static_cast<int>(queries[j].id);
+            out.at<float>(pix / W, pix % W) = static_cast<float>(values[j]);
+          }
         }
       });
   return out;
@@ -200,16 +217,26 @@ std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
     cloud.id[j] = order[j].second;
     cloud.key[j] = order[j].first;
   }
+  const std::vector<uint32_t> blocks = internal::BlockStarts(cloud.key, kVoxelBlockShift, 64);
   const MomentTree tree(std::move(cloud), 3, kMortonBits3, kLeafSize);
-  internal::ParallelChunks(n, options.num_threads, kChunk,
-                           [&](size_t b, size_t e, std::vector<uint32_t>* stack) {
-                             for (size_t j = b; j < e; ++j) {
-                               Query query;
-                               const uint32_t i = order[j].second;
-                               query.q = points[i];
-                               query.id = i;
-                               query.in_cloud = true;
-                               out[i] = internal::EvaluateQuery(tree, query, options, stack);
+  internal::ParallelChunks(blocks.size() - 1, options.num_threads, kChunk,
+                           [&](size_t b, size_t e, BlockScratch* scratch) {
+                             std::vector<Query> queries;
+                             std::vector<double> values;
+                             for (size_t blk = b; blk < e; ++blk) {
+                               queries.clear();
+                               for (uint32_t j = blocks[blk]; j < blocks[blk + 1]; ++j) {
+                                 Query query;
+                                 query.id = order[j].second;
+                                 query.q = points[order[j].second];
+                                 query.in_cloud = true;
+                                 queries.push_back(query);
+                               }
+                               values.resize(queries.size());
+                               internal::EvaluateBlock(tree, queries.data(), queries.size(),
+                                                       options, scratch, values.data());
+                               for (size_t j = 0; j < queries.size(); ++j)
+                                 out[queries[j].id] = values[j];
                              }
                            });
   return out;
