@@ -49,7 +49,7 @@ void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begi
     for (int v = K.height - 1; v >= 0; --v) {
       // Ray with camera-frame direction ((u - cx) / fx, (v - cy) / fy, 1): parameter t is z.
       const Eigen::Vector3d d = R * Eigen::Vector3d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-      const double horizontal = std::hypot(d.x(), d.y());
+      const double horizontal = std::sqrt(d.x() * d.x() + d.y() * d.y());
       const double length = d.norm();
       double t_hit = -1.0;
       if (!(d.z() >= 0.0 && origin.z() >= top)) {
@@ -75,17 +75,29 @@ void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begi
             if (d.z() > 0.0 && p.z() > top) break;  // climbing above every hill: sky
             const double f_next = p.z() - world_.Height(p.x(), p.y());
             if (f_next < 0.0) {
-              // Bracketed: refine by false position.
+              // Bracketed: refine by the Illinois variant of false position (converges even
+              // where the surface is steep), to a gap below 0.2 mm.
               double a = t, fa = f, b = t_next, fb = f_next;
-              for (int it = 0; it < 6; ++it) {
-                const double m = a + (b - a) * fa / (fa - fb);
+              int side = 0;
+              for (int it = 0; it < 20; ++it) {
+                const double m = (a * fb - b * fa) / (fb - fa);
                 const double fm = gap(m);
+                if (std::abs(fm) < 2e-4) {
+                  a = b = m;
+                  fa = 0.0;
+                  fb = -1.0;
+                  break;
+                }
                 if (fm >= 0.0) {
                   a = m;
                   fa = fm;
+                  if (side == 1) fb *= 0.5;
+                  side = 1;
                 } else {
                   b = m;
                   fb = fm;
+                  if (side == -1) fa *= 0.5;
+                  side = -1;
                 }
               }
               t_hit = a + (b - a) * fa / (fa - fb);

@@ -179,5 +179,145 @@ TEST(VehicleTest, VerticalEnergyGrowsWithRoughnessAndSpeed) {
   EXPECT_GT(rocks_fast, 1.5 * rocks_slow);
 }
 
+// A small session for the rendering tests: quarter resolution, short drive.
+SimulatorOptions SmallSession() {
+  SimulatorOptions o;
+  o.drive.duration_s = 4.0;
+  o.drive.rest_s = 0.5;
+  o.camera = CameraIntrinsics{256, 136, 150.0, 150.0, 127.5, 67.5};
+  o.label_rows = 75;
+  o.world.margin_m = 20.0;
+  o.world.far_margin_m = 60.0;
+  return o;
+}
+
+TEST(RendererTest, DepthAgreesWithTheHeightMapAndItsNoiseModel) {
+  const SimulatorOptions o = SmallSession();
+  auto sc = BuildScenario(o);
+  ASSERT_TRUE(sc.ok()) << sc.status().message();
+  Renderer renderer(sc->world, o.camera, o.render);
+  TerrainRoughness roughness(sc->world, 0.2);
+  const SimulatedFrame f = MakeFrame(*sc, o, renderer, &roughness, sc->frames[20]);
+  int ground = 0, sky = 0, valid = 0;
+  double worst = 0.0, sum_z2 = 0.0;
+  for (int v = 0; v < f.true_depth.rows; ++v) {
+    for (int u = 0; u < f.true_depth.cols; ++u) {
+      const float z = f.true_depth.at<float>(v, u);
+      if (!std::isfinite(z)) {
+        ++sky;
+        EXPECT_FALSE(std::isfinite(f.depth.at<float>(v, u)));  // sky is invalid
+        continue;
+      }
+      ++ground;
+      // The back-projected point lies on the height map.
+      const Eigen::Vector3d p =
+          f.world_from_cam * Eigen::Vector3d((u - o.camera.cx) * z / o.camera.fx,
+                                             (v - o.camera.cy) * z / o.camera.fy, z);
+      worst = std::max(worst, std::abs(p.z() - sc->world.Height(p.x(), p.y())));
+      const float noisy = f.depth.at<float>(v, u);
+      if (std::isfinite(noisy)) {
+        ++valid;
+        EXPECT_LE(z, o.depth.max_range_m);
+        const double r = (noisy - z) / DepthSigma(z, o.camera.fx, o.depth);
+        sum_z2 += r * r;
+      }
+    }
+  }
+  EXPECT_GT(sky, 1000);  // the top of the image is sky
+  EXPECT_GT(ground, 15000);
+  EXPECT_LT(worst, 2e-3);  // metres
+  ASSERT_GT(valid, 10000);
+  // Normalised residuals have unit variance: noise sigma = z^2 sigma_d / (f B).
+  EXPECT_NEAR(std::sqrt(sum_z2 / valid), 1.0, 0.05);
+  // The truth class image covers the label rows only.
+  for (int v = 0; v < f.truth_class.rows - o.label_rows; ++v) {
+    for (int u = 0; u < f.truth_class.cols; ++u) ASSERT_EQ(f.truth_class.at<uint8_t>(v, u), 4);
+  }
+  EXPECT_NE(f.truth_class.at<uint8_t>(f.truth_class.rows - 1, 128), 4);
+}
+
+TEST(RendererTest, ProjectedTruthPathLandsOnTheTrail) {
+  SimulatorOptions o = SmallSession();
+  o.world.hill_amplitude_m = 0.2;  // the labeler assumes flat ground (SPEC §5)
+  auto sc = BuildScenario(o);
+  ASSERT_TRUE(sc.ok()) << sc.status().message();
+  Renderer renderer(sc->world, o.camera, o.render);
+  TerrainRoughness roughness(sc->world, 0.2);
+  int checked = 0, on_trail = 0;
+  for (size_t i = 10; i < sc->frames.size(); i += 10) {
+    const CameraFrameTime& frame = sc->frames[i];
+    const SimulatedFrame f = MakeFrame(*sc, o, renderer, &roughness, frame);
+    // Path points ahead, in the robot frame at the capture time, on the ground (SPEC §5).
+    const size_t k0 = static_cast<size_t>(std::lround(frame.capture_s / sc->vehicle.step_s));
+    const double x0 = sc->vehicle.x_m[k0], y0 = sc->vehicle.y_m[k0], th = sc->vehicle.yaw_rad[k0];
+    for (size_t k = k0; k < sc->vehicle.size(); k += 100) {
+      const double dx = sc->vehicle.x_m[k] - x0, dy = sc->vehicle.y_m[k] - y0;
+      const Eigen::Vector3d p_robot(std::cos(th) * dx + std::sin(th) * dy,
+                                    -std::sin(th) * dx + std::cos(th) * dy,
+                                    -sc->true_rig.path_height_m);
+      const Eigen::Vector3d p_cam = sc->true_rig.cam_from_robot * p_robot;
+      if (p_cam.z() <= 0.0) continue;
+      const double u = o.camera.fx * p_cam.x() / p_cam.z() + o.camera.cx;
+      const double v = o.camera.fy * p_cam.y() / p_cam.z() + o.camera.cy;
+      const int ui = static_cast<int>(std::lround(u)), vi = static_cast<int>(std::lround(v));
+      if (ui < 0 || vi < 0 || ui >= o.camera.width || vi >= o.camera.height) continue;
+      if (vi < o.camera.height - o.label_rows) break;
+      const float z = f.true_depth.at<float>(vi, ui);
+      ASSERT_TRUE(std::isfinite(z));
+      const Eigen::Vector3d hit =
+          f.world_from_cam * Eigen::Vector3d((ui - o.camera.cx) * z / o.camera.fx,
+                                             (vi - o.camera.cy) * z / o.camera.fy, z);
+      ++checked;
+      if (sc->world.SurfaceAt(hit.x(), hit.y()) != Surface::kGrass) ++on_trail;
+    }
+  }
+  ASSERT_GT(checked, 10);
+  EXPECT_GE(on_trail, checked * 9 / 10) << on_trail << " of " << checked;
+}
+
+TEST(ScenarioTest, NominalRigIsPerturbedAndTimingFollowsTheOffset) {
+  SimulatorOptions o = SmallSession();
+  o.drive.duration_s = 2.0;
+  o.camera_timing.drop_probability = 0.0;
+  auto sc = BuildScenario(o);
+  ASSERT_TRUE(sc.ok());
+  const Eigen::Isometry3d delta =
+      sc->true_rig.cam_from_robot * sc->nominal_rig.cam_from_robot.inverse();
+  EXPECT_NEAR(Eigen::AngleAxisd(delta.linear()).angle(), 2.0 * M_PI / 180.0, 1e-9);
+  const Eigen::Vector3d true_centre = sc->true_rig.cam_from_robot.inverse().translation();
+  const Eigen::Vector3d nominal_centre = sc->nominal_rig.cam_from_robot.inverse().translation();
+  EXPECT_NEAR((true_centre - nominal_centre).norm(), 0.05, 1e-9);
+  EXPECT_EQ(sc->nominal_rig.time_offset_s, 0.0);
+  EXPECT_EQ(sc->true_rig.time_offset_s, 0.03);
+  for (const CameraFrameTime& f : sc->frames) {
+    EXPECT_NEAR(f.stamp_s + o.camera_timing.time_offset_s, f.capture_s, 1e-12);
+  }
+  EXPECT_EQ(sc->frames.size(), 20u);  // 10 Hz from 0.05 s to 2 s
+  // Truth path at the IMU stamps, from the origin.
+  ASSERT_EQ(sc->truth_path.size(), sc->imu.size());
+  EXPECT_EQ(sc->truth_path[0].x_m, 0.0);
+  EXPECT_EQ(sc->truth_path[0].theta_rad, 0.0);
+  // Bad options are errors naming the flag.
+  o.drive.duration_s = -1.0;
+  auto bad = BuildScenario(o);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("--duration_s"), std::string::npos);
+}
+
+TEST(ScenarioTest, SameSeedSameScenarioDifferentSeedDifferentWorld) {
+  SimulatorOptions o = SmallSession();
+  o.drive.duration_s = 1.0;
+  auto a = BuildScenario(o), b = BuildScenario(o);
+  o.seed = 2;
+  auto c = BuildScenario(o);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  ASSERT_EQ(a->imu.size(), b->imu.size());
+  for (size_t i = 0; i < a->imu.size(); ++i) {
+    ASSERT_EQ(a->imu[i].accel_mps2, b->imu[i].accel_mps2);
+    ASSERT_EQ(a->imu[i].gyro_radps, b->imu[i].gyro_radps);
+  }
+  EXPECT_NE(a->world.Height(5.0, 3.0), c->world.Height(5.0, 3.0));
+}
+
 }  // namespace
 }  // namespace roughlabel::sim

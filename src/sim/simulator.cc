@@ -1,5 +1,6 @@
 #include "roughlabel/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -75,7 +76,9 @@ StatusOr<Scenario> BuildScenario(const SimulatorOptions& o) {
     Rng rng = Rng::Stream(o.seed, 1);
     sc.plan = PlanDrive(o.drive, rng);
   }
-  ROUGHLABEL_ASSIGN_OR_RETURN(sc.world, GenerateWorld(o.world, sc.plan, Mix64(o.seed + 2)));
+  WorldOptions world_options = o.world;
+  world_options.threads = std::max(world_options.threads, o.render.threads);
+  ROUGHLABEL_ASSIGN_OR_RETURN(sc.world, GenerateWorld(world_options, sc.plan, Mix64(o.seed + 2)));
   VehicleOptions vehicle = o.vehicle;
   vehicle.gravity_mps2 = o.imu.gravity_mps2;
   sc.vehicle = SimulateVehicle(sc.world, sc.plan, vehicle);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 
 namespace roughlabel::sim {
 namespace {
@@ -217,10 +218,11 @@ Eigen::Vector3f World::Albedo(double x, double y) const {
 }
 
 Eigen::Vector3d World::Normal(double x, double y) const {
-  const double h = InFineGrid(x, y) ? cell_ : fcell_;
+  const double h = cell_;
   const double dzdx = (Height(x + h, y) - Height(x - h, y)) / (2.0 * h);
   const double dzdy = (Height(x, y + h) - Height(x, y - h)) / (2.0 * h);
-  return Eigen::Vector3d(-dzdx, -dzdy, 1.0).normalized();
+  const double inv = 1.0 / std::sqrt(dzdx * dzdx + dzdy * dzdy + 1.0);
+  return Eigen::Vector3d(-dzdx * inv, -dzdy * inv, inv);
 }
 
 Surface World::SurfaceAt(double x, double y) const {
@@ -377,131 +379,148 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
   const double hw = o.trail_half_width_m;
   const double reach = hw + 1.5;  // beyond this the trail and its patches do not matter
   max_h = std::max(max_h, 0.0);
-  for (int tile_index : wanted) {
-    const int tx = tile_index % w.ntx_, ty = tile_index / w.ntx_;
-    World::Tile& tile = w.tiles_[tile_index];
-    const size_t n = static_cast<size_t>(World::kTileStride) * World::kTileStride;
-    tile.height.resize(n);
-    tile.albedo.resize(n * 3);
-    tile.surface.resize(n);
-    const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
-    std::vector<const CentreSegment*> near_segments;
-    for (const CentreSegment& c : centre) {
-      const double d = std::hypot(cx - c.a.x(), cy - c.a.y()) - c.length;
-      if (d <= reach + half_diag + 0.1) near_segments.push_back(&c);
-    }
-    std::vector<const Blob*> near_blobs;
-    for (const Blob& b : blobs) {
-      if (std::hypot(cx - b.centre.x(), cy - b.centre.y()) <= b.radius_m * 1.4 + half_diag) {
-        near_blobs.push_back(&b);
+  // Tiles are independent: split them between threads (the result does not depend on it).
+  const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(wanted.size())));
+  std::vector<double> thread_max(threads, max_h), thread_min(threads, min_h);
+  auto fill_tiles = [&](int thread) {
+    double& max_h = thread_max[thread];
+    double& min_h = thread_min[thread];
+    for (size_t wi = thread; wi < wanted.size(); wi += threads) {
+      const int tile_index = wanted[wi];
+      const int tx = tile_index % w.ntx_, ty = tile_index / w.ntx_;
+      World::Tile& tile = w.tiles_[tile_index];
+      const size_t n = static_cast<size_t>(World::kTileStride) * World::kTileStride;
+      tile.height.resize(n);
+      tile.albedo.resize(n * 3);
+      tile.surface.resize(n);
+      const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
+      std::vector<const CentreSegment*> near_segments;
+      for (const CentreSegment& c : centre) {
+        const double d = std::hypot(cx - c.a.x(), cy - c.a.y()) - c.length;
+        if (d <= reach + half_diag + 0.1) near_segments.push_back(&c);
       }
-    }
-    const double* cd = &corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx];
-    const double d00 = cd[0], d10 = cd[1], d01 = cd[w.ntx_ + 1], d11 = cd[w.ntx_ + 2];
-    for (int ly = 0; ly < World::kTileStride; ++ly) {
-      for (int lx = 0; lx < World::kTileStride; ++lx) {
-        const int ix = tx * World::kTileCells + lx, iy = ty * World::kTileCells + ly;
-        const double x = w.x0_ + ix * w.cell_, y = w.y0_ + iy * w.cell_;
-        // Nearest centreline point (exact over the segments that can be within reach).
-        double d = 1e300, s = 0.0, lateral = 0.0;
-        const Eigen::Vector2d q(x, y);
-        for (const CentreSegment* c : near_segments) {
-          const Eigen::Vector2d ab = c->b - c->a;
-          const double len2 = ab.squaredNorm();
-          const double u = len2 > 0.0 ? std::clamp((q - c->a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-          const Eigen::Vector2d foot = c->a + u * ab;
-          const double dist = (q - foot).norm();
-          if (dist < d) {
-            d = dist;
-            s = c->s_a + u * c->length;
-            const Eigen::Vector2d dir =
-                len2 > 0.0 ? Eigen::Vector2d(ab / std::sqrt(len2)) : Eigen::Vector2d(1.0, 0.0);
-            lateral = dir.x() * (q.y() - foot.y()) - dir.y() * (q.x() - foot.x());
-          }
+      std::vector<const Blob*> near_blobs;
+      for (const Blob& b : blobs) {
+        if (std::hypot(cx - b.centre.x(), cy - b.centre.y()) <= b.radius_m * 1.4 + half_diag) {
+          near_blobs.push_back(&b);
         }
-        // Taper the detail to zero at the margin (it is zero where a tile borders the far
-        // field: those tiles' points lie beyond margin + 0.29 tile).
-        const double fx = static_cast<double>(lx) / World::kTileCells;
-        const double fy = static_cast<double>(ly) / World::kTileCells;
-        const double d_coarse =
-            (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
-        const double taper = Smoothstep(o.margin_m, std::max(0.5 * o.margin_m, o.margin_m - 8.0),
-                                        std::min(d, d_coarse));
-        // Weights: trail, patch on the trail, off-trail blob.
-        const double w_trail = Smoothstep(hw + 0.5, hw - 0.3, d);
-        double w_patch = 0.0;
-        Surface patch = Surface::kTrail;
-        if (d < reach && !w.segments_.empty()) {
-          auto it = std::upper_bound(
-              w.segments_.begin(), w.segments_.end(), s,
-              [](double value, const TrailSegment& seg) { return value < seg.begin_m; });
-          if (it != w.segments_.begin()) {
-            const TrailSegment& seg = *(it - 1);
-            if (s < seg.end_m) {
-              patch = seg.surface;
-              w_patch = std::min(Smoothstep(seg.begin_m, seg.begin_m + 1.5, s),
-                                 Smoothstep(seg.end_m, seg.end_m - 1.5, s)) *
-                        Smoothstep(hw + 1.2, hw + 0.2, d);
+      }
+      const double* cd = &corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx];
+      const double d00 = cd[0], d10 = cd[1], d01 = cd[w.ntx_ + 1], d11 = cd[w.ntx_ + 2];
+      for (int ly = 0; ly < World::kTileStride; ++ly) {
+        for (int lx = 0; lx < World::kTileStride; ++lx) {
+          const int ix = tx * World::kTileCells + lx, iy = ty * World::kTileCells + ly;
+          const double x = w.x0_ + ix * w.cell_, y = w.y0_ + iy * w.cell_;
+          // Nearest centreline point (exact over the segments that can be within reach).
+          double d = 1e300, s = 0.0, lateral = 0.0;
+          const Eigen::Vector2d q(x, y);
+          for (const CentreSegment* c : near_segments) {
+            const Eigen::Vector2d ab = c->b - c->a;
+            const double len2 = ab.squaredNorm();
+            const double u = len2 > 0.0 ? std::clamp((q - c->a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            const Eigen::Vector2d foot = c->a + u * ab;
+            const double dist = (q - foot).norm();
+            if (dist < d) {
+              d = dist;
+              s = c->s_a + u * c->length;
+              const Eigen::Vector2d dir =
+                  len2 > 0.0 ? Eigen::Vector2d(ab / std::sqrt(len2)) : Eigen::Vector2d(1.0, 0.0);
+              lateral = dir.x() * (q.y() - foot.y()) - dir.y() * (q.x() - foot.x());
             }
           }
-        }
-        double w_blob = 0.0;
-        Surface blob = Surface::kGravel;
-        for (const Blob* b : near_blobs) {
-          const double r = b->radius_m * (1.0 + 0.3 * FractalNoise(x, y, 2.5, 2, 0.5, seed + 800));
-          const double wb = Smoothstep(r, r - 0.8, (q - b->centre).norm());
-          if (wb > w_blob) {
-            w_blob = wb;
-            blob = b->surface;
+          // Taper the detail to zero at the margin (it is zero where a tile borders the far
+          // field: those tiles' points lie beyond margin + 0.29 tile).
+          const double fx = static_cast<double>(lx) / World::kTileCells;
+          const double fy = static_cast<double>(ly) / World::kTileCells;
+          const double d_coarse =
+              (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
+          const double taper = Smoothstep(o.margin_m, std::max(0.5 * o.margin_m, o.margin_m - 8.0),
+                                          std::min(d, d_coarse));
+          // Weights: trail, patch on the trail, off-trail blob.
+          const double w_trail = Smoothstep(hw + 0.5, hw - 0.3, d);
+          double w_patch = 0.0;
+          Surface patch = Surface::kTrail;
+          if (d < reach && !w.segments_.empty()) {
+            auto it = std::upper_bound(
+                w.segments_.begin(), w.segments_.end(), s,
+                [](double value, const TrailSegment& seg) { return value < seg.begin_m; });
+            if (it != w.segments_.begin()) {
+              const TrailSegment& seg = *(it - 1);
+              if (s < seg.end_m) {
+                patch = seg.surface;
+                w_patch = std::min(Smoothstep(seg.begin_m, seg.begin_m + 1.5, s),
+                                   Smoothstep(seg.end_m, seg.end_m - 1.5, s)) *
+                          Smoothstep(hw + 1.2, hw + 0.2, d);
+              }
+            }
           }
+          double w_blob = 0.0;
+          Surface blob = Surface::kGravel;
+          for (const Blob* b : near_blobs) {
+            const double r =
+                b->radius_m * (1.0 + 0.3 * FractalNoise(x, y, 2.5, 2, 0.5, seed + 800));
+            const double wb = Smoothstep(r, r - 0.8, (q - b->centre).norm());
+            if (wb > w_blob) {
+              w_blob = wb;
+              blob = b->surface;
+            }
+          }
+          double rockness = 0.0;
+          double detail = 0.0;
+          Rgb colour = Rgb::Zero();
+          if (w_trail < 1.0) {
+            detail = Detail(Surface::kGrass, o, x, y, lateral, s, seed, nullptr);
+            colour = Colour(Surface::kGrass, x, y, 0.0, seed);
+          }
+          if (w_trail > 0.0) {
+            const double dt =
+                Detail(Surface::kTrail, o, x, y, lateral, s, seed, nullptr) - o.trail_depression_m;
+            detail += w_trail * (dt - detail);
+            colour += w_trail * (kDirt - colour);
+          }
+          if (w_patch > 0.0) {
+            double rk = 0.0;
+            const double dp = Detail(patch, o, x, y, lateral, s, seed, &rk) - o.trail_depression_m;
+            detail += w_patch * (dp - detail);
+            colour += w_patch * (Colour(patch, x, y, rk, seed) - colour);
+            rockness = std::max(rockness, w_patch * rk);
+          }
+          if (w_blob > 0.0) {
+            double rk = 0.0;
+            const double db = Detail(blob, o, x, y, lateral, s, seed, &rk);
+            detail += w_blob * (db - detail);
+            colour += w_blob * (Colour(blob, x, y, rk, seed) - colour);
+          }
+          Surface label = Surface::kGrass;
+          if (w_blob > 0.5) {
+            label = blob;
+          } else if (w_patch > 0.5) {
+            label = patch;
+          } else if (w_trail > 0.5) {
+            label = Surface::kTrail;
+          }
+          // Texture: large-scale shading variation and per-cell grain (stones, clumps).
+          const double grain = (label == Surface::kGravel || label == Surface::kRocks) ? 0.3 : 0.2;
+          colour *= (1.0 + 0.18 * FractalNoise(x, y, 1.2, 2, 0.5, seed + 900)) *
+                    (1.0 + grain * LatticeValue(ix, iy, seed + 901));
+          const double h = w.FarHeight(x, y) + taper * detail;
+          const size_t i = static_cast<size_t>(ly) * World::kTileStride + lx;
+          tile.height[i] = static_cast<float>(h);
+          for (int k = 0; k < 3; ++k) tile.albedo[i * 3 + k] = ToByte(colour[k]);
+          tile.surface[i] = static_cast<uint8_t>(label);
+          max_h = std::max(max_h, h);
+          min_h = std::min(min_h, h);
         }
-        double rockness = 0.0;
-        double detail = 0.0;
-        Rgb colour = Rgb::Zero();
-        if (w_trail < 1.0) {
-          detail = Detail(Surface::kGrass, o, x, y, lateral, s, seed, nullptr);
-          colour = Colour(Surface::kGrass, x, y, 0.0, seed);
-        }
-        if (w_trail > 0.0) {
-          const double dt =
-              Detail(Surface::kTrail, o, x, y, lateral, s, seed, nullptr) - o.trail_depression_m;
-          detail += w_trail * (dt - detail);
-          colour += w_trail * (kDirt - colour);
-        }
-        if (w_patch > 0.0) {
-          double rk = 0.0;
-          const double dp = Detail(patch, o, x, y, lateral, s, seed, &rk) - o.trail_depression_m;
-          detail += w_patch * (dp - detail);
-          colour += w_patch * (Colour(patch, x, y, rk, seed) - colour);
-          rockness = std::max(rockness, w_patch * rk);
-        }
-        if (w_blob > 0.0) {
-          double rk = 0.0;
-          const double db = Detail(blob, o, x, y, lateral, s, seed, &rk);
-          detail += w_blob * (db - detail);
-          colour += w_blob * (Colour(blob, x, y, rk, seed) - colour);
-        }
-        Surface label = Surface::kGrass;
-        if (w_blob > 0.5) {
-          label = blob;
-        } else if (w_patch > 0.5) {
-          label = patch;
-        } else if (w_trail > 0.5) {
-          label = Surface::kTrail;
-        }
-        // Texture: large-scale shading variation and per-cell grain (stones, clumps).
-        const double grain = (label == Surface::kGravel || label == Surface::kRocks) ? 0.3 : 0.2;
-        colour *= (1.0 + 0.18 * FractalNoise(x, y, 1.2, 2, 0.5, seed + 900)) *
-                  (1.0 + grain * LatticeValue(ix, iy, seed + 901));
-        const double h = w.FarHeight(x, y) + taper * detail;
-        const size_t i = static_cast<size_t>(ly) * World::kTileStride + lx;
-        tile.height[i] = static_cast<float>(h);
-        for (int k = 0; k < 3; ++k) tile.albedo[i * 3 + k] = ToByte(colour[k]);
-        tile.surface[i] = static_cast<uint8_t>(label);
-        max_h = std::max(max_h, h);
-        min_h = std::min(min_h, h);
       }
     }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(fill_tiles, i);
+  fill_tiles(0);
+  for (std::thread& t : pool) t.join();
+  for (int i = 0; i < threads; ++i) {
+    max_h = std::max(max_h, thread_max[i]);
+    min_h = std::min(min_h, thread_min[i]);
   }
   w.max_height_ = max_h;
   w.min_height_ = min_h;

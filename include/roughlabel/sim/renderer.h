@@ -15,9 +15,9 @@ namespace roughlabel::sim {
 
 struct RenderOptions {
   double max_range_m = 400.0;    // rays longer than this see sky
-  double step_relative = 0.004;  // march step as a fraction of the distance
+  double step_relative = 0.006;  // march step as a fraction of the distance
   double min_step_m = 0.02;
-  double start_fraction = 0.97;  // a ray starts at this fraction of the hit below it
+  double start_fraction = 0.985;  // a ray starts at this fraction of the hit below it
   Eigen::Vector3d sun_direction = Eigen::Vector3d(0.35, 0.45, 0.82).normalized();
   double ambient = 0.38;
   double haze_distance_m = 250.0;  // exp(-distance / haze) of the ground colour survives

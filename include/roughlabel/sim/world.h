@@ -54,6 +54,7 @@ struct WorldOptions {
   double grass_relief_m = 0.03;
   double offtrail_patches_per_ha = 25.0;  // gravel/rock blobs off the trail
   int64_t max_cells = 60000000;           // refuse worlds larger than this (memory)
+  int threads = 1;                        // tiles are generated in parallel; same result
 };
 
 class World {

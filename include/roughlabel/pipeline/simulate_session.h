@@ -1,0 +1,56 @@
+// `roughlabel simulate` (SPEC §11): a synthetic session written as a real ROS1 bag, with the
+// truth beside it. Frames are rendered and written one at a time (bounded memory).
+//
+//   DIR/session.bag                         IMU 200 Hz, odometry 50 Hz, RGB + depth +
+//                                           CameraInfo 10 Hz (topics of configs/rig_sim.yaml)
+//   DIR/rig_nominal.yaml                    what a user would have: perturbed extrinsics, offset 0
+//   DIR/truth/rig.yaml                      the true rig (with the true time offset)
+//   DIR/truth/trajectory.csv                t,x,y,theta of the robot frame at the IMU stamps
+//   DIR/truth/frames.csv                    index,stamp_s,capture_imu_s,sequence per image
+//   DIR/truth/terrain_p2p_class/<index>.png true point-to-plane class per pixel (4 = none)
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "roughlabel/core/rig.h"
+#include "roughlabel/core/status.h"
+#include "roughlabel/sim/simulator.h"
+
+namespace roughlabel::pipeline {
+
+struct SimulationOptions {
+  std::string out_dir;
+  sim::SimulatorOptions sim;
+  RigTopics topics;                     // defaults = configs/rig_sim.yaml
+  double start_time_s = 1500000000.0;   // IMU-clock time of the session start (2017-07-14)
+  std::string image_encoding = "rgb8";  // rgb8 (sensor_msgs/Image), jpeg or png (Compressed)
+  double camera_latency_s = 0.04;       // bag receive time = capture + latency
+  bool overwrite = false;               // replace an existing DIR/session.bag
+};
+
+struct SimulationSummary {
+  std::string out_dir;
+  std::string bag_path;
+  uint64_t seed = 0;
+  double duration_s = 0.0;
+  int images = 0;  // written image messages (= truth PNGs)
+  int dropped_frames = 0;
+  int imu_samples = 0;
+  int odometry_samples = 0;
+  double path_length_m = 0.0;
+  double mean_speed_mps = 0.0;
+  double max_speed_mps = 0.0;
+  double time_offset_s = 0.0;
+  uint64_t world_cells = 0;
+  uint64_t bag_bytes = 0;
+  std::array<int64_t, 5> truth_class_pixels{};  // classes 0..3 and no-information
+  // Wall-clock seconds (for people and the benchmark; never written into the outputs).
+  double build_s = 0.0, render_s = 0.0, write_s = 0.0, total_s = 0.0;
+};
+
+StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& options);
+std::string FormatSimulationSummary(const SimulationSummary& summary);
+
+}  // namespace roughlabel::pipeline

@@ -1,0 +1,187 @@
+#include "roughlabel/pipeline/simulate_session.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "roughlabel/io/bag_writer.h"
+#include "roughlabel/io/files.h"
+#include "roughlabel/io/rig_io.h"
+
+namespace roughlabel::pipeline {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string IndexName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", index);
+  return name;
+}
+
+std::string Comment(const SimulationOptions& o, const char* what) {
+  std::ostringstream out;
+  out << "# " << what << " of a session made by `roughlabel simulate` (seed " << o.sim.seed
+      << ", duration " << o.sim.drive.duration_s << " s)\n";
+  return out.str();
+}
+
+}  // namespace
+
+StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (o.out_dir.empty()) return Status::Error("--out is required: the session's directory");
+  if (o.image_encoding != "rgb8" && o.image_encoding != "jpeg" && o.image_encoding != "png") {
+    return Status::Error("--image_encoding must be rgb8, jpeg or png (got '" + o.image_encoding +
+                         "')");
+  }
+  const std::string bag_path = o.out_dir + "/session.bag";
+  if (!o.overwrite && io::FileExists(bag_path)) {
+    return Status::Error(bag_path + " exists; choose another --out or pass --overwrite");
+  }
+  SimulationSummary summary;
+  summary.out_dir = o.out_dir;
+  summary.bag_path = bag_path;
+  summary.seed = o.sim.seed;
+  summary.duration_s = o.sim.drive.duration_s;
+  summary.time_offset_s = o.sim.camera_timing.time_offset_s;
+
+  ROUGHLABEL_ASSIGN_OR_RETURN(sim::Scenario scenario, sim::BuildScenario(o.sim));
+  scenario.true_rig.topics = o.topics;
+  scenario.nominal_rig.topics = o.topics;
+  summary.world_cells = scenario.world.num_cells();
+  summary.build_s = Seconds(t_start);
+
+  const std::string truth_dir = o.out_dir + "/truth";
+  const std::string class_dir = truth_dir + "/terrain_p2p_class";
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(class_dir));
+
+  // Trajectory truth, on the IMU clock.
+  Path truth = scenario.truth_path;
+  for (PathSample& s : truth) s.t_s += o.start_time_s;
+  for (size_t i = 1; i < scenario.truth_path.size(); ++i) {
+    summary.path_length_m +=
+        std::hypot(truth[i].x_m - truth[i - 1].x_m, truth[i].y_m - truth[i - 1].y_m);
+  }
+  const size_t recorded_steps = std::min(
+      scenario.vehicle.size(),
+      static_cast<size_t>(std::lround(o.sim.drive.duration_s / scenario.vehicle.step_s)) + 1);
+  for (size_t k = 0; k < recorded_steps; ++k) {
+    summary.mean_speed_mps += scenario.vehicle.speed_mps[k] / recorded_steps;
+    summary.max_speed_mps = std::max(summary.max_speed_mps, scenario.vehicle.speed_mps[k]);
+  }
+
+  ROUGHLABEL_ASSIGN_OR_RETURN(auto bag, io::BagWriter::Create(bag_path));
+  const RigTopics& topics = o.topics;
+  const CameraIntrinsics& K = o.sim.camera;
+  Eigen::Matrix3d K_matrix;
+  K_matrix << K.fx, 0.0, K.cx, 0.0, K.fy, K.cy, 0.0, 0.0, 1.0;
+  const Eigen::Matrix<double, 3, 4> P = K.Projection();
+
+  sim::RenderOptions render_options = o.sim.render;
+  sim::Renderer renderer(scenario.world, K, render_options);
+  sim::TerrainRoughness roughness(scenario.world, o.sim.truth_radius_m);
+
+  size_t next_imu = 0, next_odom = 0;
+  auto write_sensors_until = [&](double receive_s) -> Status {
+    while (next_imu < scenario.imu.size() &&
+           o.start_time_s + scenario.imu[next_imu].t_s <= receive_s) {
+      ImuSample s = scenario.imu[next_imu++];
+      s.t_s += o.start_time_s;
+      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteImu(topics.imu, s, "imu"));
+    }
+    while (next_odom < scenario.odometry.size() &&
+           o.start_time_s + scenario.odometry[next_odom].t_s <= receive_s) {
+      SpeedSample s = scenario.odometry[next_odom++];
+      s.t_s += o.start_time_s;
+      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteOdometry(topics.odom, s, "odom"));
+    }
+    return Status::Ok();
+  };
+
+  std::ostringstream frames_csv;
+  frames_csv << "index,stamp_s,capture_imu_s,sequence\n" << std::setprecision(17);
+  int index = 0;
+  for (const sim::CameraFrameTime& frame : scenario.frames) {
+    if (frame.dropped) {
+      ++summary.dropped_frames;
+      continue;
+    }
+    const double stamp = o.start_time_s + frame.stamp_s;
+    const double receive = o.start_time_s + frame.capture_s + o.camera_latency_s;
+    ROUGHLABEL_RETURN_IF_ERROR(write_sensors_until(receive));
+    auto t_render = std::chrono::steady_clock::now();
+    const sim::SimulatedFrame made = sim::MakeFrame(scenario, o.sim, renderer, &roughness, frame);
+    summary.render_s += Seconds(t_render);
+    auto t_write = std::chrono::steady_clock::now();
+    if (o.image_encoding == "rgb8") {
+      ROUGHLABEL_RETURN_IF_ERROR(
+          bag->WriteImage(topics.image, stamp, made.rgb, "rgb8", "camera", receive));
+    } else {
+      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCompressedImage(topics.image, stamp, made.rgb,
+                                                           o.image_encoding, "camera", receive));
+    }
+    ROUGHLABEL_RETURN_IF_ERROR(
+        bag->WriteImage(topics.depth, stamp, made.depth, "32FC1", "camera", receive));
+    ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(topics.camera_info, stamp, K.width, K.height,
+                                                    K_matrix, P, "camera", receive));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        io::WriteImageAtomic(class_dir + "/" + IndexName(index), made.truth_class));
+    for (int v = 0; v < made.truth_class.rows; ++v) {
+      const uint8_t* row = made.truth_class.ptr<uint8_t>(v);
+      for (int u = 0; u < made.truth_class.cols; ++u) ++summary.truth_class_pixels[row[u]];
+    }
+    summary.write_s += Seconds(t_write);
+    frames_csv << index << ',' << stamp << ',' << o.start_time_s + frame.capture_s << ','
+               << frame.sequence << '\n';
+    ++index;
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(write_sensors_until(1e300));
+  summary.images = index;
+  summary.imu_samples = static_cast<int>(scenario.imu.size());
+  summary.odometry_samples = static_cast<int>(scenario.odometry.size());
+
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(truth_dir + "/trajectory.csv", truth));
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(truth_dir + "/frames.csv", frames_csv.str()));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      io::SaveRig(scenario.true_rig, truth_dir + "/rig.yaml", Comment(o, "True rig")));
+  ROUGHLABEL_RETURN_IF_ERROR(io::SaveRig(
+      scenario.nominal_rig, o.out_dir + "/rig_nominal.yaml",
+      Comment(o, "Nominal rig (cam_from_robot perturbed from the truth, time offset 0)")));
+  auto t_close = std::chrono::steady_clock::now();
+  ROUGHLABEL_RETURN_IF_ERROR(bag->Close());
+  summary.write_s += Seconds(t_close);
+  std::error_code error;
+  summary.bag_bytes = std::filesystem::file_size(bag_path, error);
+  summary.total_s = Seconds(t_start);
+  return summary;
+}
+
+std::string FormatSimulationSummary(const SimulationSummary& s) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  out << "simulated " << s.duration_s << " s (seed " << s.seed << ") into " << s.out_dir << "\n";
+  out << "  images " << s.images << " (dropped " << s.dropped_frames << "), imu " << s.imu_samples
+      << ", odometry " << s.odometry_samples << "\n";
+  out << "  path " << s.path_length_m << " m, speed mean " << s.mean_speed_mps * 3.6
+      << " km/h, max " << s.max_speed_mps * 3.6 << " km/h, true time offset " << s.time_offset_s
+      << " s\n";
+  const int64_t total = s.truth_class_pixels[0] + s.truth_class_pixels[1] +
+                        s.truth_class_pixels[2] + s.truth_class_pixels[3];
+  out << "  truth p2p classes 0-3:";
+  for (int c = 0; c < 4; ++c) {
+    out << ' ' << (total > 0 ? 100.0 * s.truth_class_pixels[c] / total : 0.0) << '%';
+  }
+  out << " of " << total << " labelled pixels\n";
+  out << "  bag " << s.bag_path << " (" << s.bag_bytes / 1e6 << " MB)\n";
+  out << "  world " << s.world_cells << " fine cells; time: build " << s.build_s << " s, render "
+      << s.render_s << " s, write " << s.write_s << " s, total " << s.total_s << " s\n";
+  return out.str();
+}
+
+}  // namespace roughlabel::pipeline
