@@ -1,0 +1,131 @@
+// The calibration factor graph (SPEC §8): builds the Ceres problem from keyframes, feature
+// tracks, dead reckoning and the rig priors, solves it (landmarks eliminated by the Schur
+// complement, SuiteSparse), and estimates each calibration parameter's standard deviation
+// with ceres::Covariance together with a verdict on whether the data or only the prior
+// determined it. Pure: plain data in, plain data out.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "roughlabel/calibration/cost_functions.h"
+#include "roughlabel/calibration/propagation.h"
+#include "roughlabel/core/rig.h"
+#include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
+
+namespace roughlabel::calibration {
+
+// One observation of a landmark in a keyframe.
+struct TrackObservation {
+  int keyframe = 0;  // index into CalibrationProblem::keyframe_stamps_s
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double depth_m = std::numeric_limits<double>::quiet_NaN();  // NaN: no valid depth
+};
+struct Track {
+  std::vector<TrackObservation> observations;  // keyframe order
+};
+
+// A ground plane measured in a keyframe's depth image: n·x_cam + d = 0, |n| = 1, d > 0.
+struct GroundPlaneMeasurement {
+  int keyframe = 0;
+  Eigen::Vector3d normal_cam = Eigen::Vector3d(0, -1, 0);
+  double distance_m = 0.0;
+};
+
+struct CalibrationProblem {
+  PinholeCamera camera;
+  std::vector<MotionSample> motion;       // IMU clock
+  std::vector<double> keyframe_stamps_s;  // camera clock, increasing
+  std::vector<Track> tracks;
+  std::vector<GroundPlaneMeasurement> ground_planes;  // used with use_ground_plane
+  Rig initial_rig;  // cam_from_robot, time_offset_s (initial value), sigmas, path_height_m
+  // Prior mean of the time offset (the rig file's); the initial value may differ (coarse
+  // search). NaN: the initial rig's time_offset_s.
+  double prior_time_offset_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+struct CalibrationOptions {
+  double pixel_sigma_px = 1.0;
+  double depth_sigma0_m = 0.02;       // depth sigma = sigma0 + k z²
+  double depth_sigma_per_m2 = 0.003;  // k (1/m)
+  bool use_depth_factors = true;
+  RobustLoss loss = RobustLoss::kHuber;
+  double loss_scale = 2.0;  // in units of sigma
+  // Dead-reckoning factor noise: speed error (m/s) and yaw-rate error (rad/s), integrated over
+  // the interval as a slowly varying error (sigma grows with dt), plus floors.
+  double dr_speed_sigma_mps = 0.1;
+  double dr_yaw_rate_sigma_radps = 0.01;
+  double dr_min_sigma_m = 0.005;
+  double dr_min_sigma_rad = 0.0005;
+  bool estimate_speed_scale = true;
+  double speed_scale_sigma = 0.05;
+  bool estimate_gyro_bias = true;
+  double gyro_bias_sigma_radps = 0.01;
+  double max_time_offset_s = 0.5;  // bound on |time_offset_s - prior|
+  bool use_ground_plane = false;
+  double ground_normal_sigma = 0.01;
+  double ground_distance_sigma_m = 0.02;
+  int max_iterations = 100;
+  double function_tolerance = 1e-12;
+  int num_threads = 1;
+  // Observations whose reprojection error exceeds this after a first solve are removed and
+  // the problem solved again (0 = no second pass).
+  double outlier_threshold_px = 5.0;
+  bool compute_covariance = true;
+  // Verdict: "data" when posterior sigma < ratio * prior sigma, else "prior".
+  double data_determined_ratio = 0.5;
+  bool verbose = false;
+};
+
+// One calibration parameter's uncertainty and observability.
+struct ParameterEstimate {
+  std::string name;  // e.g. "rotation_roll_rad", "camera_z_m", "time_offset_s"
+  double value = 0.0;
+  double prior_sigma = 0.0;
+  double posterior_sigma = std::numeric_limits<double>::quiet_NaN();
+  bool data_determined = false;
+};
+
+struct CalibrationResult {
+  Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();
+  double time_offset_s = 0.0;
+  double speed_scale = 1.0;
+  double gyro_bias_radps = 0.0;
+  Path keyframe_poses;                        // at the keyframes' IMU times (stamp + final offset)
+  std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...
+  bool covariance_ok = false;
+  std::string covariance_message;
+  // Summary, Ceres-style.
+  int num_keyframes = 0;
+  int num_landmarks = 0;
+  int num_observations = 0;
+  int num_outliers_removed = 0;
+  double initial_reprojection_rms_px = 0.0;
+  double final_reprojection_rms_px = 0.0;
+  double initial_depth_rms_m = 0.0;
+  double final_depth_rms_m = 0.0;
+  int iterations = 0;
+  double solve_time_s = 0.0;
+  double covariance_time_s = 0.0;
+  std::string termination;  // Ceres's termination type and message
+  std::string brief_report;
+};
+
+StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
+                                      const CalibrationOptions& options);
+
+// Corrected trajectory at the IMU stamps (SPEC §4 format): between consecutive keyframes the
+// dead-reckoned increments (with the estimated speed scale and yaw-rate bias) are propagated
+// forward from the earlier and backward from the later keyframe and blended linearly in time,
+// so the path passes through every corrected keyframe pose; before the first and after the
+// last keyframe they are propagated from that keyframe.
+Path CorrectedTrajectory(const std::vector<MotionSample>& motion, const Path& keyframe_poses,
+                         double speed_scale, double gyro_bias_radps);
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,86 @@
+// The calibration's front end (OpenCV, SPEC §8): Shi-Tomasi corners tracked through the image
+// stream with pyramidal Lucas-Kanade, a forward-backward check and a RANSAC fundamental-matrix
+// test between consecutive frames; each feature carries the depth image's value at its pixel.
+// It works on the images alone (RGB CV_8UC3 or mono CV_8UC1, depth CV_32FC1 metres, NaN
+// invalid) and never on ground truth.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "roughlabel/calibration/cost_functions.h"
+
+namespace roughlabel::calibration {
+
+struct FeatureTrackerOptions {
+  int max_features = 300;
+  double quality_level = 0.01;
+  double min_distance_px = 15.0;
+  int block_size = 7;
+  int border_px = 8;
+  int window_px = 21;
+  int pyramid_levels = 3;
+  double forward_backward_px = 1.0;
+  double ransac_threshold_px = 1.0;
+  double ransac_confidence = 0.999;
+  // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
+  double depth_consistency = 0.03;
+  double max_depth_m = 40.0;
+};
+
+struct FeaturePoint {
+  int64_t track_id = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double depth_m = 0.0;  // NaN when invalid
+};
+
+struct TrackedFrame {
+  int index = 0;
+  double stamp_s = 0.0;  // camera clock
+  std::vector<FeaturePoint> points;
+};
+
+struct FeatureTrackerStats {
+  int frames = 0;
+  int64_t detected = 0;
+  int64_t tracked = 0;
+  int64_t rejected_klt = 0;
+  int64_t rejected_forward_backward = 0;
+  int64_t rejected_ransac = 0;
+};
+
+class FeatureTracker {
+ public:
+  explicit FeatureTracker(const FeatureTrackerOptions& options = {});
+  // Tracks the previous frame's features into `image`, drops bad tracks, tops up with new
+  // corners, and returns the frame's features. `depth` may be empty.
+  TrackedFrame Process(const cv::Mat& image, const cv::Mat& depth, double stamp_s, int index);
+  const FeatureTrackerStats& stats() const { return stats_; }
+
+ private:
+  FeatureTrackerOptions options_;
+  FeatureTrackerStats stats_;
+  cv::Mat prev_gray_;
+  std::vector<cv::Point2f> prev_points_;
+  std::vector<int64_t> prev_ids_;
+  int64_t next_id_ = 0;
+};
+
+// Depth at a pixel (nearest), NaN unless its 3x3 neighbourhood is valid and consistent.
+double SampleDepth(const cv::Mat& depth, const Eigen::Vector2d& pixel, double consistency,
+                   double max_depth_m);
+
+// cam_b_from_cam_a from the features of `a` with depth and their pixels in `b` (PnP with
+// RANSAC). False when fewer than `min_inliers` agree.
+bool RelativeCameraPose(const TrackedFrame& a, const TrackedFrame& b, const PinholeCamera& camera,
+                        Eigen::Isometry3d* cam_b_from_cam_a, int* num_inliers,
+                        int min_inliers = 15);
+
+// The robot's yaw increment θ_b - θ_a implied by a camera motion, given robot_from_cam's
+// rotation: robot_b_from_robot_a = R_rc C R_rc^T = Rz(-(θ_b - θ_a)).
+double RobotYawIncrement(const Eigen::Matrix3d& cam_b_from_cam_a,
+                         const Eigen::Matrix3d& robot_from_cam);
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,31 @@
+// Keyframe selection (SPEC §8): a new keyframe once the robot has moved or turned enough since
+// the last one (or after a maximum interval), capped so that a long session stays a problem
+// Ceres solves quickly; and the feature tracks restricted to the keyframes.
+#pragma once
+
+#include <vector>
+
+#include "roughlabel/calibration/calibrator.h"
+#include "roughlabel/calibration/features.h"
+#include "roughlabel/calibration/propagation.h"
+
+namespace roughlabel::calibration {
+
+struct KeyframeOptions {
+  double min_distance_m = 0.5;
+  double min_rotation_rad = 0.05;
+  double max_interval_s = 0.5;
+  int max_keyframes = 400;
+};
+
+// Indices into `stamps_s` (camera clock) of the keyframes; motion measured by dead reckoning
+// at stamp + time_offset_s.
+std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const DeadReckoningTable& dr,
+                                 double time_offset_s, const KeyframeOptions& options);
+
+// Tracks seen in at least two keyframes, in track-id order, with keyframe indices 0..K-1 into
+// `keyframes`.
+std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
+                                     const std::vector<int>& keyframes);
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,103 @@
+// Dead reckoning (thesis eq. 4.1, SPEC §4) written for the calibration's own use: a table of
+// planar poses at the IMU stamps, and a pose at any (possibly Ceres-Jet) time obtained by
+// running eq. 4.1 over the part of the sample interval that contains it. Because the time may
+// be a Jet, d(pose)/d(time) = (v cos θ, v sin θ, ω) flows into the Jacobians, which is what
+// gives the camera-IMU time offset a derivative (SPEC §8).
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "roughlabel/core/sensor_data.h"
+
+namespace roughlabel::calibration {
+
+// Speed and yaw rate on the IMU clock: v interpolated to the IMU stamps, ω the yaw rate in
+// the robot frame ((R_robot_from_imu * gyro)_z, SPEC §4).
+struct MotionSample {
+  double t_s = 0.0;
+  double speed_mps = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+
+// The value of a double or a Ceres Jet (its scalar part).
+inline double ScalarValue(double x) { return x; }
+template <typename J, int N>
+double ScalarValue(const ceres::Jet<J, N>& x) {
+  return x.a;
+}
+
+// Eq. 4.1 from (0, 0, 0) at the first sample; sample i's speed and yaw rate drive the
+// interval [t_i, t_{i+1}].
+class DeadReckoningTable {
+ public:
+  DeadReckoningTable() = default;
+  explicit DeadReckoningTable(const std::vector<MotionSample>& motion);
+
+  bool empty() const { return poses_.size() < 2; }
+  const std::vector<MotionSample>& motion() const { return motion_; }
+  const Path& poses() const { return poses_; }
+  double start_s() const { return poses_.front().t_s; }
+  double end_s() const { return poses_.back().t_s; }
+
+  // Index i of the interval [t_i, t_{i+1}) containing t, clamped to the table (times outside
+  // it extrapolate with the first/last sample's speed and yaw rate).
+  int IntervalIndex(double t_s) const;
+
+  // Pose at time t (eq. 4.1 over a partial step: θ_i + ωdt/2 for the heading of the chord).
+  template <typename T>
+  void PoseAt(const T& t_s, T* x_m, T* y_m, T* theta_rad) const {
+    const int i = IntervalIndex(ScalarValue(t_s));
+    const PathSample& p = poses_[i];
+    const MotionSample& m = motion_[i];
+    const T dt = t_s - p.t_s;
+    const T theta_mid = p.theta_rad + 0.5 * m.yaw_rate_radps * dt;
+    *x_m = p.x_m + m.speed_mps * cos(theta_mid) * dt;
+    *y_m = p.y_m + m.speed_mps * sin(theta_mid) * dt;
+    *theta_rad = p.theta_rad + m.yaw_rate_radps * dt;
+  }
+  PathSample PoseAt(double t_s) const {
+    PathSample s;
+    s.t_s = t_s;
+    PoseAt(t_s, &s.x_m, &s.y_m, &s.theta_rad);
+    return s;
+  }
+  // The measured speed and yaw rate at time t (of the interval containing it).
+  const MotionSample& MotionAt(double t_s) const { return motion_[IntervalIndex(t_s)]; }
+
+ private:
+  std::vector<MotionSample> motion_;
+  Path poses_;
+};
+
+// Relative planar pose of b in a's frame: (dx, dy, dθ), both poses in one frame.
+template <typename T>
+void RelativePose(const T& xa, const T& ya, const T& tha, const T& xb, const T& yb, const T& thb,
+                  T* dx, T* dy, T* dth) {
+  const T c = cos(tha), s = sin(tha);
+  const T ex = xb - xa, ey = yb - ya;
+  *dx = c * ex + s * ey;
+  *dy = -s * ex + c * ey;
+  *dth = thb - tha;
+}
+
+// Pose a composed with the increment (dx, dy, dθ) expressed in a's frame.
+template <typename T>
+void ComposePose(const T& xa, const T& ya, const T& tha, const T& dx, const T& dy, const T& dth,
+                 T* x, T* y, T* th) {
+  const T c = cos(tha), s = sin(tha);
+  *x = xa + c * dx - s * dy;
+  *y = ya + s * dx + c * dy;
+  *th = tha + dth;
+}
+
+// Builds motion samples on the IMU stamps: speed linearly interpolated from `speed` (held at
+// the ends), yaw rate (R_robot_from_imu * gyro)_z (SPEC §4).
+std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
+                                            const std::vector<SpeedSample>& speed,
+                                            const Eigen::Matrix3d& robot_from_imu_rotation);
+
+}  // namespace roughlabel::calibration

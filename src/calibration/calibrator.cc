@@ -1,0 +1,441 @@
+#include "roughlabel/calibration/calibrator.h"
+
+#include <ceres/covariance.h>
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace roughlabel::calibration {
+
+ceres::Manifold* NewRigManifold() {
+  return new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>();
+}
+
+namespace {
+
+struct VisualResidual {
+  ceres::ResidualBlockId id = nullptr;
+  ceres::CostFunction* cost = nullptr;  // owned by the problem
+  std::vector<double*> params;
+  bool is_depth = false;
+  double sigma = 1.0;  // to turn the whitened residual back into px or m
+  int track = 0;
+};
+
+// Un-whitened error (px or m) of one residual block at the current parameters.
+double BlockError(const VisualResidual& r) {
+  double res[2] = {0, 0};
+  if (!r.cost->Evaluate(r.params.data(), res, nullptr)) return 1e9;
+  const double e2 = r.is_depth ? res[0] * res[0] : res[0] * res[0] + res[1] * res[1];
+  return std::sqrt(e2) * r.sigma;
+}
+
+void RmsErrors(const std::vector<VisualResidual>& blocks, double* rms_px, double* rms_m) {
+  double sp = 0, sm = 0;
+  int np = 0, nm = 0;
+  for (const VisualResidual& r : blocks) {
+    if (r.id == nullptr) continue;
+    const double e = BlockError(r);
+    if (r.is_depth) {
+      sm += e * e;
+      ++nm;
+    } else {
+      sp += e * e;
+      ++np;
+    }
+  }
+  *rms_px = np > 0 ? std::sqrt(sp / np) : 0.0;
+  *rms_m = nm > 0 ? std::sqrt(sm / nm) : 0.0;
+}
+
+ceres::LossFunction* MakeLoss(const CalibrationOptions& o) {
+  switch (o.loss) {
+    case RobustLoss::kHuber:
+      return new ceres::HuberLoss(o.loss_scale);
+    case RobustLoss::kCauchy:
+      return new ceres::CauchyLoss(o.loss_scale);
+    case RobustLoss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
+double Seconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+}  // namespace
+
+StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
+                                      const CalibrationOptions& options) {
+  const int num_kf = static_cast<int>(problem.keyframe_stamps_s.size());
+  if (num_kf < 3) {
+    return Status::Error("calibration needs at least 3 keyframes, got " + std::to_string(num_kf) +
+                         ": record a longer session or lower the keyframe spacing");
+  }
+  if (problem.motion.size() < 2) {
+    return Status::Error("calibration needs IMU and odometry samples; none were given");
+  }
+  if (!(problem.camera.fx > 0 && problem.camera.fy > 0)) {
+    return Status::Error("calibration needs camera intrinsics (fx, fy > 0)");
+  }
+  const Rig& rig0 = problem.initial_rig;
+  const DeadReckoningTable dr(problem.motion);
+  const double offset0 = rig0.time_offset_s;
+  const double offset_prior =
+      std::isnan(problem.prior_time_offset_s) ? offset0 : problem.prior_time_offset_s;
+
+  // --- Variables, initialised from dead reckoning and the initial rig. ---
+  std::vector<double> kf_time(num_kf);
+  std::vector<std::array<double, 3>> poses(num_kf);
+  for (int k = 0; k < num_kf; ++k) {
+    kf_time[k] = problem.keyframe_stamps_s[k] + offset0;
+    const PathSample p = dr.PoseAt(kf_time[k]);
+    poses[k] = {p.x_m, p.y_m, p.theta_rad};
+  }
+  const Eigen::Isometry3d robot_from_cam0 = rig0.cam_from_robot.inverse();
+  const Eigen::Quaterniond q0(robot_from_cam0.rotation());
+  std::array<double, 7> rig = {q0.x(),
+                               q0.y(),
+                               q0.z(),
+                               q0.w(),
+                               robot_from_cam0.translation().x(),
+                               robot_from_cam0.translation().y(),
+                               robot_from_cam0.translation().z()};
+  double offset = offset0;
+  std::array<double, 2> motion = {1.0, 0.0};
+
+  const PinholeCamera& cam = problem.camera;
+  std::vector<std::array<double, 3>> landmarks;
+  std::vector<int> landmark_track;
+  landmarks.reserve(problem.tracks.size());
+  for (size_t t = 0; t < problem.tracks.size(); ++t) {
+    const Track& track = problem.tracks[t];
+    if (track.observations.size() < 2) continue;
+    const TrackObservation* first = nullptr;
+    for (const TrackObservation& o : track.observations) {
+      if (std::isfinite(o.depth_m) && o.depth_m > 0) {
+        first = &o;
+        break;
+      }
+    }
+    if (first == nullptr) continue;  // no depth anywhere: cannot be initialised
+    if (first->keyframe < 0 || first->keyframe >= num_kf) {
+      return Status::Error("track " + std::to_string(t) + " refers to keyframe " +
+                           std::to_string(first->keyframe) + " of " + std::to_string(num_kf));
+    }
+    const double z = first->depth_m;
+    const Eigen::Vector3d pc((first->pixel.x() - cam.cx - cam.tx) / cam.fx * z,
+                             (first->pixel.y() - cam.cy - cam.ty) / cam.fy * z, z);
+    const Eigen::Vector3d pr = robot_from_cam0 * pc;
+    const auto& pose = poses[first->keyframe];
+    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+    landmarks.push_back(
+        {pose[0] + c * pr.x() - s * pr.y(), pose[1] + s * pr.x() + c * pr.y(), pr.z()});
+    landmark_track.push_back(static_cast<int>(t));
+  }
+  if (landmarks.empty()) {
+    return Status::Error(
+        "no feature track with depth was seen in two keyframes: the images have no trackable "
+        "texture, the depth topic is empty, or the keyframes are too far apart");
+  }
+
+  // --- The problem. ---
+  ceres::Problem::Options problem_options;
+  ceres::Problem pb(problem_options);
+  pb.AddParameterBlock(rig.data(), 7, NewRigManifold());
+  pb.AddParameterBlock(&offset, 1);
+  pb.SetParameterLowerBound(&offset, 0, offset_prior - options.max_time_offset_s);
+  pb.SetParameterUpperBound(&offset, 0, offset_prior + options.max_time_offset_s);
+  pb.AddParameterBlock(motion.data(), 2);
+  if (!options.estimate_speed_scale && !options.estimate_gyro_bias) {
+    pb.SetParameterBlockConstant(motion.data());
+  } else if (!options.estimate_speed_scale || !options.estimate_gyro_bias) {
+    pb.SetManifold(motion.data(),
+                   new ceres::SubsetManifold(2, {options.estimate_speed_scale ? 1 : 0}));
+  }
+  for (auto& p : poses) pb.AddParameterBlock(p.data(), 3);
+
+  std::vector<VisualResidual> visual;
+  int num_obs = 0;
+  for (size_t l = 0; l < landmarks.size(); ++l) {
+    const Track& track = problem.tracks[landmark_track[l]];
+    for (const TrackObservation& o : track.observations) {
+      if (o.keyframe < 0 || o.keyframe >= num_kf) {
+        return Status::Error("track " + std::to_string(landmark_track[l]) + " refers to keyframe " +
+                             std::to_string(o.keyframe) + " of " + std::to_string(num_kf));
+      }
+      FrameTiming timing{&dr, problem.keyframe_stamps_s[o.keyframe], kf_time[o.keyframe]};
+      std::vector<double*> params = {poses[o.keyframe].data(), rig.data(), &offset,
+                                     landmarks[l].data(), motion.data()};
+      VisualResidual r;
+      r.cost = ReprojectionCost::Create(timing, cam, o.pixel, options.pixel_sigma_px);
+      r.params = params;
+      r.sigma = options.pixel_sigma_px;
+      r.track = static_cast<int>(l);
+      r.id = pb.AddResidualBlock(r.cost, MakeLoss(options), params);
+      visual.push_back(r);
+      ++num_obs;
+      if (options.use_depth_factors && std::isfinite(o.depth_m) && o.depth_m > 0) {
+        VisualResidual d;
+        d.sigma = DepthSigma(o.depth_m, options.depth_sigma0_m, options.depth_sigma_per_m2);
+        d.cost = DepthCost::Create(timing, o.depth_m, d.sigma);
+        d.params = params;
+        d.is_depth = true;
+        d.track = static_cast<int>(l);
+        d.id = pb.AddResidualBlock(d.cost, MakeLoss(options), params);
+        visual.push_back(d);
+      }
+    }
+  }
+  // Dead-reckoning factors between consecutive keyframes.
+  for (int k = 0; k + 1 < num_kf; ++k) {
+    const PathSample a = dr.PoseAt(kf_time[k]);
+    const PathSample b = dr.PoseAt(kf_time[k + 1]);
+    DeadReckoningIncrement inc;
+    RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &inc.dx_m, &inc.dy_m,
+                 &inc.dtheta_rad);
+    inc.dt_s = kf_time[k + 1] - kf_time[k];
+    const double dist = std::hypot(inc.dx_m, inc.dy_m);
+    inc.sigma_theta_rad =
+        std::max(options.dr_min_sigma_rad, options.dr_yaw_rate_sigma_radps * inc.dt_s);
+    inc.sigma_along_m = std::max(options.dr_min_sigma_m, options.dr_speed_sigma_mps * inc.dt_s);
+    inc.sigma_across_m = std::max(options.dr_min_sigma_m, 0.5 * dist * inc.sigma_theta_rad);
+    pb.AddResidualBlock(DeadReckoningCost::Create(inc), nullptr, poses[k].data(),
+                        poses[k + 1].data(), motion.data());
+  }
+  // Priors: the rig file's sigmas; the gauge (first keyframe at its dead-reckoned pose).
+  pb.AddResidualBlock(RigPriorCost::Create(q0, robot_from_cam0.translation(),
+                                           rig0.sigmas.rotation_rad, rig0.sigmas.translation_m),
+                      nullptr, rig.data());
+  pb.AddResidualBlock(
+      VectorPriorCost<1>::Create(Eigen::Matrix<double, 1, 1>(offset_prior),
+                                 Eigen::Matrix<double, 1, 1>(rig0.sigmas.time_offset_s)),
+      nullptr, &offset);
+  pb.AddResidualBlock(VectorPriorCost<2>::Create(Eigen::Vector2d(1.0, 0.0),
+                                                 Eigen::Vector2d(options.speed_scale_sigma,
+                                                                 options.gyro_bias_sigma_radps)),
+                      nullptr, motion.data());
+  pb.AddResidualBlock(
+      VectorPriorCost<3>::Create(Eigen::Vector3d(poses[0][0], poses[0][1], poses[0][2]),
+                                 Eigen::Vector3d(1e-4, 1e-4, 1e-5)),
+      nullptr, poses[0].data());
+  if (options.use_ground_plane) {
+    for (const GroundPlaneMeasurement& g : problem.ground_planes) {
+      pb.AddResidualBlock(
+          GroundPlaneCost::Create(g.normal_cam, g.distance_m, rig0.path_height_m,
+                                  options.ground_normal_sigma, options.ground_distance_sigma_m),
+          nullptr, rig.data());
+    }
+  }
+
+  CalibrationResult result;
+  result.num_keyframes = num_kf;
+  result.num_landmarks = static_cast<int>(landmarks.size());
+  result.num_observations = num_obs;
+  RmsErrors(visual, &result.initial_reprojection_rms_px, &result.initial_depth_rms_m);
+
+  // --- Solve (landmarks first in the elimination order: Schur complement). ---
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = std::max(1, options.num_threads);
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-14;
+  // Relative to the norm of all parameters (landmarks tens of metres away): keep it small so
+  // that the calibration blocks themselves converge.
+  so.parameter_tolerance = 1e-14;
+  so.minimizer_progress_to_stdout = options.verbose;
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (auto& l : landmarks) ordering->AddElementToGroup(l.data(), 0);
+  for (auto& p : poses) ordering->AddElementToGroup(p.data(), 1);
+  ordering->AddElementToGroup(rig.data(), 1);
+  ordering->AddElementToGroup(&offset, 1);
+  ordering->AddElementToGroup(motion.data(), 1);
+  so.linear_solver_ordering = ordering;
+
+  const auto t_solve = std::chrono::steady_clock::now();
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &pb, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size());
+  if (options.outlier_threshold_px > 0) {
+    int removed = 0;
+    for (VisualResidual& r : visual) {
+      if (r.is_depth || r.id == nullptr) continue;
+      if (BlockError(r) > options.outlier_threshold_px) {
+        pb.RemoveResidualBlock(r.id);
+        r.id = nullptr;
+        ++removed;
+      }
+    }
+    // A depth factor goes with its reprojection factor.
+    for (size_t i = 0; i + 1 < visual.size(); ++i) {
+      if (!visual[i].is_depth && visual[i].id == nullptr && visual[i + 1].is_depth &&
+          visual[i + 1].id != nullptr && visual[i + 1].params[0] == visual[i].params[0] &&
+          visual[i + 1].params[3] == visual[i].params[3]) {
+        pb.RemoveResidualBlock(visual[i + 1].id);
+        visual[i + 1].id = nullptr;
+      }
+    }
+    result.num_outliers_removed = removed;
+    if (removed > 0) {
+      // Landmarks left without any factor would make the problem singular: hold them.
+      for (auto& l : landmarks) {
+        std::vector<ceres::ResidualBlockId> blocks;
+        pb.GetResidualBlocksForParameterBlock(l.data(), &blocks);
+        if (blocks.empty()) {
+          ordering->Remove(l.data());
+          pb.RemoveParameterBlock(l.data());
+        }
+      }
+      ceres::Solver::Summary second;
+      ceres::Solve(so, &pb, &second);
+      result.iterations += static_cast<int>(second.iterations.size());
+      summary = second;
+    }
+  }
+  result.solve_time_s = Seconds(t_solve);
+  result.termination = ceres::TerminationTypeToString(summary.termination_type) +
+                       std::string(": ") + summary.message;
+  result.brief_report = summary.BriefReport();
+  if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
+    return Status::Error("the calibration solve failed (" + result.termination +
+                         "): check the rig's initial extrinsics and the session's data");
+  }
+  RmsErrors(visual, &result.final_reprojection_rms_px, &result.final_depth_rms_m);
+
+  // --- Results. ---
+  const Eigen::Quaterniond q(rig[3], rig[0], rig[1], rig[2]);
+  Eigen::Isometry3d robot_from_cam = Eigen::Isometry3d::Identity();
+  robot_from_cam.linear() = q.normalized().toRotationMatrix();
+  robot_from_cam.translation() = Eigen::Vector3d(rig[4], rig[5], rig[6]);
+  result.cam_from_robot = robot_from_cam.inverse();
+  result.time_offset_s = offset;
+  result.speed_scale = motion[0];
+  result.gyro_bias_radps = motion[1];
+  for (int k = 0; k < num_kf; ++k) {
+    result.keyframe_poses.push_back({kf_time[k], poses[k][0], poses[k][1], poses[k][2]});
+  }
+
+  // --- Uncertainty and observability. ---
+  const Eigen::AngleAxisd change(q.normalized() * q0.conjugate());
+  const Eigen::Vector3d rot_change = change.angle() * change.axis();
+  const char* rot_names[3] = {"rotation_roll_rad", "rotation_pitch_rad", "rotation_yaw_rad"};
+  const char* pos_names[3] = {"camera_x_m", "camera_y_m", "camera_z_m"};
+  for (int i = 0; i < 3; ++i) {
+    result.parameters.push_back({rot_names[i], rot_change[i], rig0.sigmas.rotation_rad});
+  }
+  for (int i = 0; i < 3; ++i) {
+    result.parameters.push_back({pos_names[i], rig[4 + i], rig0.sigmas.translation_m});
+  }
+  result.parameters.push_back({"time_offset_s", offset, rig0.sigmas.time_offset_s});
+  if (options.estimate_speed_scale) {
+    result.parameters.push_back({"speed_scale", motion[0], options.speed_scale_sigma});
+  }
+  if (options.estimate_gyro_bias) {
+    result.parameters.push_back({"gyro_bias_radps", motion[1], options.gyro_bias_sigma_radps});
+  }
+  if (options.compute_covariance) {
+    const auto t_cov = std::chrono::steady_clock::now();
+    std::vector<std::pair<const double*, const double*>> blocks = {{rig.data(), rig.data()},
+                                                                   {&offset, &offset}};
+    const bool motion_free = options.estimate_speed_scale || options.estimate_gyro_bias;
+    if (motion_free) blocks.push_back({motion.data(), motion.data()});
+    // Sparse QR first (fast on the full problem); when it reports rank deficiency, dense SVD
+    // with the small singular values dropped (survives rank deficiency) if the problem is
+    // small enough for a dense decomposition.
+    ceres::Covariance::Options co;
+    co.num_threads = so.num_threads;
+    co.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    co.algorithm_type = ceres::SPARSE_QR;
+    auto covariance = std::make_unique<ceres::Covariance>(co);
+    bool ok = covariance->Compute(blocks, &pb);
+    std::string method = "SPARSE_QR";
+    if (!ok && pb.NumParameters() <= 3000) {
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      co.min_reciprocal_condition_number = 1e-14;
+      covariance = std::make_unique<ceres::Covariance>(co);
+      ok = covariance->Compute(blocks, &pb);
+      method = "DENSE_SVD";
+    }
+    result.covariance_time_s = Seconds(t_cov);
+    result.covariance_ok = ok;
+    if (!ok) {
+      result.covariance_message =
+          "ceres::Covariance failed (rank-deficient and too large for dense SVD): standard "
+          "deviations are unknown";
+    } else {
+      result.covariance_message = "ceres::Covariance " + method;
+      // Heap buffers sized for the ambient dimension (7x7), of which the tangent (6x6) is used.
+      std::vector<double> c_rig(49, 0.0), c_off(4, 0.0), c_m(9, 0.0);
+      covariance->GetCovarianceBlockInTangentSpace(rig.data(), rig.data(), c_rig.data());
+      covariance->GetCovarianceBlock(&offset, &offset, c_off.data());
+      std::vector<double> sig;
+      for (int i = 0; i < 6; ++i) sig.push_back(std::sqrt(std::max(0.0, c_rig[i * 6 + i])));
+      sig.push_back(std::sqrt(std::max(0.0, c_off[0])));
+      if (motion_free) {
+        covariance->GetCovarianceBlock(motion.data(), motion.data(), c_m.data());
+        if (options.estimate_speed_scale) sig.push_back(std::sqrt(std::max(0.0, c_m[0])));
+        if (options.estimate_gyro_bias) sig.push_back(std::sqrt(std::max(0.0, c_m[3])));
+      }
+      for (size_t i = 0; i < result.parameters.size() && i < sig.size(); ++i) {
+        ParameterEstimate& p = result.parameters[i];
+        p.posterior_sigma = sig[i];
+        p.data_determined = sig[i] < options.data_determined_ratio * p.prior_sigma;
+      }
+    }
+  }
+  return result;
+}
+
+Path CorrectedTrajectory(const std::vector<MotionSample>& motion, const Path& keyframe_poses,
+                         double speed_scale, double gyro_bias_radps) {
+  Path out;
+  if (motion.size() < 2 || keyframe_poses.empty()) return out;
+  const DeadReckoningTable dr(motion);
+  // pose at t propagated from keyframe k with the corrected increments.
+  auto from_keyframe = [&](int k, double t) {
+    const PathSample& kf = keyframe_poses[k];
+    const PathSample a = dr.PoseAt(kf.t_s);
+    const PathSample b = dr.PoseAt(t);
+    double dx, dy, dth;
+    RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &dx, &dy, &dth);
+    const double db = gyro_bias_radps * (t - kf.t_s);
+    const double c = std::cos(-0.5 * db), s = std::sin(-0.5 * db);
+    PathSample p;
+    p.t_s = t;
+    ComposePose(kf.x_m, kf.y_m, kf.theta_rad, speed_scale * (c * dx - s * dy),
+                speed_scale * (s * dx + c * dy), dth - db, &p.x_m, &p.y_m, &p.theta_rad);
+    return p;
+  };
+  const int n = static_cast<int>(keyframe_poses.size());
+  int k = 0;
+  out.reserve(motion.size());
+  for (const MotionSample& m : motion) {
+    const double t = m.t_s;
+    while (k + 1 < n && keyframe_poses[k + 1].t_s <= t) ++k;
+    if (t < keyframe_poses.front().t_s) {
+      out.push_back(from_keyframe(0, t));
+    } else if (k + 1 >= n) {
+      out.push_back(from_keyframe(n - 1, t));
+    } else {
+      const PathSample f = from_keyframe(k, t);
+      const PathSample b = from_keyframe(k + 1, t);
+      const double span = keyframe_poses[k + 1].t_s - keyframe_poses[k].t_s;
+      const double a = span > 0 ? (t - keyframe_poses[k].t_s) / span : 0.0;
+      out.push_back({t, (1 - a) * f.x_m + a * b.x_m, (1 - a) * f.y_m + a * b.y_m,
+                     (1 - a) * f.theta_rad + a * b.theta_rad});
+    }
+  }
+  return out;
+}
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,169 @@
+// The joint solve on synthetic problems with a known answer (SPEC §8).
+#include "roughlabel/calibration/calibrator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "roughlabel/calibration/synthetic.h"
+
+namespace roughlabel::calibration {
+namespace {
+
+double RotationErrorRad(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation() * b.rotation().transpose()).angle();
+}
+Eigen::Vector3d CameraPosition(const Eigen::Isometry3d& cam_from_robot) {
+  return cam_from_robot.inverse().translation();
+}
+const ParameterEstimate& Param(const CalibrationResult& r, const std::string& name) {
+  for (const auto& p : r.parameters)
+    if (p.name == name) return p;
+  ADD_FAILURE() << "no parameter " << name;
+  return r.parameters.front();
+}
+
+// With noise-free data the priors only bias the answer by about (posterior sigma / prior
+// sigma)² times the prior's error; very wide priors make that negligible (the unobservable
+// height is not perturbed here), so the truth must be recovered to 1e-6.
+CalibrationOptions NoiseFreeOptions() {
+  CalibrationOptions o;
+  o.loss = RobustLoss::kNone;
+  o.outlier_threshold_px = 0;
+  o.compute_covariance = false;
+  o.speed_scale_sigma = 1e3;
+  o.gyro_bias_sigma_radps = 1e3;
+  return o;
+}
+void WidenPriors(SyntheticSession* s) { s->problem.initial_rig.sigmas = {1e3, 1e3, 1e3}; }
+
+TEST(CalibratorTest, NoiseFreeProblemRecoversTheTruthTo1e6) {
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.time_offset_s = 0.037;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 1e-6);
+  EXPECT_LT((CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm(),
+            1e-6);
+  EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-6);
+  EXPECT_NEAR(r->speed_scale, 1.0, 1e-6);
+  EXPECT_NEAR(r->gyro_bias_radps, 0.0, 1e-6);
+  EXPECT_LT(r->final_reprojection_rms_px, 1e-4);
+  EXPECT_GT(r->initial_reprojection_rms_px, 5.0);
+  // Keyframe poses: at IMU time stamp + initial offset, the true pose there.
+  ASSERT_EQ(r->keyframe_poses.size(), s.truth_poses_at_keyframes.size());
+  const DeadReckoningTable truth(s.true_motion);
+  for (const PathSample& p : r->keyframe_poses) {
+    const PathSample t = truth.PoseAt(p.t_s);
+    EXPECT_NEAR(p.x_m, t.x_m, 1e-6);
+    EXPECT_NEAR(p.y_m, t.y_m, 1e-6);
+    EXPECT_NEAR(p.theta_rad, t.theta_rad, 1e-6);
+  }
+}
+
+TEST(CalibratorTest, NoiseFreeRecoversSpeedScaleAndGyroBias) {
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.speed_scale = 1.03;
+  so.gyro_bias_radps = 0.002;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_NEAR(r->speed_scale, 1.03, 1e-5);
+  EXPECT_NEAR(r->gyro_bias_radps, 0.002, 1e-5);
+  EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-5);
+  EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 1e-5);
+}
+
+TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedWithIt) {
+  SyntheticOptions so;
+  so.pixel_noise_px = 0.5;
+  so.depth_noise_per_m2 = 0.001;
+  so.perturb_height = true;
+  SyntheticSession s = MakeSyntheticSession(so);
+  CalibrationOptions o;
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r->covariance_ok) << r->covariance_message;
+  EXPECT_FALSE(Param(*r, "camera_z_m").data_determined);
+  EXPECT_NEAR(Param(*r, "camera_z_m").posterior_sigma, s.problem.initial_rig.sigmas.translation_m,
+              0.1 * s.problem.initial_rig.sigmas.translation_m);
+  EXPECT_TRUE(Param(*r, "time_offset_s").data_determined);
+  EXPECT_TRUE(Param(*r, "rotation_yaw_rad").data_determined);
+  EXPECT_TRUE(Param(*r, "rotation_pitch_rad").data_determined);
+  EXPECT_TRUE(Param(*r, "camera_x_m").data_determined);
+  EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-3);
+  EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 0.1 * M_PI / 180);
+  const Eigen::Vector3d e =
+      CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot);
+  EXPECT_LT(e.head<2>().norm(), 0.01);
+
+  so.ground_planes = true;
+  SyntheticSession g = MakeSyntheticSession(so);
+  o.use_ground_plane = true;
+  const auto rg = Calibrate(g.problem, o);
+  ASSERT_TRUE(rg.ok()) << rg.status().message();
+  EXPECT_TRUE(Param(*rg, "camera_z_m").data_determined);
+  const Eigen::Vector3d eg =
+      CameraPosition(rg->cam_from_robot) - CameraPosition(g.truth.cam_from_robot);
+  EXPECT_LT(std::abs(eg.z()), 0.01);
+}
+
+TEST(CalibratorTest, ConstantSpeedAndYawRateLeaveTheOffsetToThePrior) {
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.constant_motion = true;
+  so.pixel_noise_px = 0.5;
+  SyntheticSession s = MakeSyntheticSession(so);
+  CalibrationOptions o;
+  o.estimate_gyro_bias = false;
+  o.estimate_speed_scale = false;
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r->covariance_ok) << r->covariance_message;
+  EXPECT_FALSE(Param(*r, "time_offset_s").data_determined)
+      << Param(*r, "time_offset_s").posterior_sigma;
+}
+
+TEST(CalibratorTest, TooFewKeyframesIsAnError) {
+  SyntheticSession s = MakeSyntheticSession({});
+  s.problem.keyframe_stamps_s.resize(2);
+  const auto r = Calibrate(s.problem, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("at least 3 keyframes"), std::string::npos);
+}
+
+TEST(CalibratorTest, NoTracksIsAnError) {
+  SyntheticSession s = MakeSyntheticSession({});
+  s.problem.tracks.clear();
+  const auto r = Calibrate(s.problem, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("no feature track"), std::string::npos);
+}
+
+TEST(CorrectedTrajectoryTest, PassesThroughKeyframesAndFollowsDeadReckoningBetween) {
+  std::vector<MotionSample> motion;
+  for (int i = 0; i <= 200; ++i) motion.push_back({i * 0.01, 2.0, 0.2});
+  const DeadReckoningTable dr(motion);
+  Path kf = {dr.PoseAt(0.5), dr.PoseAt(1.0), dr.PoseAt(1.5)};
+  kf[1].x_m += 0.1;  // a corrected keyframe
+  const Path out = CorrectedTrajectory(motion, kf, 1.0, 0.0);
+  ASSERT_EQ(out.size(), motion.size());
+  EXPECT_NEAR(out[100].x_m, kf[1].x_m, 1e-9);
+  EXPECT_NEAR(out[50].x_m, kf[0].x_m, 1e-9);
+  EXPECT_NEAR(out[10].x_m, dr.poses()[10].x_m, 1e-9);         // before the first keyframe
+  EXPECT_NEAR(out[75].x_m, dr.poses()[75].x_m + 0.05, 1e-3);  // blended halfway
+  EXPECT_NEAR(out[180].y_m, dr.poses()[180].y_m, 1e-9);       // after the last
+}
+
+}  // namespace
+}  // namespace roughlabel::calibration

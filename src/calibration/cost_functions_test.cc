@@ -1,0 +1,218 @@
+// Every calibration cost function's Jacobian against central numeric differentiation
+// (ceres::GradientChecker), and hand-worked values of the propagation (eq. 4.1).
+#include "roughlabel/calibration/cost_functions.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "roughlabel/calibration/calibrator.h"
+#include "roughlabel/calibration/synthetic.h"
+
+namespace roughlabel::calibration {
+namespace {
+
+// Stated tolerance: relative precision of the Jacobian against central differences.
+constexpr double kJacobianTolerance = 1e-6;
+
+std::vector<MotionSample> TurningMotion() {
+  std::vector<MotionSample> m;
+  for (int i = 0; i <= 400; ++i) {
+    const double t = i * 0.005;
+    m.push_back({10.0 + t, 4.0 + std::sin(t), 0.3 * std::cos(2 * t)});
+  }
+  return m;
+}
+
+void ExpectJacobiansMatch(const ceres::CostFunction* cost,
+                          const std::vector<const ceres::Manifold*>& manifolds,
+                          const std::vector<const double*>& params) {
+  ceres::NumericDiffOptions nd;
+  // Ridders steps must stay inside one IMU interval (the propagation has kinks at samples).
+  nd.ridders_relative_initial_step_size = 1e-3;
+  ceres::GradientChecker checker(cost, &manifolds, nd);
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(params.data(), kJacobianTolerance, &results)) << results.error_log;
+  EXPECT_LT(results.maximum_relative_error, kJacobianTolerance);
+}
+
+struct Fixture {
+  DeadReckoningTable dr{TurningMotion()};
+  std::array<double, 3> pose = {1.0, -2.0, 0.3};
+  std::array<double, 7> rig;
+  double offset = 0.031;
+  std::array<double, 3> landmark;
+  std::array<double, 2> motion = {1.02, 0.003};
+  std::unique_ptr<ceres::Manifold> rig_manifold{NewRigManifold()};
+  Fixture() {
+    const Eigen::Isometry3d rfc = SyntheticCamFromRobot().inverse();
+    const Eigen::Quaterniond q(rfc.rotation());
+    rig = {q.x(),
+           q.y(),
+           q.z(),
+           q.w(),
+           rfc.translation().x(),
+           rfc.translation().y(),
+           rfc.translation().z()};
+    // A point 12 m ahead, 2 m left, on the ground.
+    landmark = {pose[0] + 12 * std::cos(0.3) - 2 * std::sin(0.3),
+                pose[1] + 12 * std::sin(0.3) + 2 * std::cos(0.3), -2.0};
+  }
+  // The frame is at IMU time 10.7425, mid-way between two IMU samples.
+  FrameTiming Timing() const { return {&dr, 10.7115, 10.70}; }
+};
+
+TEST(PropagationTest, DeadReckoningMatchesHandWorkedEquation41) {
+  // v = 1, ω = 0: x = t. v = 2, ω = 1 for one 0.5 s step: θ/2 = 0.25 then x = 2 cos(0.25)·0.5.
+  DeadReckoningTable straight({{0.0, 1.0, 0.0}, {1.0, 1.0, 0.0}, {3.0, 1.0, 0.0}});
+  EXPECT_NEAR(straight.poses()[2].x_m, 3.0, 1e-12);
+  DeadReckoningTable turn({{0.0, 2.0, 1.0}, {0.5, 2.0, 1.0}});
+  EXPECT_NEAR(turn.poses()[1].x_m, std::cos(0.25), 1e-12);
+  EXPECT_NEAR(turn.poses()[1].y_m, std::sin(0.25), 1e-12);
+  EXPECT_NEAR(turn.poses()[1].theta_rad, 0.5, 1e-12);
+  // A partial step is the same formula with the partial dt; end of interval = table value.
+  const PathSample half = turn.PoseAt(0.25);
+  EXPECT_NEAR(half.x_m, 2.0 * std::cos(0.125) * 0.25, 1e-12);
+  EXPECT_NEAR(turn.PoseAt(0.5).x_m, turn.poses()[1].x_m, 1e-12);
+}
+
+TEST(PropagationTest, TimeDerivativeIsSpeedAndYawRate) {
+  DeadReckoningTable dr(TurningMotion());
+  using J = ceres::Jet<double, 1>;
+  J x, y, th;
+  dr.PoseAt(J(10.5012, 0), &x, &y, &th);
+  const MotionSample& m = dr.MotionAt(10.5012);
+  EXPECT_NEAR(th.v[0], m.yaw_rate_radps, 1e-12);
+  EXPECT_NEAR(std::hypot(x.v[0], y.v[0]), m.speed_mps, 1e-3 * m.speed_mps);
+}
+
+TEST(PropagationTest, MotionFromSensorsInterpolatesSpeedAndRotatesGyro) {
+  std::vector<ImuSample> imu(3);
+  for (int i = 0; i < 3; ++i) {
+    imu[i].t_s = i * 0.5;
+    imu[i].gyro_radps = Eigen::Vector3d(0, 0.2, 0);  // IMU y axis = robot z axis below
+  }
+  const std::vector<SpeedSample> speed = {{0.0, 1.0, 0.0}, {1.0, 3.0, 0.0}};
+  Eigen::Matrix3d robot_from_imu;
+  robot_from_imu << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  const auto m = MotionFromSensors(imu, speed, robot_from_imu);
+  ASSERT_EQ(m.size(), 3u);
+  EXPECT_NEAR(m[1].speed_mps, 2.0, 1e-12);
+  EXPECT_NEAR(m[2].speed_mps, 3.0, 1e-12);
+  EXPECT_NEAR(m[0].yaw_rate_radps, 0.2, 1e-12);
+}
+
+TEST(CostFunctionJacobianTest, Reprojection) {
+  Fixture f;
+  const PinholeCamera cam = SyntheticCamera();
+  std::unique_ptr<ceres::CostFunction> cost(
+      ReprojectionCost::Create(f.Timing(), cam, Eigen::Vector2d(500, 400), 1.3));
+  ExpectJacobiansMatch(
+      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr},
+      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()});
+  // The residual depends on the offset (the pose moves along the path).
+  double r0[2], r1[2];
+  const double* p0[] = {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()};
+  ASSERT_TRUE(cost->Evaluate(p0, r0, nullptr));
+  double offset2 = f.offset + 0.01;
+  const double* p1[] = {f.pose.data(), f.rig.data(), &offset2, f.landmark.data(), f.motion.data()};
+  ASSERT_TRUE(cost->Evaluate(p1, r1, nullptr));
+  EXPECT_GT(std::hypot(r1[0] - r0[0], r1[1] - r0[1]), 0.1);
+}
+
+TEST(CostFunctionJacobianTest, ReprojectionRejectsPointsBehindTheCamera) {
+  Fixture f;
+  f.landmark = {f.pose[0] - 10 * std::cos(0.3), f.pose[1] - 10 * std::sin(0.3), -2.0};
+  std::unique_ptr<ceres::CostFunction> cost(
+      ReprojectionCost::Create(f.Timing(), SyntheticCamera(), Eigen::Vector2d(500, 400), 1.0));
+  double r[2];
+  const double* p[] = {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()};
+  EXPECT_FALSE(cost->Evaluate(p, r, nullptr));
+}
+
+TEST(CostFunctionJacobianTest, Depth) {
+  Fixture f;
+  std::unique_ptr<ceres::CostFunction> cost(DepthCost::Create(f.Timing(), 11.0, 0.3));
+  ExpectJacobiansMatch(
+      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr},
+      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()});
+}
+
+TEST(CostFunctionJacobianTest, DepthSigmaGrowsWithZSquared) {
+  EXPECT_DOUBLE_EQ(DepthSigma(10.0, 0.02, 0.003), 0.02 + 0.3);
+  EXPECT_DOUBLE_EQ(DepthSigma(20.0, 0.0, 0.003), 4 * DepthSigma(10.0, 0.0, 0.003));
+}
+
+TEST(CostFunctionJacobianTest, DeadReckoning) {
+  DeadReckoningIncrement inc{0.9, 0.05, 0.03, 0.2, 0.02, 0.01, 0.002};
+  std::unique_ptr<ceres::CostFunction> cost(DeadReckoningCost::Create(inc));
+  std::array<double, 3> a = {1.0, 2.0, 0.4}, b = {1.8, 2.5, 0.45};
+  std::array<double, 2> motion = {0.98, 0.004};
+  ExpectJacobiansMatch(cost.get(), {nullptr, nullptr, nullptr},
+                       {a.data(), b.data(), motion.data()});
+}
+
+TEST(CostFunctionJacobianTest, DeadReckoningIsZeroForTheMeasuredIncrement) {
+  DeadReckoningIncrement inc{0.9, 0.05, 0.03, 0.2, 0.02, 0.01, 0.002};
+  std::unique_ptr<ceres::CostFunction> cost(DeadReckoningCost::Create(inc));
+  std::array<double, 3> a = {1.0, 2.0, 0.4}, b;
+  ComposePose(a[0], a[1], a[2], inc.dx_m, inc.dy_m, inc.dtheta_rad, &b[0], &b[1], &b[2]);
+  std::array<double, 2> motion = {1.0, 0.0};
+  const double* p[] = {a.data(), b.data(), motion.data()};
+  double r[3];
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  for (double x : r) EXPECT_NEAR(x, 0.0, 1e-12);
+}
+
+TEST(CostFunctionJacobianTest, RigPrior) {
+  Fixture f;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized()));
+  std::unique_ptr<ceres::CostFunction> cost(
+      RigPriorCost::Create(q, Eigen::Vector3d(1.4, 0.2, 0.25), 0.03, 0.05));
+  ExpectJacobiansMatch(cost.get(), {f.rig_manifold.get()}, {f.rig.data()});
+  // At its own mean the prior is zero; a 0.03 rad turn about z gives residual 1 in yaw.
+  std::array<double, 7> at = {q.x(), q.y(), q.z(), q.w(), 1.4, 0.2, 0.25};
+  const Eigen::Quaterniond turned = Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitZ()) * q;
+  std::array<double, 7> off = {turned.x(), turned.y(), turned.z(), turned.w(), 1.4, 0.2, 0.30};
+  double r[6];
+  const double* p0[] = {at.data()};
+  ASSERT_TRUE(cost->Evaluate(p0, r, nullptr));
+  for (double x : r) EXPECT_NEAR(x, 0.0, 1e-12);
+  const double* p1[] = {off.data()};
+  ASSERT_TRUE(cost->Evaluate(p1, r, nullptr));
+  EXPECT_NEAR(r[2], 1.0, 1e-9);
+  EXPECT_NEAR(r[5], 1.0, 1e-9);
+}
+
+TEST(CostFunctionJacobianTest, GroundPlane) {
+  Fixture f;
+  std::unique_ptr<ceres::CostFunction> cost(
+      GroundPlaneCost::Create(Eigen::Vector3d(0.01, -0.98, 0.17), 2.3, 2.0, 0.01, 0.02));
+  ExpectJacobiansMatch(cost.get(), {f.rig_manifold.get()}, {f.rig.data()});
+  // The true rig's own plane gives zero residual.
+  const Eigen::Isometry3d cfr = SyntheticCamFromRobot();
+  std::unique_ptr<ceres::CostFunction> exact(
+      GroundPlaneCost::Create(cfr.linear() * Eigen::Vector3d::UnitZ(),
+                              cfr.inverse().translation().z() + 2.0, 2.0, 0.01, 0.02));
+  double r[3];
+  const double* p[] = {f.rig.data()};
+  ASSERT_TRUE(exact->Evaluate(p, r, nullptr));
+  for (double x : r) EXPECT_NEAR(x, 0.0, 1e-12);
+}
+
+TEST(CostFunctionJacobianTest, VectorPrior) {
+  std::unique_ptr<ceres::CostFunction> cost(
+      VectorPriorCost<2>::Create(Eigen::Vector2d(1, 0), Eigen::Vector2d(0.05, 0.01)));
+  std::array<double, 2> x = {1.1, 0.02};
+  ExpectJacobiansMatch(cost.get(), {nullptr}, {x.data()});
+  double r[2];
+  const double* p[] = {x.data()};
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], 2.0, 1e-12);
+  EXPECT_NEAR(r[1], 2.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace roughlabel::calibration

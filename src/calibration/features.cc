@@ -1,0 +1,176 @@
+#include "roughlabel/calibration/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace roughlabel::calibration {
+
+FeatureTracker::FeatureTracker(const FeatureTrackerOptions& options) : options_(options) {}
+
+double SampleDepth(const cv::Mat& depth, const Eigen::Vector2d& pixel, double consistency,
+                   double max_depth_m) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (depth.empty() || depth.type() != CV_32FC1) return nan;
+  const int u = static_cast<int>(std::lround(pixel.x()));
+  const int v = static_cast<int>(std::lround(pixel.y()));
+  if (u < 1 || v < 1 || u >= depth.cols - 1 || v >= depth.rows - 1) return nan;
+  float lo = std::numeric_limits<float>::max(), hi = 0.0f;
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      const float z = depth.at<float>(v + dv, u + du);
+      if (!std::isfinite(z) || z <= 0.0f) return nan;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+  }
+  const double z = depth.at<float>(v, u);
+  if (z > max_depth_m || hi - lo > consistency * z) return nan;
+  return z;
+}
+
+TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth, double stamp_s,
+                                     int index) {
+  cv::Mat gray;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, gray, cv::COLOR_RGB2GRAY);
+  } else {
+    gray = image;
+  }
+  ++stats_.frames;
+  std::vector<cv::Point2f> points;
+  std::vector<int64_t> ids;
+  const cv::Size win(options_.window_px, options_.window_px);
+  if (!prev_gray_.empty() && !prev_points_.empty() && prev_gray_.size() == gray.size()) {
+    std::vector<cv::Point2f> next, back;
+    std::vector<uchar> st, st_back;
+    std::vector<float> err;
+    cv::calcOpticalFlowPyrLK(prev_gray_, gray, prev_points_, next, st, err, win,
+                             options_.pyramid_levels);
+    cv::calcOpticalFlowPyrLK(gray, prev_gray_, next, back, st_back, err, win,
+                             options_.pyramid_levels);
+    std::vector<cv::Point2f> p0, p1;
+    std::vector<int64_t> kept;
+    const float b = static_cast<float>(options_.border_px);
+    for (size_t i = 0; i < next.size(); ++i) {
+      if (!st[i] || next[i].x < b || next[i].y < b || next[i].x > gray.cols - 1 - b ||
+          next[i].y > gray.rows - 1 - b) {
+        ++stats_.rejected_klt;
+        continue;
+      }
+      const cv::Point2f d = back[i] - prev_points_[i];
+      if (!st_back[i] || std::hypot(d.x, d.y) > options_.forward_backward_px) {
+        ++stats_.rejected_forward_backward;
+        continue;
+      }
+      p0.push_back(prev_points_[i]);
+      p1.push_back(next[i]);
+      kept.push_back(prev_ids_[i]);
+    }
+    std::vector<uchar> inlier(p1.size(), 1);
+    if (p1.size() >= 12) {
+      cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, options_.ransac_threshold_px,
+                             options_.ransac_confidence, inlier);
+      if (inlier.size() != p1.size()) inlier.assign(p1.size(), 1);  // degenerate: keep all
+    }
+    for (size_t i = 0; i < p1.size(); ++i) {
+      if (!inlier[i]) {
+        ++stats_.rejected_ransac;
+        continue;
+      }
+      points.push_back(p1[i]);
+      ids.push_back(kept[i]);
+    }
+    stats_.tracked += static_cast<int64_t>(points.size());
+  }
+  // Top up with new corners away from the existing ones.
+  const int want = options_.max_features - static_cast<int>(points.size());
+  if (want > options_.max_features / 5) {
+    cv::Mat mask(gray.size(), CV_8UC1, cv::Scalar(0));
+    const int b = options_.border_px;
+    mask(cv::Rect(b, b, gray.cols - 2 * b, gray.rows - 2 * b)).setTo(255);
+    for (const cv::Point2f& p : points) {
+      cv::circle(mask, p, static_cast<int>(options_.min_distance_px), cv::Scalar(0), -1);
+    }
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(gray, corners, want, options_.quality_level, options_.min_distance_px,
+                            mask, options_.block_size);
+    for (const cv::Point2f& c : corners) {
+      points.push_back(c);
+      ids.push_back(next_id_++);
+    }
+    stats_.detected += static_cast<int64_t>(corners.size());
+  }
+  TrackedFrame frame;
+  frame.index = index;
+  frame.stamp_s = stamp_s;
+  frame.points.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    FeaturePoint f;
+    f.track_id = ids[i];
+    f.pixel = Eigen::Vector2d(points[i].x, points[i].y);
+    f.depth_m = SampleDepth(depth, f.pixel, options_.depth_consistency, options_.max_depth_m);
+    frame.points.push_back(f);
+  }
+  prev_gray_ = gray.clone();
+  prev_points_ = std::move(points);
+  prev_ids_ = std::move(ids);
+  return frame;
+}
+
+bool RelativeCameraPose(const TrackedFrame& a, const TrackedFrame& b, const PinholeCamera& camera,
+                        Eigen::Isometry3d* cam_b_from_cam_a, int* num_inliers, int min_inliers) {
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  size_t j = 0;
+  // Both frames list features in increasing track-id order of creation; match by id.
+  std::vector<std::pair<int64_t, size_t>> idx_b;
+  idx_b.reserve(b.points.size());
+  for (size_t i = 0; i < b.points.size(); ++i) idx_b.push_back({b.points[i].track_id, i});
+  std::sort(idx_b.begin(), idx_b.end());
+  for (const FeaturePoint& p : a.points) {
+    if (!std::isfinite(p.depth_m)) continue;
+    const auto it =
+        std::lower_bound(idx_b.begin(), idx_b.end(), std::make_pair(p.track_id, size_t{0}));
+    if (it == idx_b.end() || it->first != p.track_id) continue;
+    const FeaturePoint& q = b.points[it->second];
+    const double z = p.depth_m;
+    object.emplace_back(static_cast<float>((p.pixel.x() - camera.cx) / camera.fx * z),
+                        static_cast<float>((p.pixel.y() - camera.cy) / camera.fy * z),
+                        static_cast<float>(z));
+    image.emplace_back(static_cast<float>(q.pixel.x()), static_cast<float>(q.pixel.y()));
+    ++j;
+  }
+  *num_inliers = 0;
+  if (static_cast<int>(object.size()) < min_inliers) return false;
+  cv::Mat K = (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 100, 2.0f, 0.999,
+                          inliers, cv::SOLVEPNP_ITERATIVE)) {
+    return false;
+  }
+  *num_inliers = static_cast<int>(inliers.size());
+  if (*num_inliers < min_inliers) return false;
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Matrix3d Re;
+  cv::cv2eigen(R, Re);
+  cam_b_from_cam_a->setIdentity();
+  cam_b_from_cam_a->linear() = Re;
+  cam_b_from_cam_a->translation() =
+      Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+  return true;
+}
+
+double RobotYawIncrement(const Eigen::Matrix3d& cam_b_from_cam_a,
+                         const Eigen::Matrix3d& robot_from_cam) {
+  const Eigen::Matrix3d M = robot_from_cam * cam_b_from_cam_a * robot_from_cam.transpose();
+  return -std::atan2(M(1, 0), M(0, 0));
+}
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,174 @@
+// Front end (KLT tracking, depth sampling, relative pose), coarse time-offset search,
+// keyframes and the ground-plane fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "roughlabel/calibration/features.h"
+#include "roughlabel/calibration/ground_plane.h"
+#include "roughlabel/calibration/keyframes.h"
+#include "roughlabel/calibration/synthetic.h"
+#include "roughlabel/calibration/time_offset_search.h"
+
+namespace roughlabel::calibration {
+namespace {
+
+cv::Mat Texture(int w, int h, uint64_t seed) {
+  cv::Mat small(h / 8, w / 8, CV_8UC1);
+  std::mt19937_64 gen(seed);
+  for (int v = 0; v < small.rows; ++v)
+    for (int u = 0; u < small.cols; ++u) small.at<uchar>(v, u) = static_cast<uchar>(gen() % 256);
+  cv::Mat big;
+  cv::resize(small, big, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
+  cv::GaussianBlur(big, big, cv::Size(5, 5), 1.5);
+  cv::Mat rgb;
+  cv::cvtColor(big, rgb, cv::COLOR_GRAY2RGB);
+  return rgb;
+}
+
+TEST(FeatureTrackerTest, TracksAShiftAndKeepsTrackIds) {
+  const cv::Mat a = Texture(640, 480, 3);
+  cv::Mat b;
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 3.0, 0, 1, 2.0);
+  cv::warpAffine(a, b, shift, a.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+  cv::Mat depth(a.size(), CV_32FC1, cv::Scalar(5.0f));
+  FeatureTracker tracker;
+  const TrackedFrame fa = tracker.Process(a, depth, 0.0, 0);
+  ASSERT_GT(fa.points.size(), 100u);
+  const TrackedFrame fb = tracker.Process(b, depth, 0.1, 1);
+  int matched = 0;
+  for (const FeaturePoint& q : fb.points) {
+    for (const FeaturePoint& p : fa.points) {
+      if (p.track_id != q.track_id) continue;
+      ++matched;
+      EXPECT_NEAR(q.pixel.x() - p.pixel.x(), 3.0, 0.2);
+      EXPECT_NEAR(q.pixel.y() - p.pixel.y(), 2.0, 0.2);
+      EXPECT_NEAR(q.depth_m, 5.0, 1e-6);
+    }
+  }
+  EXPECT_GT(matched, 0.8 * fa.points.size());
+  EXPECT_EQ(tracker.stats().frames, 2);
+}
+
+TEST(FeatureTrackerTest, DepthIsNanWhereInvalidOrInconsistent) {
+  cv::Mat depth(20, 20, CV_32FC1, cv::Scalar(4.0f));
+  depth.at<float>(10, 10) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(5, 6) = 8.0f;  // a depth edge next to (5, 5)
+  EXPECT_TRUE(std::isnan(SampleDepth(depth, {10, 10}, 0.03, 40)));
+  EXPECT_TRUE(std::isnan(SampleDepth(depth, {11, 11}, 0.03, 40)));
+  EXPECT_TRUE(std::isnan(SampleDepth(depth, {5, 5}, 0.03, 40)));
+  EXPECT_DOUBLE_EQ(SampleDepth(depth, {15, 15}, 0.03, 40), 4.0);
+  EXPECT_TRUE(std::isnan(SampleDepth(depth, {15, 15}, 0.03, 3.0)));  // beyond max range
+  EXPECT_TRUE(std::isnan(SampleDepth(cv::Mat(), {15, 15}, 0.03, 40)));
+}
+
+TEST(RelativePoseTest, RobotYawIncrementHasTheRobotSign) {
+  // The robot turns left (+ψ about z): robot_b_from_robot_a rotation = Rz(-ψ).
+  const double psi = 0.07;
+  const Eigen::Isometry3d cfr = SyntheticCamFromRobot();
+  const Eigen::Matrix3d rb_from_ra = Eigen::AngleAxisd(-psi, Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Matrix3d cb_from_ca = cfr.linear() * rb_from_ra * cfr.linear().transpose();
+  EXPECT_NEAR(RobotYawIncrement(cb_from_ca, cfr.linear().transpose()), psi, 1e-12);
+}
+
+TEST(RelativePoseTest, PnpRecoversTheCameraMotionOfSyntheticFrames) {
+  SyntheticOptions so;
+  so.duration_s = 4;
+  const SyntheticSession s = MakeSyntheticSession(so);
+  TrackedFrame a, b;
+  for (size_t t = 0; t < s.problem.tracks.size(); ++t) {
+    for (const TrackObservation& o : s.problem.tracks[t].observations) {
+      TrackedFrame* f = o.keyframe == 5 ? &a : (o.keyframe == 6 ? &b : nullptr);
+      if (f) f->points.push_back({static_cast<int64_t>(t), o.pixel, o.depth_m});
+    }
+  }
+  Eigen::Isometry3d rel;
+  int inliers = 0;
+  ASSERT_TRUE(RelativeCameraPose(a, b, s.problem.camera, &rel, &inliers));
+  const PathSample pa = s.truth_poses_at_keyframes[5], pb = s.truth_poses_at_keyframes[6];
+  const double yaw = RobotYawIncrement(rel.rotation(), s.truth.cam_from_robot.inverse().rotation());
+  EXPECT_NEAR(yaw, pb.theta_rad - pa.theta_rad, 1e-4);
+}
+
+std::vector<MotionSample> Wiggle(bool turns) {
+  std::vector<MotionSample> m;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * 0.005;
+    m.push_back({t, 5.0, turns ? 0.3 * std::sin(0.9 * t) + 0.1 * std::sin(2.3 * t) : 0.0});
+  }
+  return m;
+}
+
+TEST(TimeOffsetSearchTest, FindsTheOffsetFromImageYawIncrements) {
+  const DeadReckoningTable dr(Wiggle(true));
+  const double truth = 0.043;
+  std::vector<ImageYawIncrement> yaw;
+  for (double t = 1.0; t < 18.0; t += 0.1) {
+    yaw.push_back(
+        {t, t + 0.1, dr.PoseAt(t + 0.1 + truth).theta_rad - dr.PoseAt(t + truth).theta_rad});
+  }
+  const auto r = CoarseTimeOffsetSearch(yaw, dr, {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_NEAR(r->time_offset_s, truth, 1e-3);
+  EXPECT_GT(r->correlation, 0.99);
+}
+
+TEST(TimeOffsetSearchTest, RefusesASessionWithoutTurns) {
+  const DeadReckoningTable dr(Wiggle(false));
+  std::vector<ImageYawIncrement> yaw;
+  for (double t = 1.0; t < 18.0; t += 0.1) yaw.push_back({t, t + 0.1, 0.0});
+  const auto r = CoarseTimeOffsetSearch(yaw, dr, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("no turns"), std::string::npos);
+  const auto few = CoarseTimeOffsetSearch({}, dr, {});
+  ASSERT_FALSE(few.ok());
+  EXPECT_NE(few.status().message().find("too short"), std::string::npos);
+}
+
+TEST(KeyframeTest, SpacingAndCap) {
+  const DeadReckoningTable dr(Wiggle(true));  // 5 m/s
+  std::vector<double> stamps;
+  for (int k = 0; k < 150; ++k) stamps.push_back(1.0 + 0.1 * k);  // 0.5 m apart
+  KeyframeOptions o;
+  o.min_distance_m = 0.9;  // every second frame
+  o.min_rotation_rad = 10.0;
+  o.max_interval_s = 10.0;
+  const auto kf = SelectKeyframes(stamps, dr, 0.0, o);
+  ASSERT_GT(kf.size(), 70u);
+  EXPECT_EQ(kf[1] - kf[0], 2);
+  o.max_keyframes = 10;
+  EXPECT_EQ(SelectKeyframes(stamps, dr, 0.0, o).size(), 10u);
+  // Tracks restricted to keyframes, only those seen twice.
+  std::vector<TrackedFrame> frames(3);
+  frames[0].points = {{1, {1, 1}, 2.0}, {2, {2, 2}, 2.0}};
+  frames[1].points = {{1, {1, 2}, 2.0}};
+  frames[2].points = {{1, {1, 3}, 2.0}, {2, {2, 3}, 2.0}};
+  const auto tracks = TracksAtKeyframes(frames, {0, 1});
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].observations[1].keyframe, 1);
+}
+
+TEST(GroundPlaneTest, FitsThePlaneOfASyntheticDepthImage) {
+  const PinholeCamera cam = SyntheticCamera();
+  const Eigen::Isometry3d cfr = SyntheticCamFromRobot();
+  const Eigen::Vector3d n = cfr.linear() * Eigen::Vector3d::UnitZ();
+  const double d = cfr.inverse().translation().z() + 2.0;
+  cv::Mat depth(cam.height, cam.width, CV_32FC1, cv::Scalar(std::nanf("")));
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d ray((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+      const double z = -d / n.dot(ray);  // n·(z ray) + d = 0
+      if (z > 0 && z < 40) depth.at<float>(v, u) = static_cast<float>(z);
+    }
+  }
+  const auto g = FitGroundPlane(depth, cam, {});
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NEAR(g->distance_m, d, 1e-3);
+  EXPECT_NEAR(g->normal_cam.dot(n), 1.0, 1e-6);
+  EXPECT_FALSE(FitGroundPlane(cv::Mat(), cam, {}).has_value());
+}
+
+}  // namespace
+}  // namespace roughlabel::calibration

@@ -1,0 +1,54 @@
+#include "roughlabel/calibration/keyframes.h"
+
+#include <cmath>
+#include <map>
+
+namespace roughlabel::calibration {
+
+std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const DeadReckoningTable& dr,
+                                 double time_offset_s, const KeyframeOptions& options) {
+  std::vector<int> kf;
+  if (stamps_s.empty() || dr.empty()) return kf;
+  PathSample last;
+  for (size_t i = 0; i < stamps_s.size(); ++i) {
+    const PathSample p = dr.PoseAt(stamps_s[i] + time_offset_s);
+    const bool take = kf.empty() ||
+                      std::hypot(p.x_m - last.x_m, p.y_m - last.y_m) >= options.min_distance_m ||
+                      std::abs(p.theta_rad - last.theta_rad) >= options.min_rotation_rad ||
+                      stamps_s[i] - stamps_s[kf.back()] >= options.max_interval_s - 1e-9;
+    if (take) {
+      kf.push_back(static_cast<int>(i));
+      last = p;
+    }
+  }
+  if (options.max_keyframes > 1 && static_cast<int>(kf.size()) > options.max_keyframes) {
+    std::vector<int> thinned;
+    const double step = (kf.size() - 1.0) / (options.max_keyframes - 1.0);
+    for (int j = 0; j < options.max_keyframes; ++j) {
+      thinned.push_back(kf[static_cast<size_t>(std::lround(j * step))]);
+    }
+    kf = thinned;
+  }
+  return kf;
+}
+
+std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
+                                     const std::vector<int>& keyframes) {
+  std::map<int64_t, Track> by_id;
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    for (const FeaturePoint& p : frames[keyframes[k]].points) {
+      TrackObservation o;
+      o.keyframe = static_cast<int>(k);
+      o.pixel = p.pixel;
+      o.depth_m = p.depth_m;
+      by_id[p.track_id].observations.push_back(o);
+    }
+  }
+  std::vector<Track> tracks;
+  for (auto& [id, t] : by_id) {
+    if (t.observations.size() >= 2) tracks.push_back(std::move(t));
+  }
+  return tracks;
+}
+
+}  // namespace roughlabel::calibration

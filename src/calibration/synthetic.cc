@@ -1,0 +1,142 @@
+#include "roughlabel/calibration/synthetic.h"
+
+#include <cmath>
+#include <random>
+
+namespace roughlabel::calibration {
+namespace {
+
+// Deterministic uniform / normal from mt19937_64 (no std::*_distribution: byte-stable).
+class Rng {
+ public:
+  explicit Rng(uint64_t seed) : gen_(seed) {}
+  double Uniform() { return (gen_() >> 11) * (1.0 / 9007199254740992.0); }
+  double Uniform(double a, double b) { return a + (b - a) * Uniform(); }
+  double Normal() {
+    const double u1 = std::max(Uniform(), 1e-300), u2 = Uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+}  // namespace
+
+PinholeCamera SyntheticCamera() {
+  PinholeCamera c;
+  c.fx = c.fy = 600.0;
+  c.cx = 511.5;
+  c.cy = 271.5;
+  c.width = 1024;
+  c.height = 544;
+  return c;
+}
+
+Eigen::Isometry3d SyntheticCamFromRobot() {
+  Eigen::Isometry3d robot_from_cam = Eigen::Isometry3d::Identity();
+  const Eigen::Matrix3d pitch =
+      Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  robot_from_cam.linear() = pitch * RobotFromOpticalRotation();
+  robot_from_cam.translation() = Eigen::Vector3d(1.5, 0.1, 0.3);
+  return robot_from_cam.inverse();
+}
+
+SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
+  Rng rng(o.seed);
+  SyntheticSession s;
+  const PinholeCamera cam = SyntheticCamera();
+  s.truth.cam_from_robot = SyntheticCamFromRobot();
+  s.truth.time_offset_s = o.time_offset_s;
+  s.truth.path_height_m = 2.0;
+  s.truth.camera.fx = cam.fx;
+  s.truth.camera.fy = cam.fy;
+  s.truth.camera.cx = cam.cx;
+  s.truth.camera.cy = cam.cy;
+
+  // True motion: speed changes and turns both ways; seed shifts the phases.
+  const double ph1 = rng.Uniform(0, 2 * M_PI), ph2 = rng.Uniform(0, 2 * M_PI);
+  const int n_imu = static_cast<int>(o.duration_s * o.imu_rate_hz) + 1;
+  std::vector<MotionSample> truth_motion, measured;
+  for (int i = 0; i < n_imu; ++i) {
+    MotionSample m;
+    m.t_s = 100.0 + i / o.imu_rate_hz;
+    const double t = i / o.imu_rate_hz;
+    m.speed_mps = 5.0 + 2.0 * std::sin(0.7 * t + ph1);
+    m.yaw_rate_radps = 0.25 * std::sin(0.5 * t + ph2) + 0.12 * std::sin(1.3 * t);
+    if (o.constant_motion) {
+      m.speed_mps = 5.0;
+      m.yaw_rate_radps = 0.1;
+    }
+    truth_motion.push_back(m);
+    MotionSample meas = m;
+    meas.speed_mps = m.speed_mps / o.speed_scale;
+    meas.yaw_rate_radps = m.yaw_rate_radps + o.gyro_bias_radps;
+    measured.push_back(meas);
+  }
+  s.true_motion = truth_motion;
+  const DeadReckoningTable truth_dr(truth_motion);
+
+  // Landmarks ahead of the path: on the ground (z = -h, bumps) and some above it.
+  const double h = s.truth.path_height_m;
+  std::vector<Eigen::Vector3d> landmarks;
+  for (int i = 0; i < o.num_landmarks; ++i) {
+    const double t = truth_dr.start_s() + rng.Uniform(0, o.duration_s);
+    const PathSample p = truth_dr.PoseAt(t);
+    const double fwd = rng.Uniform(6.0, 30.0), lat = rng.Uniform(-10.0, 10.0);
+    const double up = rng.Uniform() < 0.7 ? rng.Uniform(-0.1, 0.1) : rng.Uniform(0.0, 3.0);
+    landmarks.emplace_back(p.x_m + std::cos(p.theta_rad) * fwd - std::sin(p.theta_rad) * lat,
+                           p.y_m + std::sin(p.theta_rad) * fwd + std::cos(p.theta_rad) * lat,
+                           -h + up);
+  }
+
+  // Frames: camera clock stamps; a frame stamped t was taken at IMU time t + offset.
+  const Eigen::Isometry3d robot_from_cam = s.truth.cam_from_robot.inverse();
+  const int n_cam = static_cast<int>((o.duration_s - 1.0) * o.camera_rate_hz);
+  s.problem.tracks.assign(landmarks.size(), Track());
+  for (int k = 0; k < n_cam; ++k) {
+    const double stamp = 100.5 + k / o.camera_rate_hz;
+    s.problem.keyframe_stamps_s.push_back(stamp);
+    const PathSample p = truth_dr.PoseAt(stamp + o.time_offset_s);
+    s.truth_poses_at_keyframes.push_back(p);
+    const double c = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
+    for (size_t l = 0; l < landmarks.size(); ++l) {
+      const Eigen::Vector3d& L = landmarks[l];
+      const double ex = L.x() - p.x_m, ey = L.y() - p.y_m;
+      const Eigen::Vector3d pr(c * ex + sn * ey, -sn * ex + c * ey, L.z());
+      const Eigen::Vector3d pc = robot_from_cam.inverse() * pr;
+      if (pc.z() < 1.0 || pc.z() > 40.0) continue;
+      const double u = cam.fx * pc.x() / pc.z() + cam.cx;
+      const double v = cam.fy * pc.y() / pc.z() + cam.cy;
+      if (u < 0 || v < 0 || u > cam.width - 1 || v > cam.height - 1) continue;
+      TrackObservation ob;
+      ob.keyframe = k;
+      ob.pixel =
+          Eigen::Vector2d(u + o.pixel_noise_px * rng.Normal(), v + o.pixel_noise_px * rng.Normal());
+      ob.depth_m = pc.z() + o.depth_noise_per_m2 * pc.z() * pc.z() * rng.Normal();
+      s.problem.tracks[l].observations.push_back(ob);
+    }
+    if (o.ground_planes) {
+      GroundPlaneMeasurement g;
+      g.keyframe = k;
+      g.normal_cam = s.truth.cam_from_robot.linear() * Eigen::Vector3d::UnitZ();
+      g.distance_m = robot_from_cam.translation().z() + h;
+      s.problem.ground_planes.push_back(g);
+    }
+  }
+
+  s.problem.camera = cam;
+  s.problem.motion = measured;
+  Rig initial = s.truth;
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.6, -0.5, 0.8).normalized();
+  Eigen::Isometry3d rfc = robot_from_cam;
+  rfc.linear() = Eigen::AngleAxisd(o.rotation_error_rad, axis).toRotationMatrix() * rfc.linear();
+  rfc.translation() += Eigen::Vector3d(o.position_error_m, -o.position_error_m,
+                                       o.perturb_height ? o.position_error_m : 0.0);
+  initial.cam_from_robot = rfc.inverse();
+  initial.time_offset_s = o.initial_time_offset_s;
+  s.problem.initial_rig = initial;
+  return s;
+}
+
+}  // namespace roughlabel::calibration

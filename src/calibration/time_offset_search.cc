@@ -1,0 +1,88 @@
+#include "roughlabel/calibration/time_offset_search.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace roughlabel::calibration {
+namespace {
+
+double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const size_t n = a.size();
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    ma += a[i];
+    mb += b[i];
+  }
+  ma /= n;
+  mb /= n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return (saa > 0 && sbb > 0) ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+}  // namespace
+
+StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
+    const std::vector<ImageYawIncrement>& image_yaw, const DeadReckoningTable& dr,
+    const TimeOffsetSearchOptions& options) {
+  if (dr.empty()) return Status::Error("time-offset search: no IMU samples");
+  // Only intervals inside the IMU data for every candidate offset.
+  std::vector<ImageYawIncrement> used;
+  std::vector<double> rate;
+  for (const ImageYawIncrement& s : image_yaw) {
+    if (!(s.t1_s > s.t0_s)) continue;
+    if (s.t0_s + options.min_offset_s < dr.start_s() || s.t1_s + options.max_offset_s > dr.end_s())
+      continue;
+    used.push_back(s);
+    rate.push_back(s.dyaw_rad / (s.t1_s - s.t0_s));
+  }
+  TimeOffsetSearchResult r;
+  r.num_samples = static_cast<int>(used.size());
+  if (r.num_samples < options.min_samples) {
+    std::ostringstream m;
+    m << "time-offset search: only " << r.num_samples << " image pairs with a rotation estimate "
+      << "overlap the IMU data (need " << options.min_samples
+      << "): the session is too short or the images have too few tracked features";
+    return Status::Error(m.str());
+  }
+  double mean = 0, var = 0;
+  for (double x : rate) mean += x;
+  mean /= rate.size();
+  for (double x : rate) var += (x - mean) * (x - mean);
+  r.yaw_rate_std_radps = std::sqrt(var / rate.size());
+  if (r.yaw_rate_std_radps < options.min_yaw_rate_std_radps) {
+    std::ostringstream m;
+    m << "time-offset search: the yaw rate seen in the images hardly changes (std "
+      << r.yaw_rate_std_radps << " rad/s < " << options.min_yaw_rate_std_radps
+      << "): the session has no turns, so the time offset and the camera rotation cannot be "
+         "calibrated; record a drive with turns";
+    return Status::Error(m.str());
+  }
+  std::vector<double> image_d(used.size()), gyro_d(used.size());
+  for (size_t i = 0; i < used.size(); ++i) image_d[i] = used[i].dyaw_rad;
+  std::vector<double> offsets, scores;
+  for (double d = options.min_offset_s; d <= options.max_offset_s + 1e-12; d += options.step_s) {
+    for (size_t i = 0; i < used.size(); ++i) {
+      gyro_d[i] = dr.PoseAt(used[i].t1_s + d).theta_rad - dr.PoseAt(used[i].t0_s + d).theta_rad;
+    }
+    offsets.push_back(d);
+    scores.push_back(Pearson(image_d, gyro_d));
+  }
+  size_t best = 0;
+  for (size_t i = 1; i < scores.size(); ++i)
+    if (scores[i] > scores[best]) best = i;
+  r.time_offset_s = offsets[best];
+  r.correlation = scores[best];
+  if (best > 0 && best + 1 < scores.size()) {
+    const double a = scores[best - 1], b = scores[best], c = scores[best + 1];
+    const double den = a - 2 * b + c;
+    if (den < 0) r.time_offset_s += 0.5 * (a - c) / den * options.step_s;
+  }
+  return r;
+}
+
+}  // namespace roughlabel::calibration
