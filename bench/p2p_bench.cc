@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -106,10 +107,21 @@ const Frame& GroundFrame() {
   return frame;
 }
 
-// name -> seconds of each repetition, and the number of queries it covered.
+// name -> wall / process-CPU seconds of each repetition, and the number of queries it covered.
+// The machine this was written on is shared, so single-thread ratios use CPU time (the work
+// done); wall time is printed too and is what the two-thread scaling is about.
 std::map<std::string, std::vector<double>>& Times() {
   static std::map<std::string, std::vector<double>> t;
   return t;
+}
+std::map<std::string, std::vector<double>>& CpuTimes() {
+  static std::map<std::string, std::vector<double>> t;
+  return t;
+}
+double ProcessCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 std::map<std::string, size_t>& Queries() {
   static std::map<std::string, size_t> q;
@@ -119,9 +131,11 @@ std::map<std::string, size_t>& Queries() {
 template <typename F>
 void TimeIt(benchmark::State& state, const std::string& name, size_t queries, F&& work) {
   for (auto _ : state) {
+    const double c0 = ProcessCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     work();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CpuTimes()[name].push_back(ProcessCpuSeconds() - c0);
     state.SetIterationTime(s);
     Times()[name].push_back(s);
   }
@@ -219,27 +233,32 @@ double Median(std::vector<double> v) {
 
 void PrintSummary() {
   const Frame& f = GroundFrame();
-  std::printf("\nCloud: 1024x544 ground frame, %zu labeled points, r = %.2f m, %d reps\n",
+  std::printf("\nCloud: 1024x544 ground frame, %zu labeled points, r = %.2f m, %d reps (medians)\n",
               f.points.size(), kRadius, static_cast<int>(Times().begin()->second.size()));
-  std::map<std::string, double> per_query_us;
+  std::map<std::string, double> wall_us, cpu_us;  // per query
   for (const auto& [name, times] : Times()) {
-    const double med = Median(times);
     const size_t q = Queries()[name];
-    per_query_us[name] = med / q * 1e6;
+    wall_us[name] = Median(times) / q * 1e6;
+    cpu_us[name] = Median(CpuTimes()[name]) / q * 1e6;
     std::printf(
-        "P2P_RESULT %-24s median %.4f s  %8zu queries  %.3f us/query  (full frame %.3f s)\n",
-        name.c_str(), med, q, per_query_us[name], per_query_us[name] * f.points.size() * 1e-6);
+        "P2P_RESULT %-22s queries %7zu  cpu %.3f us/query  wall %.3f us/query  full frame: cpu "
+        "%.3f s wall %.3f s\n",
+        name.c_str(), q, cpu_us[name], wall_us[name], cpu_us[name] * f.points.size() * 1e-6,
+        wall_us[name] * f.points.size() * 1e-6);
   }
-  auto ratio = [&](const std::string& base, const std::string& ours) {
-    if (per_query_us.count(base) && per_query_us.count(ours)) {
-      std::printf("P2P_RATIO %s / %s = %.1fx\n", base.c_str(), ours.c_str(),
-                  per_query_us[base] / per_query_us[ours]);
+  auto ratio = [](std::map<std::string, double>& t, const char* what, const std::string& base,
+                  const std::string& ours) {
+    if (t.count(base) && t.count(ours)) {
+      std::printf("P2P_RATIO %-4s %s / %s = %.1fx\n", what, base.c_str(), ours.c_str(),
+                  t[base] / t[ours]);
     }
   };
-  ratio("pcl_kdtree_normal_1t", "ours_organized_1t");
-  ratio("pcl_kdtree_normal_1t", "ours_unorganized_1t");
-  ratio("ours_organized_1t", "ours_organized_2t");
-  ratio("ours_unorganized_1t", "ours_unorganized_2t");
+  ratio(cpu_us, "cpu", "pcl_kdtree_normal_1t", "ours_organized_1t");
+  ratio(cpu_us, "cpu", "pcl_kdtree_normal_1t", "ours_unorganized_1t");
+  ratio(wall_us, "wall", "pcl_kdtree_normal_1t", "ours_organized_1t");
+  ratio(wall_us, "wall", "pcl_kdtree_normal_1t", "ours_unorganized_1t");
+  ratio(wall_us, "wall", "ours_organized_1t", "ours_organized_2t");
+  ratio(wall_us, "wall", "ours_unorganized_1t", "ours_unorganized_2t");
 }
 
 }  // namespace

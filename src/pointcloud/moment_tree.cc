@@ -4,6 +4,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -31,6 +34,54 @@ inline void BoxDist2(const NodeBox& n, const double q[3], double* near2, double*
 inline bool OutsideWindow(const NodeBox& n, const Query& w) {
   return n.u_hi < w.u_lo || n.u_lo > w.u_hi || n.v_hi < w.v_lo || n.v_lo > w.v_hi;
 }
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ROUGHLABEL_P2P_AVX2 1
+// Sums over the points of [b, e) within r: out = {n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz}.
+// Four points at a time with AVX2 (chosen at run time; no FMA, so every lane rounds exactly
+// like the scalar reference formula). Returns the first index it did not process.
+__attribute__((target("avx2"))) uint32_t AddPointsAvx2(const double* X, const double* Y,
+                                                       const double* Z, uint32_t b, uint32_t e,
+                                                       const double q[3], double r2,
+                                                       double out[10]) {
+  const __m256d qx = _mm256_set1_pd(q[0]), qy = _mm256_set1_pd(q[1]), qz = _mm256_set1_pd(q[2]);
+  const __m256d rr = _mm256_set1_pd(r2), one = _mm256_set1_pd(1.0);
+  __m256d vn = _mm256_setzero_pd(), vx = vn, vy = vn, vz = vn, vxx = vn, vxy = vn, vxz = vn,
+          vyy = vn, vyz = vn, vzz = vn;
+  uint32_t i = b;
+  for (; i + 4 <= e; i += 4) {
+    const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(X + i), qx);
+    const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(Y + i), qy);
+    const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(Z + i), qz);
+    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const __m256d m = _mm256_cmp_pd(d2, rr, _CMP_LE_OQ);
+    const __m256d wx = _mm256_and_pd(m, dx), wy = _mm256_and_pd(m, dy), wz = _mm256_and_pd(m, dz);
+    vn = _mm256_add_pd(vn, _mm256_and_pd(m, one));
+    vx = _mm256_add_pd(vx, wx);
+    vy = _mm256_add_pd(vy, wy);
+    vz = _mm256_add_pd(vz, wz);
+    vxx = _mm256_add_pd(vxx, _mm256_mul_pd(wx, dx));
+    vxy = _mm256_add_pd(vxy, _mm256_mul_pd(wx, dy));
+    vxz = _mm256_add_pd(vxz, _mm256_mul_pd(wx, dz));
+    vyy = _mm256_add_pd(vyy, _mm256_mul_pd(wy, dy));
+    vyz = _mm256_add_pd(vyz, _mm256_mul_pd(wy, dz));
+    vzz = _mm256_add_pd(vzz, _mm256_mul_pd(wz, dz));
+  }
+  const __m256d v[10] = {vn, vx, vy, vz, vxx, vxy, vxz, vyy, vyz, vzz};
+  for (int k = 0; k < 10; ++k) {
+    alignas(32) double lane[4];
+    _mm256_store_pd(lane, v[k]);
+    out[k] += (lane[0] + lane[1]) + (lane[2] + lane[3]);
+  }
+  return i;
+}
+
+bool HasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
 
 struct Moments {
   double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
@@ -69,12 +120,29 @@ struct Moments {
   }
 
   // Adds the points of [b, e) within r (exact test, the reference's formula). Branch-free:
-  // the comparison mask selects the terms; two points at a time with SSE2.
+  // the comparison mask selects the terms; four points at a time with AVX2 where the CPU has
+  // it, then two at a time with SSE2, then one.
   void AddPoints(const SortedCloud& cl, uint32_t b, uint32_t e, const double q[3], double r2) {
     const double* X = cl.x.data();
     const double* Y = cl.y.data();
     const double* Z = cl.z.data();
     uint32_t i = b;
+#if defined(ROUGHLABEL_P2P_AVX2)
+    if (e - b >= 4 && HasAvx2()) {
+      double acc[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+      i = AddPointsAvx2(X, Y, Z, b, e, q, r2, acc);
+      n += acc[0];
+      sx += acc[1];
+      sy += acc[2];
+      sz += acc[3];
+      sxx += acc[4];
+      sxy += acc[5];
+      sxz += acc[6];
+      syy += acc[7];
+      syz += acc[8];
+      szz += acc[9];
+    }
+#endif
 #if defined(__SSE2__)
     const __m128d qx = _mm_set1_pd(q[0]), qy = _mm_set1_pd(q[1]), qz = _mm_set1_pd(q[2]);
     const __m128d rr = _mm_set1_pd(r2), one = _mm_set1_pd(1.0);
@@ -416,39 +484,6 @@ double FinishQuery(const MomentTree& tree, const Query& query, const RoughnessOp
 }
 
 }  // namespace
-
-double EvaluateQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
-                     std::vector<uint32_t>* stack) {
-  const NodeBox* boxes = tree.boxes().data();
-  const NodeMoments* moments = tree.moments().data();
-  const SortedCloud& cloud = tree.cloud();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (cloud.x.empty()) return nan;
-  const double r2 = options.radius_m * options.radius_m;
-  const double q[3] = {query.q[0], query.q[1], query.q[2]};
-
-  // Pass 1: moments about q of every cloud point within r (q itself adds zeros).
-  Moments m;
-  stack->clear();
-  stack->push_back(0);
-  while (!stack->empty()) {
-    const uint32_t id = stack->back();
-    stack->pop_back();
-    const NodeBox& node = boxes[id];
-    if (OutsideWindow(node, query)) continue;
-    double near2, far2;
-    BoxDist2(node, q, &near2, &far2);
-    if (near2 > r2) continue;
-    if (far2 <= r2) {
-      m.AddNode(moments[id], q);
-    } else if (node.child_begin == node.child_end) {
-      m.AddPoints(cloud, node.begin, node.end, q, r2);
-    } else {
-      for (uint32_t c = node.child_begin; c < node.child_end; ++c) stack->push_back(c);
-    }
-  }
-  return FinishQuery(tree, query, options, m, stack);
-}
 
 void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_queries,
                    const RoughnessOptions& options, BlockScratch* scratch, double* out) {

@@ -80,10 +80,6 @@ struct Query {
   int32_t v_lo = std::numeric_limits<int32_t>::min(), v_hi = std::numeric_limits<int32_t>::max();
 };
 
-// Roughness of one query (NaN when there is none). `stack` is scratch space.
-double EvaluateQuery(const MomentTree& tree, const Query& query, const RoughnessOptions& options,
-                     std::vector<uint32_t>* stack);
-
 // Roughness of a block of nearby queries (e.g. one 4x4 pixel tile): the tree is walked once
 // for the block's bounding box; nodes inside every query's sphere are shared, and only the
 // leaves near the spheres' surfaces are tested per query.

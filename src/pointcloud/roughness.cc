@@ -21,7 +21,7 @@ constexpr double kVoxelsPerRadius = 4;  // unorganized: finest voxel = r / 4
 constexpr int kMortonBits3 = 21;        // bits per axis of a 3-D Morton key (63 bits)
 constexpr size_t kChunk = 4;            // query blocks per work item
 constexpr int kPixelBlockShift = 2;     // organized query blocks: 2x2 pixel tiles
-constexpr int kVoxelBlockShift = 3;     // unorganized query blocks: 2x2x2 voxels
+constexpr int kVoxelBlockShift = 0;     // unorganized query blocks: one voxel
 
 uint64_t Spread2(uint64_t x) {  // 16 bits -> every other bit
   x &= 0xffff;

@@ -207,6 +207,19 @@ TEST(RoughnessTest, ParsesModes) {
   EXPECT_NE(ParseP2PMode("Abs").status().message().find("abs, max or mean"), std::string::npos);
 }
 
+TEST(RoughnessTest, EmptyTinyAndHugeClouds) {
+  RoughnessOptions o;
+  EXPECT_TRUE(ComputeRoughness({}, o).empty());
+  EXPECT_TRUE(std::isnan(ComputeRoughness({{1, 2, 3}}, o)[0]));
+  o.num_threads = 0;  // all cores
+  std::vector<Eigen::Vector3d> cloud = Pyramid();
+  for (auto& p : cloud) p += Eigen::Vector3d(3e7, -2e7, 1e6);  // voxel keys must not overflow
+  cloud.emplace_back(-4e7, 5e7, 0);                            // and a very distant point
+  const std::vector<double> v = ComputeRoughness(cloud, o);
+  EXPECT_NEAR(v[4], 0.05, 1e-6);
+  EXPECT_TRUE(std::isnan(v[5]));
+}
+
 // --- unorganized clouds against the reference ------------------------------------------------
 
 TEST(RoughnessReferenceTest, FlatGridWithBorderlineDistances) {
@@ -377,6 +390,21 @@ TEST(OrganizedRoughnessTest, QueryOutsideTheNeighbourMask) {
   fr.neighbor(cv::Rect(0, 14, 48, 22)).setTo(1);
   fr.neighbor(cv::Rect(10, 21, 5, 1)).setTo(0);  // some queries are not cloud points
   CheckFrame(fr, "query outside neighbours");
+}
+
+TEST(OrganizedRoughnessTest, NoValidDepthOrEmptyMasksGiveAllNaN) {
+  Frame fr = MakeFrame(24, 16, 20.0, 3);
+  cv::Mat none = cv::Mat::zeros(fr.depth.size(), CV_8UC1);
+  for (const cv::Mat& depth : {fr.depth, cv::Mat(fr.depth.size(), CV_32FC1, cv::Scalar(kNaN)),
+                               cv::Mat(fr.depth.size(), CV_32FC1, cv::Scalar(0))}) {
+    for (int which = 0; which < 2; ++which) {
+      if (depth.data == fr.depth.data && which == 0) continue;  // the normal case has values
+      const cv::Mat& q = which ? none : fr.query;
+      StatusOr<cv::Mat> got = ComputeOrganizedRoughness(depth, fr.K, q, fr.neighbor, {});
+      ASSERT_TRUE(got.ok());
+      EXPECT_EQ(cv::countNonZero(*got == *got), 0);  // NaN != NaN: every pixel is NaN
+    }
+  }
 }
 
 TEST(OrganizedRoughnessTest, RejectsBadInputs) {
