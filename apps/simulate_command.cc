@@ -37,6 +37,8 @@ DEFINE_double(perturb_rotation_deg, 2.0,
 DEFINE_double(perturb_translation_m, 0.05,
               "simulate: ... and shifted this much (random directions from --seed).");
 DEFINE_double(world_cell_m, 0.05, "simulate: height-map resolution near the path (m).");
+DEFINE_double(world_margin_m, 35.0,
+              "simulate: the fine height map covers this distance either side of the path (m).");
 DEFINE_double(hill_amplitude_m, 1.2, "simulate: amplitude of the low-frequency hills (m).");
 DEFINE_double(roughness_scale, 1.0,
               "simulate: multiplies every surface's grain and relief amplitude.");
@@ -45,6 +47,9 @@ DEFINE_string(image_encoding, "rgb8",
 DEFINE_int32(truth_label_rows, 300,
              "simulate: rows from the bottom covered by truth/terrain_p2p_class (SPEC §6).");
 DEFINE_double(truth_p2p_radius_m, 0.2, "simulate: radius of the true point-to-plane roughness.");
+DEFINE_string(truth_p2p_source, "heightmap",
+              "simulate: true p2p roughness from the noise-free 'heightmap' (fast) or from "
+              "each frame's noise-free 'depth' (SPEC §7 as label --p2p would; slow).");
 DEFINE_double(start_time_s, 1500000000.0, "simulate: IMU-clock time of the session start (s).");
 DEFINE_bool(overwrite, false, "simulate: replace an existing DIR/session.bag.");
 
@@ -86,6 +91,7 @@ int RunSimulate(const Args& args) {
   o.sim.perturb_translation_m = FLAGS_perturb_translation_m;
   o.sim.world.cell_m = FLAGS_world_cell_m;
   o.sim.world.hill_amplitude_m = FLAGS_hill_amplitude_m;
+  o.sim.world.margin_m = FLAGS_world_margin_m;
   if (FLAGS_roughness_scale < 0.0) return Fail("simulate", "--roughness_scale must be >= 0");
   sim::WorldOptions& w = o.sim.world;
   for (double* a : {&w.trail_amplitude_m, &w.gravel_amplitude_m, &w.ruts_amplitude_m,
@@ -99,6 +105,7 @@ int RunSimulate(const Args& args) {
   o.image_encoding = FLAGS_image_encoding;
   o.start_time_s = FLAGS_start_time_s;
   o.overwrite = FLAGS_overwrite;
+  o.truth_p2p_source = FLAGS_truth_p2p_source;
   if (!FLAGS_topic_imu.empty()) o.topics.imu = FLAGS_topic_imu;
   if (!FLAGS_topic_odom.empty()) o.topics.odom = FLAGS_topic_odom;
   if (!FLAGS_topic_image.empty()) o.topics.image = FLAGS_topic_image;

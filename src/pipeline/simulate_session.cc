@@ -1,5 +1,6 @@
 #include "roughlabel/pipeline/simulate_session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
+#include "roughlabel/pointcloud/roughness.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -31,6 +33,29 @@ std::string Comment(const SimulationOptions& o, const char* what) {
   return out.str();
 }
 
+// SPEC §7 on the noise-free depth: every valid pixel of the label rows is a query and a
+// neighbour (the thesis's neighbour cloud is the labeled pixels).
+StatusOr<cv::Mat> DepthTruthClass(const cv::Mat& true_depth, const sim::SimulatorOptions& o) {
+  cv::Mat mask(true_depth.size(), CV_8UC1, cv::Scalar(0));
+  const int first_row = std::max(0, true_depth.rows - o.label_rows);
+  mask.rowRange(first_row, true_depth.rows).setTo(255);
+  pointcloud::RoughnessOptions options;
+  options.radius_m = o.truth_radius_m;
+  options.num_threads = std::max(1, o.render.threads);
+  const pointcloud::PinholeIntrinsics K{o.camera.fx, o.camera.fy, o.camera.cx, o.camera.cy};
+  ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat distance, pointcloud::ComputeOrganizedRoughness(
+                                                          true_depth, K, mask, mask, options));
+  cv::Mat classes(true_depth.size(), CV_8UC1, cv::Scalar(sim::kNoInformationClass));
+  for (int v = first_row; v < true_depth.rows; ++v) {
+    const float* d = distance.ptr<float>(v);
+    uint8_t* c = classes.ptr<uint8_t>(v);
+    for (int u = 0; u < true_depth.cols; ++u) {
+      if (std::isfinite(d[u])) c[u] = static_cast<uint8_t>(sim::RoughnessClass(d[u]));
+    }
+  }
+  return classes;
+}
+
 }  // namespace
 
 StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
@@ -39,6 +64,10 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   if (o.image_encoding != "rgb8" && o.image_encoding != "jpeg" && o.image_encoding != "png") {
     return Status::Error("--image_encoding must be rgb8, jpeg or png (got '" + o.image_encoding +
                          "')");
+  }
+  if (o.truth_p2p_source != "heightmap" && o.truth_p2p_source != "depth") {
+    return Status::Error("--truth_p2p_source must be heightmap or depth (got '" +
+                         o.truth_p2p_source + "')");
   }
   const std::string bag_path = o.out_dir + "/session.bag";
   if (!o.overwrite && io::FileExists(bag_path)) {
@@ -116,7 +145,10 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
     const double receive = o.start_time_s + frame.capture_s + o.camera_latency_s;
     ROUGHLABEL_RETURN_IF_ERROR(write_sensors_until(receive));
     auto t_render = std::chrono::steady_clock::now();
-    const sim::SimulatedFrame made = sim::MakeFrame(scenario, o.sim, renderer, &roughness, frame);
+    sim::SimulatedFrame made = sim::MakeFrame(scenario, o.sim, renderer, &roughness, frame);
+    if (o.truth_p2p_source == "depth") {
+      ROUGHLABEL_ASSIGN_OR_RETURN(made.truth_class, DepthTruthClass(made.true_depth, o.sim));
+    }
     summary.render_s += Seconds(t_render);
     auto t_write = std::chrono::steady_clock::now();
     if (o.image_encoding == "rgb8") {

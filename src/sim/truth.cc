@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "roughlabel/pointcloud/roughness.h"
+
 namespace roughlabel::sim {
 
 int RoughnessClass(double d) {
-  if (d < 0.04) return 0;
-  if (d < 0.07) return 1;
-  if (d < 0.09) return 2;
-  return 3;
+  const int c = pointcloud::P2PClass(d);  // Table 3.2, shared with `label --p2p`
+  return c < 0 ? kNoInformationClass : c;
 }
 
 TerrainRoughness::TerrainRoughness(const World& world, double radius_m)

@@ -234,7 +234,7 @@ Surface World::SurfaceAt(double x, double y) const {
 StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint64_t seed) {
   if (plan.size() < 2) return Status::Error("world: the planned drive is empty");
   if (!(o.cell_m > 0.0) || !(o.far_cell_m > 0.0) || o.margin_m < 1.0) {
-    return Status::Error("world: --world_cell_m, far cell and margin must be positive");
+    return Status::Error("world: --world_cell_m must be positive and --world_margin_m >= 1");
   }
   World w;
   w.trail_ = ResamplePath(plan, 0.5);
@@ -353,7 +353,8 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
     return Status::Error("world: the drive needs " + std::to_string(cells) +
                          " fine height-map cells, more than the limit " +
                          std::to_string(o.max_cells) +
-                         "; shorten --duration_s or coarsen --world_cell_m");
+                         "; shorten --duration_s, coarsen --world_cell_m or narrow "
+                         "--world_margin_m");
   }
 
   // Off-trail blobs of gravel and rocks.

@@ -28,6 +28,11 @@ struct SimulationOptions {
   std::string image_encoding = "rgb8";  // rgb8 (sensor_msgs/Image), jpeg or png (Compressed)
   double camera_latency_s = 0.04;       // bag receive time = capture + latency
   bool overwrite = false;               // replace an existing DIR/session.bag
+  // Where the true point-to-plane roughness comes from: "heightmap" (the noise-free surface
+  // sampled on the world's 5 cm lattice, cached; fast) or "depth" (SPEC §7 on each frame's
+  // noise-free depth image, label rows as queries and neighbours, as `label --p2p` would on
+  // perfect depth; slower).
+  std::string truth_p2p_source = "heightmap";
 };
 
 struct SimulationSummary {

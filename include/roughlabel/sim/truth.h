@@ -13,9 +13,10 @@
 
 namespace roughlabel::sim {
 
-// Table 3.2: [0, 0.04) -> 0, [0.04, 0.07) -> 1, [0.07, 0.09) -> 2, >= 0.09 -> 3.
-int RoughnessClass(double distance_m);
 constexpr int kNoInformationClass = 4;
+// Table 3.2 (pointcloud::P2PClass): [0, 0.04) -> 0, [0.04, 0.07) -> 1, [0.07, 0.09) -> 2,
+// >= 0.09 -> 3; NaN -> kNoInformationClass.
+int RoughnessClass(double distance_m);
 
 // Point-to-plane roughness of the lattice points, computed on demand and cached.
 class TerrainRoughness {
