@@ -1,6 +1,8 @@
 // roughlabel simulate --out DIR [--seed S --duration_s D ...]: a synthetic session (SPEC §11).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <thread>
 
 #include "commands.h"
 #include "flags.h"
@@ -27,6 +29,18 @@ DEFINE_double(camera_fx, 600.0, "simulate: focal length x (px).");
 DEFINE_double(camera_fy, 600.0, "simulate: focal length y (px).");
 DEFINE_double(camera_cx, -1.0, "simulate: principal point x (px); < 0 = (width - 1) / 2.");
 DEFINE_double(camera_cy, -1.0, "simulate: principal point y (px); < 0 = (height - 1) / 2.");
+DEFINE_double(camera_x_m, 0.3, "simulate: true camera position in the robot frame, x (m).");
+DEFINE_double(camera_y_m, 0.0, "simulate: ... y (m).");
+DEFINE_double(camera_z_m, -0.1, "simulate: ... z (m; the robot origin is 2 m above ground).");
+DEFINE_double(camera_pitch_deg, 12.0, "simulate: true camera pitch, down positive (deg).");
+DEFINE_double(camera_roll_deg, 0.0, "simulate: true camera roll (deg).");
+DEFINE_double(camera_yaw_deg, 0.0, "simulate: true camera yaw, left positive (deg).");
+DEFINE_double(imu_x_m, 0.0, "simulate: true IMU position in the robot frame, x (m).");
+DEFINE_double(imu_y_m, 0.0, "simulate: ... y (m).");
+DEFINE_double(imu_z_m, 0.0, "simulate: ... z (m).");
+DEFINE_double(imu_roll_deg, 0.0, "simulate: true IMU axes relative to the robot's: roll (deg).");
+DEFINE_double(imu_pitch_deg, 0.0, "simulate: ... pitch (deg).");
+DEFINE_double(imu_yaw_deg, 0.0, "simulate: ... yaw (deg).");
 DEFINE_double(camera_jitter_s, 0.001, "simulate: capture-interval jitter (1 sigma, s).");
 DEFINE_double(drop_probability, 0.01, "simulate: chance that a camera frame is dropped.");
 DEFINE_double(depth_disparity_noise_px, 0.15,
@@ -82,6 +96,15 @@ int RunSimulate(const Args& args) {
   o.sim.camera.fy = FLAGS_camera_fy;
   o.sim.camera.cx = FLAGS_camera_cx >= 0.0 ? FLAGS_camera_cx : (FLAGS_camera_width - 1) / 2.0;
   o.sim.camera.cy = FLAGS_camera_cy >= 0.0 ? FLAGS_camera_cy : (FLAGS_camera_height - 1) / 2.0;
+  const double deg = M_PI / 180.0;
+  o.sim.cam_from_robot = sim::CamFromRobotMount(
+      Eigen::Vector3d(FLAGS_camera_x_m, FLAGS_camera_y_m, FLAGS_camera_z_m),
+      FLAGS_camera_roll_deg * deg, FLAGS_camera_pitch_deg * deg, FLAGS_camera_yaw_deg * deg);
+  Eigen::Isometry3d robot_from_imu = Eigen::Isometry3d::Identity();
+  robot_from_imu.linear() = sim::RotationFromEuler(
+      FLAGS_imu_yaw_deg * deg, FLAGS_imu_pitch_deg * deg, FLAGS_imu_roll_deg * deg);
+  robot_from_imu.translation() = Eigen::Vector3d(FLAGS_imu_x_m, FLAGS_imu_y_m, FLAGS_imu_z_m);
+  o.sim.imu_from_robot = robot_from_imu.inverse();
   o.sim.camera_timing.time_offset_s = FLAGS_time_offset_s;
   o.sim.camera_timing.jitter_s = FLAGS_camera_jitter_s;
   o.sim.camera_timing.drop_probability = FLAGS_drop_probability;
@@ -101,7 +124,9 @@ int RunSimulate(const Args& args) {
   }
   o.sim.label_rows = FLAGS_truth_label_rows;
   o.sim.truth_radius_m = FLAGS_truth_p2p_radius_m;
-  o.sim.render.threads = FLAGS_threads > 0 ? FLAGS_threads : 2;
+  o.sim.render.threads = FLAGS_threads > 0
+                             ? FLAGS_threads
+                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   o.image_encoding = FLAGS_image_encoding;
   o.start_time_s = FLAGS_start_time_s;
   o.overwrite = FLAGS_overwrite;

@@ -163,6 +163,39 @@ TEST(Simulate, PythonRosbagReadsTheSession) {
   EXPECT_EQ(py.stdout_text, "501 sensor_msgs/CompressedImage sensor_msgs/Image\n");
 }
 
+TEST(Simulate, TruthFromNoiseFreeDepthAndCustomMounts) {
+  const std::string dir = testing_util::MakeTempDir("sim");
+  // Later flags override kSmall's.
+  const auto run = RunRoughlabel("simulate --out " + dir + kSmall +
+                                 " --truth_p2p_source depth --duration_s 1 --camera_pitch_deg 15"
+                                 " --imu_yaw_deg 90 --imu_x_m 0.2 --drop_probability 0");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  auto truth = io::ReadImage(dir + "/truth/terrain_p2p_class/000005.png");
+  ASSERT_TRUE(truth.ok());
+  EXPECT_LT(truth->at<uint8_t>(135, 128), 4);
+  EXPECT_EQ(truth->at<uint8_t>(0, 0), 4);
+  auto rig = io::LoadRig(dir + "/truth/rig.yaml");
+  ASSERT_TRUE(rig.ok());
+  // IMU yawed 90 degrees: the robot's x axis is the IMU's -y axis.
+  EXPECT_NEAR((rig->imu_from_robot.linear() * Eigen::Vector3d::UnitX()).y(), -1.0, 1e-9);
+  EXPECT_NEAR(rig->imu_from_robot.inverse().translation().x(), 0.2, 1e-12);
+  // At rest (the first 0.5 s) the IMU measures gravity along its own z.
+  auto reader = io::BagReader::Open(dir + "/session.bag");
+  ASSERT_TRUE(reader.ok());
+  auto imu = (*reader)->ReadImu(rig->topics.imu);
+  ASSERT_TRUE(imu.ok());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const ImuSample& s : *imu) {
+    if (s.t_s - (*imu)[0].t_s > 0.4) break;
+    mean += s.accel_mps2;
+    ++n;
+  }
+  mean /= n;
+  EXPECT_NEAR(mean.norm(), 9.81, 0.15);
+  EXPECT_NEAR(mean.z(), 9.81, 0.2);
+}
+
 TEST(Simulate, BadInputIsAOneLineError) {
   const std::string dir = testing_util::MakeTempDir("sim");
   auto r = RunRoughlabel("simulate --out " + dir + " --duration_s -1");
@@ -178,6 +211,9 @@ TEST(Simulate, BadInputIsAOneLineError) {
   EXPECT_NE(r.stderr_text.find("--image_encoding"), std::string::npos);
   r = RunRoughlabel("simulate --out " + dir + " --camera_width 0");
   EXPECT_EQ(r.exit_code, 1);
+  r = RunRoughlabel("simulate --out " + dir + " --truth_p2p_source lidar");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.stderr_text.find("--truth_p2p_source"), std::string::npos);
 }
 
 }  // namespace
