@@ -77,6 +77,63 @@ __attribute__((target("avx2"))) uint32_t AddPointsAvx2(const double* X, const do
   return i;
 }
 
+// The same over several ranges [r[0], r[1]), [r[2], r[3]), ... keeping the sums in registers;
+// each range's tail (< 4 points) is added one point at a time.
+__attribute__((target("avx2"))) void AddRangesAvx2(const double* X, const double* Y,
+                                                   const double* Z, const uint32_t* r,
+                                                   size_t num_ranges, const double q[3], double r2,
+                                                   double out[10]) {
+  const __m256d qx = _mm256_set1_pd(q[0]), qy = _mm256_set1_pd(q[1]), qz = _mm256_set1_pd(q[2]);
+  const __m256d rr = _mm256_set1_pd(r2), one = _mm256_set1_pd(1.0);
+  __m256d vn = _mm256_setzero_pd(), vx = vn, vy = vn, vz = vn, vxx = vn, vxy = vn, vxz = vn,
+          vyy = vn, vyz = vn, vzz = vn;
+  double t[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  for (size_t k = 0; k < num_ranges; ++k) {
+    const uint32_t e = r[2 * k + 1];
+    uint32_t i = r[2 * k];
+    for (; i + 4 <= e; i += 4) {
+      const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(X + i), qx);
+      const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(Y + i), qy);
+      const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(Z + i), qz);
+      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                       _mm256_mul_pd(dz, dz));
+      const __m256d m = _mm256_cmp_pd(d2, rr, _CMP_LE_OQ);
+      const __m256d wx = _mm256_and_pd(m, dx), wy = _mm256_and_pd(m, dy), wz = _mm256_and_pd(m, dz);
+      vn = _mm256_add_pd(vn, _mm256_and_pd(m, one));
+      vx = _mm256_add_pd(vx, wx);
+      vy = _mm256_add_pd(vy, wy);
+      vz = _mm256_add_pd(vz, wz);
+      vxx = _mm256_add_pd(vxx, _mm256_mul_pd(wx, dx));
+      vxy = _mm256_add_pd(vxy, _mm256_mul_pd(wx, dy));
+      vxz = _mm256_add_pd(vxz, _mm256_mul_pd(wx, dz));
+      vyy = _mm256_add_pd(vyy, _mm256_mul_pd(wy, dy));
+      vyz = _mm256_add_pd(vyz, _mm256_mul_pd(wy, dz));
+      vzz = _mm256_add_pd(vzz, _mm256_mul_pd(wz, dz));
+    }
+    for (; i < e; ++i) {
+      const double dx = X[i] - q[0], dy = Y[i] - q[1], dz = Z[i] - q[2];
+      if (dx * dx + dy * dy + dz * dz <= r2) {
+        t[0] += 1.0;
+        t[1] += dx;
+        t[2] += dy;
+        t[3] += dz;
+        t[4] += dx * dx;
+        t[5] += dx * dy;
+        t[6] += dx * dz;
+        t[7] += dy * dy;
+        t[8] += dy * dz;
+        t[9] += dz * dz;
+      }
+    }
+  }
+  const __m256d v[10] = {vn, vx, vy, vz, vxx, vxy, vxz, vyy, vyz, vzz};
+  for (int k = 0; k < 10; ++k) {
+    alignas(32) double lane[4];
+    _mm256_store_pd(lane, v[k]);
+    out[k] += ((lane[0] + lane[1]) + (lane[2] + lane[3])) + t[k];
+  }
+}
+
 bool HasAvx2() {
   static const bool has = __builtin_cpu_supports("avx2");
   return has;
@@ -100,6 +157,29 @@ struct Moments {
     syy += node.m2[3] + c * dy * dy;
     syz += node.m2[4] + c * dy * dz;
     szz += node.m2[5] + c * dz * dz;
+  }
+
+  // AddPoints over the ranges [r[0], r[1]), [r[2], r[3]), ...
+  void AddPointRanges(const SortedCloud& cl, const std::vector<uint32_t>& r, const double q[3],
+                      double r2) {
+#if defined(ROUGHLABEL_P2P_AVX2)
+    if (HasAvx2()) {
+      double acc[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+      AddRangesAvx2(cl.x.data(), cl.y.data(), cl.z.data(), r.data(), r.size() / 2, q, r2, acc);
+      n += acc[0];
+      sx += acc[1];
+      sy += acc[2];
+      sz += acc[3];
+      sxx += acc[4];
+      sxy += acc[5];
+      sxz += acc[6];
+      syy += acc[7];
+      syz += acc[8];
+      szz += acc[9];
+      return;
+    }
+#endif
+    for (size_t k = 0; k + 1 < r.size(); k += 2) AddPoints(cl, r[k], r[k + 1], q, r2);
   }
 
   // The same sums about q instead of o.
@@ -517,7 +597,9 @@ void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_quer
   Moments shared;
   std::vector<uint32_t>& stack = scratch->stack;
   std::vector<uint32_t>& cand = scratch->candidates;
+  std::vector<uint32_t>& ranges = scratch->ranges;
   cand.clear();
+  ranges.clear();
   stack.clear();
   stack.push_back(0);
   while (!stack.empty()) {
@@ -555,9 +637,12 @@ void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_quer
       if (far2 <= r2) {
         m.AddNode(moments[id], q);
       } else {
-        m.AddPoints(cloud, node.begin, node.end, q, r2);
+        ranges.push_back(node.begin);
+        ranges.push_back(node.end);
       }
     }
+    m.AddPointRanges(cloud, ranges, q, r2);
+    ranges.clear();
     out[j] = FinishQuery(tree, query, options, m, &stack);
   }
 }

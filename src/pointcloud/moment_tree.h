@@ -84,7 +84,7 @@ struct Query {
 // for the block's bounding box; nodes inside every query's sphere are shared, and only the
 // leaves near the spheres' surfaces are tested per query.
 struct BlockScratch {
-  std::vector<uint32_t> stack, candidates;
+  std::vector<uint32_t> stack, candidates, ranges;
 };
 void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_queries,
                    const RoughnessOptions& options, BlockScratch* scratch, double* out);
