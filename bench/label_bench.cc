@@ -19,11 +19,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/labeling/float_tiff.h"
+#include "roughlabel/labeling/perspective_labeler.h"
+#include "roughlabel/labeling/render.h"
 #include "roughlabel/pipeline/label_session.h"
 
 namespace {
@@ -121,7 +125,7 @@ const Input& GetInput() {
   return input;
 }
 
-double g_raw_s = 0, g_decode_s = 0, g_label_s = 0, g_label_noov_s = 0;
+double g_raw_s = 0, g_decode_s = 0, g_label_s = 0, g_label_noov_s = 0, g_label_t2_s = 0;
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -175,7 +179,7 @@ void BM_DecodeRead(benchmark::State& state) {
   SetCounters(state, in);
 }
 
-void Label(benchmark::State& state, bool overlays, double* out_seconds) {
+void Label(benchmark::State& state, bool overlays, int threads, double* out_seconds) {
   const Input& in = GetInput();
   pipeline::LabelOptions o;
   o.bag_path = in.bag;
@@ -183,6 +187,7 @@ void Label(benchmark::State& state, bool overlays, double* out_seconds) {
   o.out_dir = in.dir + "/out";
   o.progress = false;
   o.write_overlays = overlays;
+  o.threads = threads;
   double total = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -198,13 +203,76 @@ void Label(benchmark::State& state, bool overlays, double* out_seconds) {
   SetCounters(state, in);
 }
 
-void BM_Label(benchmark::State& state) { Label(state, true, &g_label_s); }
-void BM_LabelNoOverlays(benchmark::State& state) { Label(state, false, &g_label_noov_s); }
+void BM_Label(benchmark::State& state) { Label(state, true, 1, &g_label_s); }
+void BM_LabelNoOverlays(benchmark::State& state) { Label(state, false, 1, &g_label_noov_s); }
+void BM_LabelThreads2(benchmark::State& state) { Label(state, true, 2, &g_label_t2_s); }
+
+// The parts of one frame's work, to see where the time goes.
+struct FrameParts {
+  cv::Mat rgb, metric, classes, speed, overlay;
+  std::vector<labeling::LabelPoint> points;
+};
+const FrameParts& Parts() {
+  static FrameParts p = [] {
+    FrameParts f;
+    f.rgb = Texture(3);
+    for (int i = 0; i < 400; ++i) f.points.push_back({512.0 + 0.001 * i * i, 543.0 - i * 0.7, 9.0});
+    labeling::LabelerOptions o;
+    auto r = labeling::LabelRows(f.points, o);
+    f.metric = r.metric;
+    f.classes = r.classes;
+    f.speed = labeling::VelocityMask(r.metric, 8.0);
+    f.overlay = labeling::RenderOverlay(f.rgb, f.metric, imu::ImuClasses::kCoarse, {});
+    return f;
+  }();
+  return p;
+}
+void BM_PartLabelRows(benchmark::State& state) {
+  labeling::LabelerOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(labeling::LabelRows(Parts().points, o));
+}
+void BM_PartOverlay(benchmark::State& state) {
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        labeling::RenderOverlay(Parts().rgb, Parts().metric, imu::ImuClasses::kCoarse, {}));
+  }
+}
+// Encoding and writing as the pipeline does it.
+void Encode(benchmark::State& state, const cv::Mat& image, const std::string& name,
+            const std::vector<int>& params = {}) {
+  const std::string path = GetInput().dir + "/" + name;
+  for (auto _ : state) CHECK(io::WriteImageAtomic(path, image, params).ok());
+}
+void EncodeFloat(benchmark::State& state, const cv::Mat& image, const std::string& name) {
+  const std::string path = GetInput().dir + "/" + name;
+  for (auto _ : state) {
+    CHECK(io::WriteFileAtomic(path, labeling::EncodeFloatTiff(image).value()).ok());
+  }
+}
+void BM_PartImagePng(benchmark::State& s) {
+  Encode(s, Parts().rgb, "image.png", {cv::IMWRITE_PNG_COMPRESSION, 1});
+}
+void BM_PartImagePngLevel3(benchmark::State& s) { Encode(s, Parts().rgb, "image3.png"); }
+void BM_PartLabelPng(benchmark::State& s) { Encode(s, Parts().classes, "label.png"); }
+void BM_PartValueTiff(benchmark::State& s) { EncodeFloat(s, Parts().metric, "value.tiff"); }
+void BM_PartSpeedTiff(benchmark::State& s) { EncodeFloat(s, Parts().speed, "speed.tiff"); }
+void BM_PartValueTiffOpenCV(benchmark::State& s) { Encode(s, Parts().metric, "value_cv.tiff"); }
+void BM_PartOverlayJpg(benchmark::State& s) { Encode(s, Parts().overlay, "overlay.jpg"); }
+BENCHMARK(BM_PartLabelRows)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartOverlay)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartImagePng)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartImagePngLevel3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartLabelPng)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartValueTiffOpenCV)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartValueTiff)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartSpeedTiff)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PartOverlayJpg)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_RawRead)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_DecodeRead)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Label)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_LabelNoOverlays)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LabelThreads2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
@@ -222,6 +290,10 @@ int main(int argc, char** argv) {
     if (g_label_noov_s > 0) {
       std::printf("label -ovl   %8.3f s  %7.1f MB/s  %6.1f frames/s\n", g_label_noov_s,
                   in.megabytes / g_label_noov_s, in.frames / g_label_noov_s);
+    }
+    if (g_label_t2_s > 0) {
+      std::printf("label 2 thr  %8.3f s  %7.1f MB/s  %6.1f frames/s\n", g_label_t2_s,
+                  in.megabytes / g_label_t2_s, in.frames / g_label_t2_s);
     }
     std::printf("ratio label / raw read    = %.2f\n", g_label_s / g_raw_s);
     std::printf("ratio label / decode read = %.2f\n", g_label_s / g_decode_s);

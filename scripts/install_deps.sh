@@ -18,6 +18,7 @@ PACKAGES=(
   libconsole-bridge-dev libboost-all-dev liblz4-dev libbz2-dev
   python3-rosbag python3-genpy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-msgs
   nlohmann-json3-dev python3-numpy python3-yaml
+  libtiff-dev
 )
 
 # Optional: only for the CloudCompare comparison benchmark (not needed for the tests).

@@ -25,7 +25,7 @@ std::string Num(double v, const char* fmt = "%.9f") {
 
 }  // namespace
 
-std::string FramesCsv(const std::vector<FrameRow>& rows, bool p2p) {
+std::string FramesCsv(const std::deque<FrameRow>& rows, bool p2p) {
   std::ostringstream out;
   out << "index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason";
   if (p2p) out << ",p2p_pixels,p2p_note";

@@ -1,6 +1,7 @@
 // Text and plot outputs of `roughlabel label` (SPEC §10). Internal to the label pipeline.
 #pragma once
 
+#include <deque>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <string>
@@ -27,7 +28,7 @@ struct FrameRow {
 
 // index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason
 // [,p2p_pixels,p2p_note]. Stamps with 9 decimals; empty fields where there is no value.
-std::string FramesCsv(const std::vector<FrameRow>& rows, bool p2p);
+std::string FramesCsv(const std::deque<FrameRow>& rows, bool p2p);
 
 // t,a,metric,class,speed,yaw_rate per path sample.
 std::string MetricCsv(const Path& path, const std::vector<double>& a,

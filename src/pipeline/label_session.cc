@@ -1,14 +1,20 @@
 #include "roughlabel/pipeline/label_session.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <thread>
 
+#include "label_job_pool.h"
 #include "label_outputs.h"
 #include "label_p2p.h"
 #include "roughlabel/core/version.h"
@@ -16,6 +22,7 @@
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
+#include "roughlabel/labeling/float_tiff.h"
 #include "roughlabel/labeling/render.h"
 
 namespace roughlabel::pipeline {
@@ -35,9 +42,10 @@ std::string FrameName(int index, const char* ext) {
 
 // Writes `image` to `path` unless the file is already there (a rerun). Returns whether it
 // was written.
-StatusOr<bool> WriteIfMissing(const std::string& path, const cv::Mat& image) {
+StatusOr<bool> WriteIfMissing(const std::string& path, const cv::Mat& image,
+                              const std::vector<int>& params = {}) {
   if (io::FileExists(path)) return false;
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, image));
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, image, params));
   return true;
 }
 
@@ -243,7 +251,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir));
   ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, s));
 
-  std::vector<FrameRow> rows;
+  std::deque<FrameRow> rows;
   if (!o.no_images) {
     geometry::Matrix34d P;
     ROUGHLABEL_RETURN_IF_ERROR(ResolveCamera(o, *bag, s.rig, &P, &summary));
@@ -267,6 +275,12 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
     Progress progress(o.progress, s.path.front().t_s, s.path.back().t_s);
     const std::string out = o.out_dir + "/";
     const std::string depth_topic = o.p2p ? s.rig.topics.depth : "";
+    const int threads =
+        o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    LabelOptions p2p_options = o;
+    if (threads > 1) p2p_options.threads = 1;  // the pool already runs frames in parallel
+    std::atomic<int> already_done{0};
+    JobPool pool(threads);
 
     auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
       if (o.max_frames > 0 && summary.frames >= o.max_frames) return Status::Ok();
@@ -312,55 +326,79 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
         progress.Update(summary.frames, frame.stamp_s);
         return Status::Ok();
       }
-      // Labeled: write what is not there yet.
+      // Labeled: encode and write what is not there yet (in the pool: the expensive part).
       ++summary.frames_labeled;
-      int written = 0;
-      auto put = [&](const std::string& dir, const char* ext, const cv::Mat& image) -> Status {
-        ROUGHLABEL_ASSIGN_OR_RETURN(
-            const bool w, WriteIfMissing(out + dir + "/" + FrameName(frame.index, ext), image));
-        written += w ? 1 : 0;
+      rows.push_back(row);
+      FrameRow* row_ptr = &rows.back();  // std::deque: stable while more rows are added
+      auto shared = std::make_shared<labeling::LabelResult>(std::move(labels));
+      std::vector<cv::Point2d> path_px;
+      path_px.reserve(projected.size());
+      for (const auto& p : projected) path_px.emplace_back(p.u, p.v);
+      cv::Mat depth_image = depth != nullptr ? depth->image : cv::Mat();
+      const bool have_depth = depth != nullptr;
+      auto job = [&, row_ptr, shared, path_px = std::move(path_px), depth_image, have_depth,
+                  image = frame.image, index = frame.index]() -> Status {
+        int written = 0;
+        auto target = [&](const std::string& dir, const std::string& ext) {
+          return out + dir + "/" + FrameName(index, ext.c_str());
+        };
+        auto put = [&](const std::string& dir, const std::string& ext, const cv::Mat& img,
+                       const std::vector<int>& params = {}) -> Status {
+          ROUGHLABEL_ASSIGN_OR_RETURN(const bool w, WriteIfMissing(target(dir, ext), img, params));
+          written += w ? 1 : 0;
+          return Status::Ok();
+        };
+        auto put_float = [&](const std::string& dir, const cv::Mat& img) -> Status {
+          const std::string path = target(dir, ".tiff");
+          if (io::FileExists(path)) return Status::Ok();
+          ROUGHLABEL_ASSIGN_OR_RETURN(const std::string bytes, labeling::EncodeFloatTiff(img));
+          ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(path, bytes));
+          ++written;
+          return Status::Ok();
+        };
+        // zlib level 1: ~30 % faster than the default 3 for ~4 % more bytes.
+        ROUGHLABEL_RETURN_IF_ERROR(put("images", ".png", image, {cv::IMWRITE_PNG_COMPRESSION, 1}));
+        if (categorical) ROUGHLABEL_RETURN_IF_ERROR(put("labels_imu", ".png", shared->classes));
+        ROUGHLABEL_RETURN_IF_ERROR(put_float("labels_imu_value", shared->metric));
+        ROUGHLABEL_RETURN_IF_ERROR(put_float(
+            "velocity_mask", labeling::VelocityMask(shared->metric, row_ptr->mean_speed_mps)));
+        const std::string overlay_ext = "." + o.overlay_format;
+        if (o.write_overlays && !io::FileExists(target("overlays", overlay_ext))) {
+          ROUGHLABEL_RETURN_IF_ERROR(
+              put("overlays", overlay_ext,
+                  labeling::RenderOverlay(image, shared->metric, o.classes, path_px)));
+        }
+        if (o.p2p) {
+          if (!have_depth || depth_image.size() != image.size()) {
+            row_ptr->p2p_note = !have_depth ? "no_depth" : "depth_size_mismatch";
+          } else if (!io::FileExists(target("labels_p2p", ".png")) ||
+                     !io::FileExists(target("p2p_distance", ".tiff"))) {
+            const cv::Mat mask = shared->metric == shared->metric;  // not NaN -> 255
+            auto p2p =
+                ComputeP2PLabels(depth_image, P, mask, categorical ? no_info : 4, p2p_options);
+            if (!p2p.ok()) {
+              return p2p.status().WithContext("frame " + std::to_string(index) +
+                                              " (point-to-plane)");
+            }
+            row_ptr->p2p_pixels = p2p->valued_pixels;
+            ROUGHLABEL_RETURN_IF_ERROR(put("labels_p2p", ".png", p2p->classes));
+            ROUGHLABEL_RETURN_IF_ERROR(put_float("p2p_distance", p2p->distance_m));
+          } else {
+            row_ptr->p2p_pixels = -2;  // already done: count unknown without recomputing
+          }
+        }
+        if (written == 0) ++already_done;
         return Status::Ok();
       };
-      ROUGHLABEL_RETURN_IF_ERROR(put("images", ".png", frame.image));
-      if (categorical) ROUGHLABEL_RETURN_IF_ERROR(put("labels_imu", ".png", labels.classes));
-      ROUGHLABEL_RETURN_IF_ERROR(put("labels_imu_value", ".tiff", labels.metric));
-      ROUGHLABEL_RETURN_IF_ERROR(
-          put("velocity_mask", ".tiff", labeling::VelocityMask(labels.metric, row.mean_speed_mps)));
-      const std::string overlay_ext = "." + o.overlay_format;
-      if (o.write_overlays &&
-          !io::FileExists(out + "overlays/" + FrameName(frame.index, overlay_ext.c_str()))) {
-        std::vector<cv::Point2d> path_px;
-        path_px.reserve(projected.size());
-        for (const auto& p : projected) path_px.emplace_back(p.u, p.v);
-        ROUGHLABEL_RETURN_IF_ERROR(
-            put("overlays", overlay_ext.c_str(),
-                labeling::RenderOverlay(frame.image, labels.metric, o.classes, path_px)));
-      }
-      if (o.p2p) {
-        if (depth == nullptr || depth->image.size() != frame.image.size()) {
-          row.p2p_note = depth == nullptr ? "no_depth" : "depth_size_mismatch";
-        } else if (!io::FileExists(out + "labels_p2p/" + FrameName(frame.index, ".png")) ||
-                   !io::FileExists(out + "p2p_distance/" + FrameName(frame.index, ".tiff"))) {
-          cv::Mat mask = labels.metric == labels.metric;  // not NaN -> 255
-          auto p2p = ComputeP2PLabels(depth->image, P, mask, categorical ? no_info : 4, o);
-          if (!p2p.ok()) {
-            return p2p.status().WithContext("frame " + std::to_string(frame.index) +
-                                            " (point-to-plane)");
-          }
-          row.p2p_pixels = p2p->valued_pixels;
-          ROUGHLABEL_RETURN_IF_ERROR(put("labels_p2p", ".png", p2p->classes));
-          ROUGHLABEL_RETURN_IF_ERROR(put("p2p_distance", ".tiff", p2p->distance_m));
-        } else {
-          row.p2p_pixels = -2;  // already done: count unknown without recomputing
-        }
-      }
-      if (written == 0) ++summary.frames_already_done;
-      rows.push_back(row);
       progress.Update(summary.frames, frame.stamp_s);
-      return Status::Ok();
+      return pool.Submit(std::move(job));
     };
-    ROUGHLABEL_RETURN_IF_ERROR(
-        bag->ForEachFrame(s.rig.topics.image, depth_topic, visit, 0.02, &summary.image_stamps));
+    const Status read =
+        bag->ForEachFrame(s.rig.topics.image, depth_topic, visit, 0.02, &summary.image_stamps);
+    const Status written = pool.Finish();
+    ROUGHLABEL_RETURN_IF_ERROR(read);
+    ROUGHLABEL_RETURN_IF_ERROR(written);
+    summary.frames_already_done = already_done.load();
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFileAtomic(o.out_dir + "/frames.csv", FramesCsv(rows, o.p2p)));
   }
