@@ -89,7 +89,7 @@ double Detail(Surface surface, const WorldOptions& o, double x, double y, double
     case Surface::kRocks: {
       const double r = Cobbles(x, y, o.rocks_amplitude_m, seed + 500);
       if (rockness) *rockness = std::min(1.0, r / std::max(o.rocks_amplitude_m, 1e-6));
-      return 1.2 * o.patch_relief_m * relief + r + 0.03 * grain;
+      return 1.2 * o.patch_relief_m * relief + r + 0.06 * grain;
     }
     case Surface::kGrass:
       return o.grass_relief_m * relief + o.grass_amplitude_m * grain;

@@ -46,7 +46,7 @@ struct WorldOptions {
   double ruts_amplitude_m = 0.12;
   double rut_depth_m = 0.12;
   double rocks_amplitude_m = 0.16;
-  double grass_amplitude_m = 0.06;
+  double grass_amplitude_m = 0.03;
   // Relief (2 m .. 12 cm fractal, what the suspension feels) of the trail, the patches and
   // the grass.
   double trail_relief_m = 0.02;
