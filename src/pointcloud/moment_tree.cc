@@ -134,9 +134,11 @@ __attribute__((target("avx2"))) void AddRangesAvx2(const double* X, const double
   }
 }
 
+std::atomic<bool> g_allow_avx2{true};
+
 bool HasAvx2() {
   static const bool has = __builtin_cpu_supports("avx2");
-  return has;
+  return has && g_allow_avx2.load(std::memory_order_relaxed);
 }
 #endif
 
@@ -645,6 +647,14 @@ void EvaluateBlock(const MomentTree& tree, const Query* queries, size_t num_quer
     ranges.clear();
     out[j] = FinishQuery(tree, query, options, m, &stack);
   }
+}
+
+void AllowAvx2ForTesting(bool allow) {
+#if defined(ROUGHLABEL_P2P_AVX2)
+  g_allow_avx2 = allow;
+#else
+  (void)allow;
+#endif
 }
 
 std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, size_t max_size) {

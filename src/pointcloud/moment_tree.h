@@ -102,6 +102,9 @@ constexpr double kDegenerateRatio = 1e-10;
 void ParallelChunks(size_t n, int num_threads, size_t chunk,
                     const std::function<void(size_t, size_t, BlockScratch*)>& fn);
 
+// Tests only: false makes the point loops use SSE2/scalar code even on AVX2 CPUs.
+void AllowAvx2ForTesting(bool allow);
+
 // Splits keys (sorted) into blocks of consecutive entries sharing key >> shift, at most
 // max_size long: returns the block starts plus a final end.
 std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, size_t max_size);

@@ -290,6 +290,18 @@ TEST(RoughnessReferenceTest, OtherRadii) {
   CheckCloud(cloud, "r=0.5", 0.5);
 }
 
+TEST(RoughnessReferenceTest, WithoutAvx2) {  // the SSE2 / scalar loops of other CPUs
+  internal::AllowAvx2ForTesting(false);
+  Rng rng(6);
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 1200; ++i) {
+    const double x = rng.Uniform(-1, 1), y = rng.Uniform(-1, 1);
+    cloud.emplace_back(x, y, (x > 0.1 ? 0.1 : 0.0) + rng.Uniform(-0.01, 0.01));
+  }
+  CheckCloud(cloud, "no avx2");
+  internal::AllowAvx2ForTesting(true);
+}
+
 // --- organized clouds ------------------------------------------------------------------------
 
 struct Frame {
@@ -380,6 +392,12 @@ TEST(OrganizedRoughnessTest, MatchesReferenceWithAllValidNeighboursWideAngle) {
   Frame fr = MakeFrame(72, 40, 22.0, 8);  // ~120 degree field of view
   fr.neighbor.setTo(1);                   // --p2p_neighbors=all_valid
   CheckFrame(fr, "frame all_valid f=22");
+}
+
+TEST(OrganizedRoughnessTest, MatchesReferenceWithoutAvx2) {
+  internal::AllowAvx2ForTesting(false);
+  CheckFrame(MakeFrame(48, 36, 35.0, 12), "frame no avx2");
+  internal::AllowAvx2ForTesting(true);
 }
 
 TEST(OrganizedRoughnessTest, QueryOutsideTheNeighbourMask) {
