@@ -1,0 +1,46 @@
+// `roughlabel demo`: the whole chain on an embedded default, in about a minute.
+//   1. simulate a short drive with ground truth (SPEC §11);
+//   2. label it three ways: from rig_nominal.yaml (what a user has), from the calibration
+//      that `calibrate` estimates from the bag, and from the true rig and trajectory;
+//   3. compare: IMU labels against the truth-rig labels (agreement over pixels labeled by
+//      either), point-to-plane labels against the true terrain classes (`evaluate`).
+// Output tree: DIR/session (the simulated session), DIR/labels_{nominal,calibrated,truth},
+// DIR/calibration.yaml, DIR/calibrated_trajectory.csv, DIR/report.txt.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "roughlabel/core/status.h"
+
+namespace roughlabel::pipeline {
+
+struct DemoOptions {
+  std::string out_dir = "out/demo";
+  double duration_s = 20.0;  // simulated drive
+  uint64_t seed = 1;
+  bool p2p = true;        // point-to-plane labels too
+  bool calibrate = true;  // estimate the rig from the bag and label with it
+  int threads = 2;
+};
+
+struct DemoRow {
+  std::string name;  // "nominal rig", "calibrated", "true rig + trajectory"
+  std::string label_dir;
+  int frames_labeled = 0;
+  double imu_agreement = 0.0;  // vs the truth-rig IMU labels, over pixels labeled by either
+  double p2p_global_acc = -1;  // p2p labels vs the true terrain classes (-1 = not run)
+  double p2p_mean_iou = -1;
+};
+
+struct DemoSummary {
+  std::string out_dir;
+  std::vector<DemoRow> rows;
+  std::string calibration_note;  // what calibration estimated, or why it was skipped
+  std::string report;            // the table printed for people
+  std::string overlays_dir;
+};
+
+StatusOr<DemoSummary> RunDemo(const DemoOptions& options);
+
+}  // namespace roughlabel::pipeline
