@@ -1,8 +1,84 @@
-// PLACEHOLDER until its issue lands: the command reports that it is not available.
+// roughlabel calibrate --bag B --rig R --out C.yaml (SPEC §8): per-session calibration of
+// cam_from_robot, the time offset and the path. Thin: flags -> options -> pipeline.
+#include <iostream>
+
 #include "commands.h"
+#include "flags.h"
+#include "roughlabel/pipeline/calibrate_session.h"
+
+DEFINE_string(calib_trajectory_out, "",
+              "calibrate: corrected trajectory CSV (t,x,y,theta at the IMU stamps); default "
+              "<dir of --out>/trajectory.csv.");
+DEFINE_string(calib_report_out, "",
+              "calibrate: report prefix (.txt and .json); default <dir of --out>/"
+              "calibration_report.");
+DEFINE_string(calib_loss, "huber", "calibrate: robust loss on visual factors: huber|cauchy|none.");
+DEFINE_double(calib_loss_scale, 2.0, "calibrate: robust loss scale (in sigmas).");
+DEFINE_double(calib_pixel_sigma_px, 1.0, "calibrate: feature position noise (px).");
+DEFINE_double(calib_depth_sigma_per_m2, 0.003,
+              "calibrate: depth noise grows as sigma0 + k z^2; this is k (1/m).");
+DEFINE_bool(calib_ground_plane, false,
+            "calibrate: add ground-plane factors from depth (makes the camera height observable "
+            "on flat ground).");
+DEFINE_bool(calib_speed_scale, true, "calibrate: estimate the odometry speed scale.");
+DEFINE_bool(calib_gyro_bias, true, "calibrate: estimate the gyro yaw-rate bias.");
+DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
+DEFINE_double(calib_keyframe_distance_m, 0.5, "calibrate: new keyframe after this distance.");
+DEFINE_int32(calib_max_features, 250, "calibrate: corners tracked per image.");
+DEFINE_double(calib_search_range_s, 0.3,
+              "calibrate: coarse time-offset search over nominal +- this (s).");
+DEFINE_int32(calib_max_frames, 0, "calibrate: use only the first N images (0 = all).");
+DEFINE_double(calib_min_duration_s, 8.0, "calibrate: refuse sessions shorter than this (s).");
+DEFINE_bool(calib_verbose, false, "calibrate: print the solver's progress.");
+DEFINE_string(calib_debug_yaw_csv, "",
+              "calibrate: write image vs gyro yaw increments (diagnostics) to this CSV.");
 
 namespace roughlabel::apps {
 
-int RunCalibrate(const Args&) { return Fail("calibrate", "not implemented yet in this build"); }
+int RunCalibrate(const Args& args) {
+  if (!args.empty()) return Fail("calibrate", "unexpected argument '" + args[0] + "'");
+  pipeline::CalibrateSessionOptions o;
+  o.bag_path = FLAGS_bag;
+  o.rig_path = FLAGS_rig;
+  o.out_path = FLAGS_out;
+  o.trajectory_out_path = FLAGS_calib_trajectory_out;
+  o.report_out_prefix = FLAGS_calib_report_out;
+  o.topics_override = {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
+                       FLAGS_topic_camera_info};
+  if (FLAGS_calib_loss == "huber") {
+    o.solver.loss = calibration::RobustLoss::kHuber;
+  } else if (FLAGS_calib_loss == "cauchy") {
+    o.solver.loss = calibration::RobustLoss::kCauchy;
+  } else if (FLAGS_calib_loss == "none") {
+    o.solver.loss = calibration::RobustLoss::kNone;
+  } else {
+    return Fail("calibrate",
+                "--calib_loss must be huber, cauchy or none, not '" + FLAGS_calib_loss + "'");
+  }
+  o.solver.loss_scale = FLAGS_calib_loss_scale;
+  o.solver.pixel_sigma_px = FLAGS_calib_pixel_sigma_px;
+  o.solver.depth_sigma_per_m2 = FLAGS_calib_depth_sigma_per_m2;
+  o.solver.use_ground_plane = FLAGS_calib_ground_plane;
+  o.solver.estimate_speed_scale = FLAGS_calib_speed_scale;
+  o.solver.estimate_gyro_bias = FLAGS_calib_gyro_bias;
+  o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
+  o.solver.verbose = FLAGS_calib_verbose;
+  o.keyframes.max_keyframes = FLAGS_calib_max_keyframes;
+  o.keyframes.min_distance_m = FLAGS_calib_keyframe_distance_m;
+  o.features.max_features = FLAGS_calib_max_features;
+  o.search.min_offset_s = -FLAGS_calib_search_range_s;
+  o.search.max_offset_s = FLAGS_calib_search_range_s;
+  o.max_frames = FLAGS_calib_max_frames;
+  o.debug_yaw_csv_path = FLAGS_calib_debug_yaw_csv;
+  o.min_duration_s = FLAGS_calib_min_duration_s;
+  auto summary = pipeline::CalibrateSession(o);
+  if (!summary.ok()) return Fail("calibrate", summary.status().message());
+  if (FLAGS_json) {
+    std::cout << pipeline::CalibrationReportJson(*summary);
+  } else {
+    std::cout << pipeline::FormatCalibrationReport(*summary);
+  }
+  return 0;
+}
 
 }  // namespace roughlabel::apps

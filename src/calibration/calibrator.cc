@@ -162,15 +162,33 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   }
   for (auto& p : poses) pb.AddParameterBlock(p.data(), 3);
 
+  CalibrationResult result;
   std::vector<VisualResidual> visual;
   int num_obs = 0;
+  std::vector<bool> landmark_used(landmarks.size(), false);
   for (size_t l = 0; l < landmarks.size(); ++l) {
     const Track& track = problem.tracks[landmark_track[l]];
+    // Observations that survive the initial-depth check (one the initial guess puts behind or
+    // right in front of the camera would stop the solver); a landmark needs two of them.
+    std::vector<const TrackObservation*> usable;
     for (const TrackObservation& o : track.observations) {
       if (o.keyframe < 0 || o.keyframe >= num_kf) {
         return Status::Error("track " + std::to_string(landmark_track[l]) + " refers to keyframe " +
                              std::to_string(o.keyframe) + " of " + std::to_string(num_kf));
       }
+      FrameTiming timing{&dr, problem.keyframe_stamps_s[o.keyframe], kf_time[o.keyframe]};
+      if (LandmarkInCamera<double>(timing, poses[o.keyframe].data(), rig.data(), &offset,
+                                   landmarks[l].data(), motion.data())
+              .z() < options.min_initial_depth_m) {
+        ++result.num_observations_skipped;
+        continue;
+      }
+      usable.push_back(&o);
+    }
+    if (usable.size() < 2) continue;
+    landmark_used[l] = true;
+    for (const TrackObservation* op : usable) {
+      const TrackObservation& o = *op;
       FrameTiming timing{&dr, problem.keyframe_stamps_s[o.keyframe], kf_time[o.keyframe]};
       std::vector<double*> params = {poses[o.keyframe].data(), rig.data(), &offset,
                                      landmarks[l].data(), motion.data()};
@@ -193,6 +211,11 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
         visual.push_back(d);
       }
     }
+  }
+  if (std::find(landmark_used.begin(), landmark_used.end(), true) == landmark_used.end()) {
+    return Status::Error(
+        "no landmark is in front of the camera in two keyframes at the initial guess: check "
+        "the rig's cam_from_robot (is the camera looking forward?)");
   }
   // Dead-reckoning factors between consecutive keyframes.
   for (int k = 0; k + 1 < num_kf; ++k) {
@@ -235,9 +258,9 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     }
   }
 
-  CalibrationResult result;
   result.num_keyframes = num_kf;
-  result.num_landmarks = static_cast<int>(landmarks.size());
+  result.num_landmarks =
+      static_cast<int>(std::count(landmark_used.begin(), landmark_used.end(), true));
   result.num_observations = num_obs;
   RmsErrors(visual, &result.initial_reprojection_rms_px, &result.initial_depth_rms_m);
 
@@ -254,7 +277,9 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   so.parameter_tolerance = 1e-14;
   so.minimizer_progress_to_stdout = options.verbose;
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-  for (auto& l : landmarks) ordering->AddElementToGroup(l.data(), 0);
+  for (size_t l = 0; l < landmarks.size(); ++l) {
+    if (landmark_used[l]) ordering->AddElementToGroup(landmarks[l].data(), 0);
+  }
   for (auto& p : poses) ordering->AddElementToGroup(p.data(), 1);
   ordering->AddElementToGroup(rig.data(), 1);
   ordering->AddElementToGroup(&offset, 1);
@@ -265,6 +290,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   ceres::Solver::Summary summary;
   ceres::Solve(so, &pb, &summary);
   result.iterations = static_cast<int>(summary.iterations.size());
+  if (!summary.IsSolutionUsable()) {
+    return Status::Error("the calibration solve failed (" + summary.message +
+                         "): check the rig's initial extrinsics and the session's data");
+  }
   if (options.outlier_threshold_px > 0) {
     int removed = 0;
     for (VisualResidual& r : visual) {
@@ -286,13 +315,23 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     }
     result.num_outliers_removed = removed;
     if (removed > 0) {
-      // Landmarks left without any factor would make the problem singular: hold them.
-      for (auto& l : landmarks) {
-        std::vector<ceres::ResidualBlockId> blocks;
-        pb.GetResidualBlocksForParameterBlock(l.data(), &blocks);
-        if (blocks.empty()) {
-          ordering->Remove(l.data());
-          pb.RemoveParameterBlock(l.data());
+      // A landmark left with fewer than two reprojection factors is not determined (rank
+      // deficiency): remove it with its remaining factors.
+      std::vector<int> reprojections(landmarks.size(), 0);
+      for (const VisualResidual& r : visual) {
+        if (!r.is_depth && r.id != nullptr) ++reprojections[r.track];
+      }
+      for (VisualResidual& r : visual) {
+        if (r.id != nullptr && reprojections[r.track] < 2) {
+          pb.RemoveResidualBlock(r.id);
+          r.id = nullptr;
+        }
+      }
+      for (size_t l = 0; l < landmarks.size(); ++l) {
+        if (landmark_used[l] && reprojections[l] < 2) {
+          ordering->Remove(landmarks[l].data());
+          pb.RemoveParameterBlock(landmarks[l].data());
+          landmark_used[l] = false;
         }
       }
       ceres::Solver::Summary second;
@@ -310,6 +349,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                          "): check the rig's initial extrinsics and the session's data");
   }
   RmsErrors(visual, &result.final_reprojection_rms_px, &result.final_depth_rms_m);
+  result.num_landmarks =
+      static_cast<int>(std::count(landmark_used.begin(), landmark_used.end(), true));
 
   // --- Results. ---
   const Eigen::Quaterniond q(rig[3], rig[0], rig[1], rig[2]);

@@ -105,7 +105,7 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
       const double ex = L.x() - p.x_m, ey = L.y() - p.y_m;
       const Eigen::Vector3d pr(c * ex + sn * ey, -sn * ex + c * ey, L.z());
       const Eigen::Vector3d pc = robot_from_cam.inverse() * pr;
-      if (pc.z() < 1.0 || pc.z() > 40.0) continue;
+      if (pc.z() < 2.0 || pc.z() > 40.0) continue;
       const double u = cam.fx * pc.x() / pc.z() + cam.cx;
       const double v = cam.fy * pc.y() / pc.z() + cam.cy;
       if (u < 0 || v < 0 || u > cam.width - 1 || v > cam.height - 1) continue;

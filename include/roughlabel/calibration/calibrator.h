@@ -68,11 +68,13 @@ struct CalibrationOptions {
   bool estimate_gyro_bias = true;
   double gyro_bias_sigma_radps = 0.01;
   double max_time_offset_s = 0.5;  // bound on |time_offset_s - prior|
+  // Observations closer than this to the camera at the initial guess are left out (m).
+  double min_initial_depth_m = 0.5;
   bool use_ground_plane = false;
   double ground_normal_sigma = 0.01;
   double ground_distance_sigma_m = 0.02;
   int max_iterations = 100;
-  double function_tolerance = 1e-12;
+  double function_tolerance = 1e-8;
   int num_threads = 1;
   // Observations whose reprojection error exceeds this after a first solve are removed and
   // the problem solved again (0 = no second pass).
@@ -106,6 +108,7 @@ struct CalibrationResult {
   int num_landmarks = 0;
   int num_observations = 0;
   int num_outliers_removed = 0;
+  int num_observations_skipped = 0;  // behind the camera at the initial guess
   double initial_reprojection_rms_px = 0.0;
   double final_reprojection_rms_px = 0.0;
   double initial_depth_rms_m = 0.0;

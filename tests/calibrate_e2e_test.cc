@@ -1,0 +1,91 @@
+// `roughlabel calibrate` end to end on a short simulated session: it must recover the time
+// offset within a few ms and the camera rotation within a few tenths of a degree, starting
+// from the simulator's perturbed rig_nominal.yaml, and refuse sessions it cannot calibrate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "roughlabel/io/files.h"
+#include "roughlabel/io/rig_io.h"
+#include "tests/test_util.h"
+
+namespace roughlabel {
+namespace {
+using testing_util::RunRoughlabel;
+
+// Half resolution, 20 s: small enough for CI, long enough for turns and speed changes.
+const char kSession[] =
+    " --duration_s 20 --rest_s 0.5 --camera_width 512 --camera_height 272 --camera_fx 300"
+    " --camera_fy 300 --truth_label_rows 150 --time_offset_s 0.035";
+
+double RotationDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.rotation() * b.rotation().transpose()).angle() * 180.0 / M_PI;
+}
+
+TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
+  const std::string dir = testing_util::MakeTempDir("calibrate");
+  const auto sim = RunRoughlabel("simulate --out " + dir + "/sim --seed 3" + kSession);
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const auto cal = RunRoughlabel("calibrate --bag " + dir + "/sim/session.bag --rig " + dir +
+                                 "/sim/rig_nominal.yaml --out " + dir + "/cal/C.yaml --threads 2");
+  ASSERT_EQ(cal.exit_code, 0) << cal.stderr_text;
+  const auto truth = io::LoadRig(dir + "/sim/truth/rig.yaml");
+  const auto nominal = io::LoadRig(dir + "/sim/rig_nominal.yaml");
+  const auto c = io::LoadRig(dir + "/cal/C.yaml");
+  ASSERT_TRUE(truth.ok() && nominal.ok()) << truth.status().message();
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  std::cout << cal.stdout_text;
+  EXPECT_NEAR(c->time_offset_s, truth->time_offset_s, 0.004);
+  const double before = RotationDeg(nominal->cam_from_robot, truth->cam_from_robot);
+  const double after = RotationDeg(c->cam_from_robot, truth->cam_from_robot);
+  std::cout << "rotation error: nominal " << before << " deg, calibrated " << after << " deg\n";
+  EXPECT_LT(after, 0.4);
+  EXPECT_LT(after, before);
+  // The other outputs: trajectory at IMU rate on the IMU clock, report text and JSON.
+  const auto traj = io::ReadTrajectoryCsv(dir + "/cal/trajectory.csv");
+  ASSERT_TRUE(traj.ok()) << traj.status().message();
+  EXPECT_GT(traj->size(), 3000u);  // 200 Hz x ~20 s
+  const auto report = io::ReadFile(dir + "/cal/calibration_report.json");
+  ASSERT_TRUE(report.ok());
+  const auto j = nlohmann::json::parse(*report);
+  EXPECT_GT(j["reprojection_rms_px"]["before"].get<double>(),
+            j["reprojection_rms_px"]["after"].get<double>());
+  EXPECT_GT(j["landmarks"].get<int>(), 100);
+  const auto yaml = io::ReadFile(dir + "/cal/C.yaml");
+  ASSERT_TRUE(yaml.ok());
+  EXPECT_NE(yaml->find("std_devs:"), std::string::npos);
+  EXPECT_NE(yaml->find("observability:"), std::string::npos);
+  EXPECT_NE(yaml->find("camera_z_m: prior"), std::string::npos);  // planar driving
+}
+
+TEST(Calibrate, RefusesATooShortSessionWithAReason) {
+  const std::string dir = testing_util::MakeTempDir("calibrate_short");
+  const auto sim =
+      RunRoughlabel("simulate --out " + dir +
+                    "/sim --seed 1 --duration_s 3 --rest_s 0.5 --camera_width 256"
+                    " --camera_height 136 --camera_fx 150 --camera_fy 150 --truth_label_rows 75");
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const auto cal = RunRoughlabel("calibrate --bag " + dir + "/sim/session.bag --rig " + dir +
+                                 "/sim/rig_nominal.yaml --out " + dir + "/cal/C.yaml");
+  EXPECT_EQ(cal.exit_code, 1);
+  EXPECT_NE(cal.stderr_text.find("roughlabel calibrate:"), std::string::npos);
+  EXPECT_NE(cal.stderr_text.find("at least"), std::string::npos) << cal.stderr_text;
+  EXPECT_FALSE(io::FileExists(dir + "/cal/C.yaml"));
+}
+
+TEST(Calibrate, MissingInputsAreErrors) {
+  const auto no_bag = RunRoughlabel("calibrate --rig x.yaml --out /tmp/x.yaml");
+  EXPECT_EQ(no_bag.exit_code, 1);
+  EXPECT_NE(no_bag.stderr_text.find("--bag"), std::string::npos);
+  const auto bad = RunRoughlabel("calibrate --bag /nonexistent.bag --rig " +
+                                 testing_util::TestDataPath("../../configs/rig_sim.yaml") +
+                                 " --out /tmp/x.yaml");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.stderr_text.find("nonexistent.bag"), std::string::npos) << bad.stderr_text;
+}
+
+}  // namespace
+}  // namespace roughlabel
