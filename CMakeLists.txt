@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.18)
-project(roughlabel VERSION 0.1.0 LANGUAGES CXX)
+# C is enabled only because PCL's CMake config pulls in VTK, whose MPI target needs FindMPI's
+# C component (third_party_notes/pcl.md); every roughlabel source is C++.
+project(roughlabel VERSION 0.1.0 LANGUAGES C CXX)
 
 # Tests are on by default (CTest's BUILD_TESTING); benchmarks are built with them.
 include(CTest)

@@ -8,3 +8,11 @@ foreach(src IN LISTS _bench_sources)
     roughlabel::build_options)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# p2p_bench measures PCL (KdTreeFLANN + computePointNormal) as its baseline.
+if(TARGET p2p_bench)
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features)
+  target_include_directories(p2p_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(p2p_bench PRIVATE ${PCL_DEFINITIONS} ROUGHLABEL_HAVE_PCL=1)
+  target_link_libraries(p2p_bench PRIVATE ${PCL_LIBRARIES})
+endif()
