@@ -134,7 +134,9 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   };
 
   std::ostringstream frames_csv;
-  frames_csv << "index,stamp_s,capture_imu_s,sequence\n" << std::setprecision(17);
+  frames_csv << "index,stamp_s,capture_imu_s,sequence,robot_x,robot_y,robot_z,robot_yaw,"
+                "robot_pitch,robot_roll,cam_x,cam_y,cam_z,cam_qw,cam_qx,cam_qy,cam_qz\n"
+             << std::setprecision(17);
   int index = 0;
   for (const sim::CameraFrameTime& frame : scenario.frames) {
     if (frame.dropped) {
@@ -169,8 +171,18 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
       for (int u = 0; u < made.truth_class.cols; ++u) ++summary.truth_class_pixels[row[u]];
     }
     summary.write_s += Seconds(t_write);
+    // The 3D truth at the exposure: robot pose (Z-Y-X Euler, world frame) and world_from_cam.
+    const double g = std::clamp(frame.capture_s / scenario.vehicle.step_s, 0.0,
+                                static_cast<double>(scenario.vehicle.size() - 1));
+    const size_t k = static_cast<size_t>(std::lround(g));
+    const Eigen::Quaterniond q(made.world_from_cam.linear());
+    const Eigen::Vector3d c = made.world_from_cam.translation();
     frames_csv << index << ',' << stamp << ',' << o.start_time_s + frame.capture_s << ','
-               << frame.sequence << '\n';
+               << frame.sequence << ',' << scenario.vehicle.x_m[k] << ',' << scenario.vehicle.y_m[k]
+               << ',' << scenario.vehicle.z_m[k] << ',' << scenario.vehicle.yaw_rad[k] << ','
+               << scenario.vehicle.pitch_rad[k] << ',' << scenario.vehicle.roll_rad[k] << ','
+               << c.x() << ',' << c.y() << ',' << c.z() << ',' << q.w() << ',' << q.x() << ','
+               << q.y() << ',' << q.z() << '\n';
     ++index;
   }
   ROUGHLABEL_RETURN_IF_ERROR(write_sensors_until(1e300));

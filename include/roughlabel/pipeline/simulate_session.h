@@ -6,7 +6,10 @@
 //   DIR/rig_nominal.yaml                    what a user would have: perturbed extrinsics, offset 0
 //   DIR/truth/rig.yaml                      the true rig (with the true time offset)
 //   DIR/truth/trajectory.csv                t,x,y,theta of the robot frame at the IMU stamps
-//   DIR/truth/frames.csv                    index,stamp_s,capture_imu_s,sequence per image
+//   DIR/truth/frames.csv                    per image: index, stamp_s, capture_imu_s, sequence,
+//                                           robot pose at the exposure (x, y, z, yaw, pitch,
+//                                           roll; nearest 1 ms step), world_from_cam (x, y, z,
+//                                           qw, qx, qy, qz; interpolated)
 //   DIR/truth/terrain_p2p_class/<index>.png true point-to-plane class per pixel (4 = none)
 #pragma once
 
