@@ -20,6 +20,8 @@ DEFINE_double(calib_depth_sigma_per_m2, 0.003,
 DEFINE_bool(calib_ground_plane, false,
             "calibrate: add ground-plane factors from depth (makes the camera height observable "
             "on flat ground).");
+DEFINE_bool(calib_translation, true,
+            "calibrate: estimate the camera position too (else hold the rig file's).");
 DEFINE_bool(calib_speed_scale, true, "calibrate: estimate the odometry speed scale.");
 DEFINE_bool(calib_gyro_bias, true, "calibrate: estimate the gyro yaw-rate bias.");
 DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
@@ -29,6 +31,8 @@ DEFINE_double(calib_search_range_s, 0.3,
               "calibrate: coarse time-offset search over nominal +- this (s).");
 DEFINE_int32(calib_max_frames, 0, "calibrate: use only the first N images (0 = all).");
 DEFINE_double(calib_min_duration_s, 8.0, "calibrate: refuse sessions shorter than this (s).");
+DEFINE_double(calib_function_tolerance, 1e-8, "calibrate: Ceres function tolerance.");
+DEFINE_int32(calib_max_iterations, 100, "calibrate: Ceres iteration cap per solve.");
 DEFINE_bool(calib_verbose, false, "calibrate: print the solver's progress.");
 DEFINE_string(calib_debug_yaw_csv, "",
               "calibrate: write image vs gyro yaw increments (diagnostics) to this CSV.");
@@ -59,10 +63,13 @@ int RunCalibrate(const Args& args) {
   o.solver.pixel_sigma_px = FLAGS_calib_pixel_sigma_px;
   o.solver.depth_sigma_per_m2 = FLAGS_calib_depth_sigma_per_m2;
   o.solver.use_ground_plane = FLAGS_calib_ground_plane;
+  o.solver.estimate_translation = FLAGS_calib_translation;
   o.solver.estimate_speed_scale = FLAGS_calib_speed_scale;
   o.solver.estimate_gyro_bias = FLAGS_calib_gyro_bias;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;
+  o.solver.function_tolerance = FLAGS_calib_function_tolerance;
+  o.solver.max_iterations = FLAGS_calib_max_iterations;
   o.keyframes.max_keyframes = FLAGS_calib_max_keyframes;
   o.keyframes.min_distance_m = FLAGS_calib_keyframe_distance_m;
   o.features.max_features = FLAGS_calib_max_features;

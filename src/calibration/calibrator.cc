@@ -237,6 +237,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   pb.AddResidualBlock(RigPriorCost::Create(q0, robot_from_cam0.translation(),
                                            rig0.sigmas.rotation_rad, rig0.sigmas.translation_m),
                       nullptr, rig.data());
+  if (!options.estimate_translation) {
+    pb.AddResidualBlock(RigPriorCost::Create(q0, robot_from_cam0.translation(), 1e9, 1e-6), nullptr,
+                        rig.data());
+  }
   pb.AddResidualBlock(
       VectorPriorCost<1>::Create(Eigen::Matrix<double, 1, 1>(offset_prior),
                                  Eigen::Matrix<double, 1, 1>(rig0.sigmas.time_offset_s)),
@@ -431,6 +435,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
         ParameterEstimate& p = result.parameters[i];
         p.posterior_sigma = sig[i];
         p.data_determined = sig[i] < options.data_determined_ratio * p.prior_sigma;
+        if (!options.estimate_translation && i >= 3 && i < 6) {
+          p.posterior_sigma = p.prior_sigma;  // held at the rig file's value
+          p.data_determined = false;
+        }
       }
     }
   }

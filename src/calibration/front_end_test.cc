@@ -113,6 +113,14 @@ TEST(TimeOffsetSearchTest, FindsTheOffsetFromImageYawIncrements) {
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_NEAR(r->time_offset_s, truth, 1e-3);
   EXPECT_GT(r->correlation, 0.99);
+  // Gross PnP failures (a flipped solution, a wrong match) must not hide the answer.
+  yaw[20].dyaw_rad = -3.1;
+  yaw[60].dyaw_rad += 0.25;
+  yaw[90].dyaw_rad -= 0.1;
+  const auto robust = CoarseTimeOffsetSearch(yaw, dr, {});
+  ASSERT_TRUE(robust.ok()) << robust.status().message();
+  EXPECT_NEAR(robust->time_offset_s, truth, 1e-3);
+  EXPECT_GE(robust->num_outliers, 1);  // the other two exceed the yaw-rate limit
 }
 
 TEST(TimeOffsetSearchTest, RefusesASessionWithoutTurns) {

@@ -1,5 +1,6 @@
 #include "roughlabel/calibration/time_offset_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -35,6 +36,7 @@ StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
   std::vector<double> rate;
   for (const ImageYawIncrement& s : image_yaw) {
     if (!(s.t1_s > s.t0_s)) continue;
+    if (std::abs(s.dyaw_rad) > options.max_yaw_rate_radps * (s.t1_s - s.t0_s)) continue;
     if (s.t0_s + options.min_offset_s < dr.start_s() || s.t1_s + options.max_offset_s > dr.end_s())
       continue;
     used.push_back(s);
@@ -62,25 +64,50 @@ StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
          "calibrated; record a drive with turns";
     return Status::Error(m.str());
   }
-  std::vector<double> image_d(used.size()), gyro_d(used.size());
-  for (size_t i = 0; i < used.size(); ++i) image_d[i] = used[i].dyaw_rad;
-  std::vector<double> offsets, scores;
-  for (double d = options.min_offset_s; d <= options.max_offset_s + 1e-12; d += options.step_s) {
-    for (size_t i = 0; i < used.size(); ++i) {
-      gyro_d[i] = dr.PoseAt(used[i].t1_s + d).theta_rad - dr.PoseAt(used[i].t0_s + d).theta_rad;
+  // Pearson correlation of image and gyro yaw increments for each candidate offset.
+  auto search = [&](const std::vector<ImageYawIncrement>& samples, double* best_offset,
+                    double* best_score) {
+    std::vector<double> image_d(samples.size()), gyro_d(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) image_d[i] = samples[i].dyaw_rad;
+    std::vector<double> offsets, scores;
+    for (double d = options.min_offset_s; d <= options.max_offset_s + 1e-12; d += options.step_s) {
+      for (size_t i = 0; i < samples.size(); ++i) {
+        gyro_d[i] =
+            dr.PoseAt(samples[i].t1_s + d).theta_rad - dr.PoseAt(samples[i].t0_s + d).theta_rad;
+      }
+      offsets.push_back(d);
+      scores.push_back(Pearson(image_d, gyro_d));
     }
-    offsets.push_back(d);
-    scores.push_back(Pearson(image_d, gyro_d));
+    size_t best = 0;
+    for (size_t i = 1; i < scores.size(); ++i)
+      if (scores[i] > scores[best]) best = i;
+    *best_offset = offsets[best];
+    *best_score = scores[best];
+    if (best > 0 && best + 1 < scores.size()) {
+      const double a = scores[best - 1], b = scores[best], c = scores[best + 1];
+      const double den = a - 2 * b + c;
+      if (den < 0) *best_offset += 0.5 * (a - c) / den * options.step_s;
+    }
+  };
+  search(used, &r.time_offset_s, &r.correlation);
+  // Drop increments that disagree with the gyro at the first answer, then search again.
+  std::vector<double> abs_res(used.size());
+  for (size_t i = 0; i < used.size(); ++i) {
+    const double g = dr.PoseAt(used[i].t1_s + r.time_offset_s).theta_rad -
+                     dr.PoseAt(used[i].t0_s + r.time_offset_s).theta_rad;
+    abs_res[i] = std::abs(used[i].dyaw_rad - g);
   }
-  size_t best = 0;
-  for (size_t i = 1; i < scores.size(); ++i)
-    if (scores[i] > scores[best]) best = i;
-  r.time_offset_s = offsets[best];
-  r.correlation = scores[best];
-  if (best > 0 && best + 1 < scores.size()) {
-    const double a = scores[best - 1], b = scores[best], c = scores[best + 1];
-    const double den = a - 2 * b + c;
-    if (den < 0) r.time_offset_s += 0.5 * (a - c) / den * options.step_s;
+  std::vector<double> sorted = abs_res;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double mad = sorted[sorted.size() / 2];
+  const double limit = std::max(options.min_outlier_rad, options.outlier_mads * mad);
+  std::vector<ImageYawIncrement> kept;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (abs_res[i] <= limit) kept.push_back(used[i]);
+  }
+  r.num_outliers = static_cast<int>(used.size() - kept.size());
+  if (static_cast<int>(kept.size()) >= options.min_samples && r.num_outliers > 0) {
+    search(kept, &r.time_offset_s, &r.correlation);
   }
   return r;
 }

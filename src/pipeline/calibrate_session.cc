@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "roughlabel/calibration/propagation.h"
@@ -124,6 +125,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
 
   // --- Front end. ---
   const auto t_front = std::chrono::steady_clock::now();
+  cv::setRNGSeed(1);  // OpenCV's RANSAC draws from theRNG(): same inputs, same tracks
   calibration::FeatureTracker tracker(o.features);
   std::vector<calibration::TrackedFrame> frames;
   std::map<int, calibration::GroundPlaneMeasurement> planes;  // by frame position

@@ -63,6 +63,9 @@ struct CalibrationOptions {
   double dr_yaw_rate_sigma_radps = 0.01;
   double dr_min_sigma_m = 0.005;
   double dr_min_sigma_rad = 0.0005;
+  // false: the camera position is held at the rig file's (a 1e-6 m prior); only the rotation
+  // and the time offset of the rig are estimated.
+  bool estimate_translation = true;
   bool estimate_speed_scale = true;
   double speed_scale_sigma = 0.05;
   bool estimate_gyro_bias = true;

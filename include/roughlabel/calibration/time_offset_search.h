@@ -25,6 +25,12 @@ struct TimeOffsetSearchOptions {
   int min_samples = 20;
   // Below this standard deviation of the image yaw rate there are no turns to correlate.
   double min_yaw_rate_std_radps = 0.02;
+  // Image increments faster than this are PnP failures (e.g. a flipped solution): dropped.
+  double max_yaw_rate_radps = 1.5;
+  // After a first search, increments off the gyro by more than this many median absolute
+  // deviations (at least min_outlier_rad) are dropped and the search repeated.
+  double outlier_mads = 5.0;
+  double min_outlier_rad = 0.005;
 };
 
 struct TimeOffsetSearchResult {
@@ -32,6 +38,7 @@ struct TimeOffsetSearchResult {
   double correlation = 0.0;  // Pearson correlation at the best offset
   double yaw_rate_std_radps = 0.0;
   int num_samples = 0;
+  int num_outliers = 0;
 };
 
 StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
