@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <opencv2/core.hpp>
 #include <sstream>
@@ -327,6 +328,74 @@ TEST(LabelE2E, RerunSkipsFinishedFramesAndGivesIdenticalBytes) {
   ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
   EXPECT_NE(again.stdout_text.find("already done"), std::string::npos) << again.stdout_text;
   EXPECT_EQ(Checksums(out), first);
+}
+
+std::vector<std::vector<std::string>> ReadFrames(const std::string& frames_csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(frames_csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+TEST(LabelE2E, CalibrationTrajectoryAndIndexSync) {
+  const std::string dir = MakeTempDir("inputs");
+  const std::string bag = dir + "/drive.bag", rig = dir + "/rig.yaml";
+  WriteBag(bag, 0.0, true);
+  ASSERT_TRUE(io::WriteFileAtomic(rig, RigYaml()).ok());
+  const std::string base = "label --bag " + bag + " --rig " + rig + Flags();
+  // Reference run: dead reckoning, stamp sync, offset 0.
+  ASSERT_EQ(RunRoughlabel(base + " --out " + dir + "/ref").exit_code, 0);
+  const auto ref = ReadFrames(dir + "/ref/frames.csv");
+  ASSERT_EQ(ref.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(ref[2][3], "81");  // 100.4013 -> first IMU stamp >= is sample 81 (100.405)
+
+  // --calibration: its time_offset_s (0.05 s = 10 samples) replaces the rig's.
+  std::string cal = RigYaml();
+  cal.replace(cal.find("time_offset_s: 0.0"), 18, "time_offset_s: 0.05");
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/cal.yaml", cal).ok());
+  ASSERT_EQ(
+      RunRoughlabel(base + " --calibration " + dir + "/cal.yaml --out " + dir + "/cal").exit_code,
+      0);
+  const auto shifted = ReadFrames(dir + "/cal/frames.csv");
+  EXPECT_EQ(shifted[2][3], "91");
+  EXPECT_EQ(shifted[2][2], "100.451300000");
+
+  // --sync=index: round(k / 5 Hz * 200 Hz) = 40 k, the thesis's eq. 4.2-4.3.
+  ASSERT_EQ(RunRoughlabel(base + " --sync=index --sync_camera_rate_hz=5 --out " + dir + "/index")
+                .exit_code,
+            0);
+  const auto indexed = ReadFrames(dir + "/index/frames.csv");
+  EXPECT_EQ(indexed[2][3], "80");
+  EXPECT_EQ(indexed[7][3], "280");
+
+  // --trajectory: the same straight drive as a CSV at 50 Hz gives the same labels.
+  std::ostringstream csv;
+  csv << "t,x,y,theta\n" << std::setprecision(17);
+  for (int i = 0; i <= 300; ++i) csv << kT0 + i * 0.02 << "," << kSpeed * i * 0.02 << ",0,0\n";
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/traj.csv", csv.str()).ok());
+  ASSERT_EQ(
+      RunRoughlabel(base + " --trajectory " + dir + "/traj.csv --out " + dir + "/traj").exit_code,
+      0);
+  for (const char* name : {"000002", "000010", "000020"}) {
+    const auto a = io::ReadImage(dir + "/ref/labels_imu/" + name + ".png");
+    const auto b = io::ReadImage(dir + "/traj/labels_imu/" + name + ".png");
+    ASSERT_TRUE(a.ok() && b.ok()) << name;
+    EXPECT_EQ(cv::countNonZero(*a != *b), 0) << name;
+  }
+  // A trajectory on another clock is an error naming the problem.
+  std::ostringstream far;
+  far << "t,x,y,theta\n0,0,0,0\n1,1,0,0\n";
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/far.csv", far.str()).ok());
+  const auto bad = RunRoughlabel(base + " --trajectory " + dir + "/far.csv --out " + dir + "/far");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.stderr_text.find("same clock"), std::string::npos) << bad.stderr_text;
 }
 
 TEST(LabelE2E, RealJackalBagWithoutImages) {
