@@ -1,10 +1,13 @@
 #include "roughlabel/pipeline/demo.h"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/rig_io.h"
+#include "roughlabel/pipeline/calibrate_session.h"
 #include "roughlabel/pipeline/compare_labels.h"
 #include "roughlabel/pipeline/evaluate_dirs.h"
 #include "roughlabel/pipeline/label_session.h"
@@ -60,6 +63,10 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   sim.sim.drive.duration_s = options.duration_s;
   sim.overwrite = true;
   ROUGHLABEL_ASSIGN_OR_RETURN(const SimulationSummary simulated, SimulateSession(sim));
+  // Read back only to report the calibration's error; nothing else in the demo sees truth
+  // except the truth-labeled row.
+  ROUGHLABEL_ASSIGN_OR_RETURN(const Rig simulated_truth_rig,
+                              io::LoadRig(session + "/truth/rig.yaml"));
   std::cerr << FormatSimulationSummary(simulated) << "\n";
 
   LabelOptions base;
@@ -83,7 +90,47 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
                               LabelAndScore("nominal rig", nominal, session, options));
 
   std::vector<DemoRow> rows = {nominal_row};
-  summary.calibration_note = "calibration: not run (--calibrate=false)";
+  summary.calibration_note = "calibration: not run (--demo_calibrate=false)";
+  if (options.calibrate) {
+    std::cerr << "demo: calibrating the rig from the bag ...\n";
+    CalibrateSessionOptions calib;
+    calib.bag_path = simulated.bag_path;
+    calib.rig_path = nominal.rig_path;
+    calib.out_path = options.out_dir + "/calibration.yaml";
+    calib.trajectory_out_path = options.out_dir + "/calibrated_trajectory.csv";
+    calib.report_out_prefix = options.out_dir + "/calibration_report";
+    const auto calibrated = CalibrateSession(calib);
+    if (!calibrated.ok()) {
+      // The demo goes on without it: calibration refusing a session is a result too.
+      summary.calibration_note = "calibration refused: " + calibrated.status().message();
+    } else {
+      const Rig& truth_rig = simulated_truth_rig;
+      const Rig& est = calibrated->calibrated_rig;
+      const Eigen::AngleAxisd rotation_error(truth_rig.cam_from_robot.linear().transpose() *
+                                             est.cam_from_robot.linear());
+      const Eigen::AngleAxisd nominal_rotation_error(
+          truth_rig.cam_from_robot.linear().transpose() *
+          calibrated->initial_rig.cam_from_robot.linear());
+      char note[512];
+      std::snprintf(note, sizeof(note),
+                    "calibration (%.1f s): time offset %+.4f s (truth %+.4f s); camera rotation "
+                    "error %.3f deg (nominal rig: %.3f deg); reprojection RMS %.2f -> %.2f px",
+                    calibrated->total_time_s, est.time_offset_s, truth_rig.time_offset_s,
+                    rotation_error.angle() * 180.0 / M_PI,
+                    nominal_rotation_error.angle() * 180.0 / M_PI,
+                    calibrated->result.initial_reprojection_rms_px,
+                    calibrated->result.final_reprojection_rms_px);
+      summary.calibration_note = note;
+      LabelOptions with_calibration = base;
+      with_calibration.rig_path = nominal.rig_path;
+      with_calibration.calibration_path = calib.out_path;
+      with_calibration.trajectory_path = calibrated->trajectory_path;
+      with_calibration.out_dir = options.out_dir + "/labels_calibrated";
+      ROUGHLABEL_ASSIGN_OR_RETURN(DemoRow calibrated_row,
+                                  LabelAndScore("calibration", with_calibration, session, options));
+      rows.push_back(calibrated_row);
+    }
+  }
   rows.push_back(truth_row);
 
   for (DemoRow& row : rows) {
