@@ -5,8 +5,9 @@
 #include "flags.h"
 #include "roughlabel/pipeline/demo.h"
 
-DEFINE_double(demo_duration_s, 20.0, "demo: length of the simulated drive, seconds.");
+DEFINE_double(demo_duration_s, 12.0, "demo: length of the simulated drive, seconds.");
 DEFINE_bool(demo_p2p, true, "demo: point-to-plane labels too.");
+DEFINE_bool(demo_quick, false, "demo: quarter resolution, for tests.");
 DEFINE_bool(demo_calibrate, true, "demo: calibrate the rig from the bag and label with it.");
 
 namespace roughlabel::apps {
@@ -19,6 +20,7 @@ int RunDemo(const Args& args) {
   options.seed = static_cast<uint64_t>(FLAGS_seed);
   options.p2p = FLAGS_demo_p2p;
   options.calibrate = FLAGS_demo_calibrate;
+  options.quick = FLAGS_demo_quick;
   options.threads = FLAGS_threads == 1 ? 2 : FLAGS_threads;
   const auto summary = pipeline::RunDemo(options);
   if (!summary.ok()) return Fail("demo", summary.status().message());

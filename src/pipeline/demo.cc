@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -53,6 +54,12 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   DemoSummary summary;
   summary.out_dir = options.out_dir;
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(options.out_dir));
+  // Label outputs of an earlier demo run would be reused frame by frame (label skips
+  // finished frames), but the session is simulated anew: start them clean.
+  for (const char* dir : {"labels_nominal", "labels_calibrated", "labels_truth"}) {
+    std::error_code ec;
+    std::filesystem::remove_all(options.out_dir + "/" + dir, ec);
+  }
   const std::string session = options.out_dir + "/session";
 
   std::cerr << "demo: simulating a " << options.duration_s << " s drive (seed " << options.seed
@@ -62,6 +69,10 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   sim.sim.seed = options.seed;
   sim.sim.drive.duration_s = options.duration_s;
   sim.overwrite = true;
+  if (options.quick) {
+    sim.sim.camera = CameraIntrinsics{256, 136, 150.0, 150.0, 127.5, 67.5};
+    sim.sim.label_rows = 75;
+  }
   ROUGHLABEL_ASSIGN_OR_RETURN(const SimulationSummary simulated, SimulateSession(sim));
   // Read back only to report the calibration's error; nothing else in the demo sees truth
   // except the truth-labeled row.
@@ -75,6 +86,10 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   base.threads = options.threads;
   base.progress = false;
   base.command_line = "roughlabel demo";
+  if (options.quick) {
+    base.labeler.start_width_px = 181;
+    base.labeler.max_label_rows = 75;
+  }
 
   LabelOptions truth = base;
   truth.rig_path = session + "/truth/rig.yaml";

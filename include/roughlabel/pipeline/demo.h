@@ -17,11 +17,14 @@ namespace roughlabel::pipeline {
 
 struct DemoOptions {
   std::string out_dir = "out/demo";
-  double duration_s = 20.0;  // simulated drive
+  double duration_s = 12.0;  // simulated drive
   uint64_t seed = 1;
   bool p2p = true;        // point-to-plane labels too
   bool calibrate = true;  // estimate the rig from the bag and label with it
   int threads = 2;
+  // Quarter resolution (256x136 px, f = 150 px, 75 label rows, 181 px start width): the
+  // same chain in seconds, for the end-to-end test.
+  bool quick = false;
 };
 
 struct DemoRow {

@@ -1,0 +1,30 @@
+// The README's main job, at quarter resolution: simulate, calibrate, label three ways, compare.
+#include <gtest/gtest.h>
+
+#include "roughlabel/io/files.h"
+#include "tests/test_util.h"
+
+namespace roughlabel {
+namespace {
+
+TEST(Demo, RunsTheWholeChainAndReportsEachLabelSet) {
+  const std::string dir = testing_util::MakeTempDir("demo");
+  const auto result =
+      testing_util::RunRoughlabel("demo --demo_quick --demo_duration_s 9 --out " + dir);
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const std::string& report = result.stdout_text;
+  EXPECT_NE(report.find("nominal rig"), std::string::npos) << report;
+  EXPECT_NE(report.find("true rig + trajectory"), std::string::npos);
+  // The truth-rig labels agree with themselves; the nominal rig's do not, entirely.
+  EXPECT_NE(report.find("100.00 %"), std::string::npos) << report;
+  EXPECT_NE(report.find("calibration"), std::string::npos);
+  EXPECT_TRUE(io::FileExists(dir + "/report.txt"));
+  EXPECT_TRUE(io::FileExists(dir + "/labels_nominal/overlays"));
+  EXPECT_TRUE(io::FileExists(dir + "/session/truth/rig.yaml"));
+  auto nominal = io::ListFiles(dir + "/labels_nominal/labels_imu", ".png");
+  ASSERT_TRUE(nominal.ok());
+  EXPECT_GT(nominal->size(), 50u);
+}
+
+}  // namespace
+}  // namespace roughlabel
