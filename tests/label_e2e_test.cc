@@ -70,7 +70,8 @@ cv::Mat FrameImage(int k) {
   return img;
 }
 
-void WriteBag(const std::string& path, double yaw_rate, bool camera_info) {
+void WriteBag(const std::string& path, double yaw_rate, bool camera_info,
+              int info_width_delta = 0) {
   auto w = io::BagWriter::Create(path);
   ASSERT_TRUE(w.ok()) << w.status().message();
   for (int i = 0; i < kImuCount; ++i) {
@@ -90,7 +91,9 @@ void WriteBag(const std::string& path, double yaw_rate, bool camera_info) {
   for (int k = 0; k < kFrames; ++k) {
     const double t = kT0 + k * kCamDt + kCamJitter;
     if (camera_info) {
-      ASSERT_TRUE((*w)->WriteCameraInfo("/camera/left/camera_info", t, kW, kH, K, P).ok());
+      ASSERT_TRUE(
+          (*w)->WriteCameraInfo("/camera/left/camera_info", t, kW + info_width_delta, kH, K, P)
+              .ok());
     }
     ASSERT_TRUE((*w)->WriteImage("/camera/left/image_rect_color", t, FrameImage(k), "rgb8").ok());
   }
@@ -436,6 +439,14 @@ TEST(LabelE2E, BadInputsFailWithAReason) {
                     "/rig.yaml --topic_odom /jackal_velocity_controller/odom --out " + dir + "/o");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.stderr_text.find("/camera/left/image_rect_color"), std::string::npos)
+      << r.stderr_text;
+  // Images whose size disagrees with CameraInfo.
+  WriteBag(dir + "/wrong_size.bag", 0.0, true, /*info_width_delta=*/10);
+  r = RunRoughlabel("label --bag " + dir + "/wrong_size.bag --rig " + dir + "/rig.yaml --out " +
+                    dir + "/o2");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.stderr_text.find("but CameraInfo on /camera/left/camera_info says"),
+            std::string::npos)
       << r.stderr_text;
 }
 

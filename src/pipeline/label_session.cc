@@ -160,9 +160,14 @@ Status WriteSignalOutputs(const LabelOptions& o, const Session& s) {
 }
 
 // The camera model: P from CameraInfo when the bag has one, else from the rig's camera:.
+// `expected` receives the image size the camera model is for (CameraInfo's, else the rig's).
 Status ResolveCamera(const LabelOptions& o, const io::BagReader& bag, const Rig& rig,
-                     geometry::Matrix34d* P, LabelSummary* summary) {
+                     geometry::Matrix34d* P, cv::Size* expected, std::string* source,
+                     LabelSummary* summary) {
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(rig.topics.camera_info));
+  *expected =
+      info ? cv::Size(info->width, info->height) : cv::Size(rig.camera.width, rig.camera.height);
+  *source = info ? "CameraInfo on " + rig.topics.camera_info : "the rig's camera: block";
   if (info && info->P.norm() > 0.0 && info->P(2, 2) != 0.0) {
     *P = info->P;
     summary->used_camera_info = true;
@@ -254,7 +259,10 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   std::deque<FrameRow> rows;
   if (!o.no_images) {
     geometry::Matrix34d P;
-    ROUGHLABEL_RETURN_IF_ERROR(ResolveCamera(o, *bag, s.rig, &P, &summary));
+    cv::Size camera_size;
+    std::string camera_source;
+    ROUGHLABEL_RETURN_IF_ERROR(
+        ResolveCamera(o, *bag, s.rig, &P, &camera_size, &camera_source, &summary));
     const bool categorical = o.classes != imu::ImuClasses::kContinuous;
     std::vector<std::string> dirs = {"images", "labels_imu_value", "velocity_mask"};
     if (categorical) dirs.push_back("labels_imu");
@@ -284,6 +292,22 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
 
     auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
       if (o.max_frames > 0 && summary.frames >= o.max_frames) return Status::Ok();
+      // A size mismatch means the wrong topic or camera model: every label would be off.
+      if (frame.image.size() != camera_size) {
+        return Status::Error(
+            "image " + std::to_string(frame.index) + " on " + s.rig.topics.image + " is " +
+            std::to_string(frame.image.cols) + "x" + std::to_string(frame.image.rows) + " but " +
+            camera_source + " says " + std::to_string(camera_size.width) + "x" +
+            std::to_string(camera_size.height) + "; check the topics in the rig file");
+      }
+      if (depth != nullptr && depth->image.size() != frame.image.size()) {
+        return Status::Error(
+            "depth image on " + s.rig.topics.depth + " at stamp " + std::to_string(depth->stamp_s) +
+            " is " + std::to_string(depth->image.cols) + "x" + std::to_string(depth->image.rows) +
+            ", the colour image is " + std::to_string(frame.image.cols) + "x" +
+            std::to_string(frame.image.rows) +
+            "; roughlabel needs depth registered to the colour camera");
+      }
       ++summary.frames;
       FrameRow row;
       row.index = frame.index;
