@@ -37,3 +37,20 @@ function(roughlabel_test)
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "ROUGHLABEL_BIN=$<TARGET_FILE:roughlabel>")
 endfunction()
+
+# roughlabel_split_sources(DIR srcs_var tests_var): every *.cc in DIR, split into library
+# sources and *_test.cc tests (for the globbed modules io and pipeline).
+function(roughlabel_split_sources dir srcs_var tests_var)
+  file(GLOB all CONFIGURE_DEPENDS ${dir}/*.cc)
+  set(srcs)
+  set(tests)
+  foreach(f IN LISTS all)
+    if(f MATCHES "_test\\.cc$")
+      list(APPEND tests ${f})
+    else()
+      list(APPEND srcs ${f})
+    endif()
+  endforeach()
+  set(${srcs_var} ${srcs} PARENT_SCOPE)
+  set(${tests_var} ${tests} PARENT_SCOPE)
+endfunction()

@@ -1,5 +1,7 @@
 #include "roughlabel/geometry/camera_projection.h"
 
+#include "roughlabel/core/rig.h"
+
 namespace roughlabel::geometry {
 
 Eigen::Isometry3d CamFromImu(const Eigen::Isometry3d& cam_from_robot,
@@ -36,13 +38,12 @@ bool InImage(double u, double v, int width, int height) {
 }
 
 Matrix34d ProjectionFromIntrinsics(double fx, double fy, double cx, double cy) {
-  Matrix34d P = Matrix34d::Zero();
-  P(0, 0) = fx;
-  P(1, 1) = fy;
-  P(0, 2) = cx;
-  P(1, 2) = cy;
-  P(2, 2) = 1.0;
-  return P;
+  CameraIntrinsics intrinsics;
+  intrinsics.fx = fx;
+  intrinsics.fy = fy;
+  intrinsics.cx = cx;
+  intrinsics.cy = cy;
+  return intrinsics.Projection();  // [K | 0], one definition for the whole tool
 }
 
 }  // namespace roughlabel::geometry

@@ -1,15 +1,6 @@
 # Pipelines join io to the pure modules (label a session, simulate, calibrate, build a
 # dataset). Every *.cc here except *_test.cc is part of the library; each *_test.cc is a test.
-file(GLOB _pipeline_all CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-set(_pipeline_srcs)
-set(_pipeline_tests)
-foreach(f IN LISTS _pipeline_all)
-  if(f MATCHES "_test\\.cc$")
-    list(APPEND _pipeline_tests ${f})
-  else()
-    list(APPEND _pipeline_srcs ${f})
-  endif()
-endforeach()
+roughlabel_split_sources(${CMAKE_CURRENT_SOURCE_DIR} _pipeline_srcs _pipeline_tests)
 if(_pipeline_srcs)
   set(_deps)
   foreach(m core geometry imu trajectory labeling pointcloud evaluation calibration sim io dataset)
