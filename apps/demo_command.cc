@@ -5,7 +5,7 @@
 #include "flags.h"
 #include "roughlabel/pipeline/demo.h"
 
-DEFINE_double(demo_duration_s, 12.0, "demo: length of the simulated drive, seconds.");
+DEFINE_double(demo_duration_s, 20.0, "demo: length of the simulated drive, seconds.");
 DEFINE_bool(demo_p2p, true, "demo: point-to-plane labels too.");
 DEFINE_bool(demo_quick, false, "demo: quarter resolution, for tests.");
 DEFINE_bool(demo_calibrate, true, "demo: calibrate the rig from the bag and label with it.");

@@ -17,7 +17,7 @@ namespace roughlabel::pipeline {
 
 struct DemoOptions {
   std::string out_dir = "out/demo";
-  double duration_s = 12.0;  // simulated drive
+  double duration_s = 20.0;  // simulated drive (calibration needs turns: >= ~20 s)
   uint64_t seed = 1;
   bool p2p = true;        // point-to-plane labels too
   bool calibrate = true;  // estimate the rig from the bag and label with it
