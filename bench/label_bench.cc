@@ -25,7 +25,7 @@
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
-#include "roughlabel/labeling/float_tiff.h"
+#include "roughlabel/io/float_tiff.h"
 #include "roughlabel/labeling/perspective_labeler.h"
 #include "roughlabel/labeling/render.h"
 #include "roughlabel/pipeline/label_session.h"
@@ -246,7 +246,7 @@ void Encode(benchmark::State& state, const cv::Mat& image, const std::string& na
 void EncodeFloat(benchmark::State& state, const cv::Mat& image, const std::string& name) {
   const std::string path = GetInput().dir + "/" + name;
   for (auto _ : state) {
-    CHECK(io::WriteFileAtomic(path, labeling::EncodeFloatTiff(image).value()).ok());
+    CHECK(io::WriteFileAtomic(path, io::EncodeFloatTiff(image).value()).ok());
   }
 }
 void BM_PartImagePng(benchmark::State& s) {

@@ -3,7 +3,8 @@
 roughlabel_split_sources(${CMAKE_CURRENT_SOURCE_DIR} _io_srcs _io_tests)
 # PCL reads .pcd/.ply in cloud_io.cc only (third_party_notes/pcl.md).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
-set(_io_private_deps roughlabel::rosbag yaml-cpp ${PCL_LIBRARIES})
+find_package(TIFF REQUIRED)  # deflate float TIFFs (float_tiff.h)
+set(_io_private_deps roughlabel::rosbag yaml-cpp TIFF::TIFF ${PCL_LIBRARIES})
 roughlabel_library(NAME io SRCS ${_io_srcs}
   DEPS roughlabel::core Eigen3::Eigen opencv_core opencv_imgcodecs opencv_imgproc
   PRIVATE_DEPS ${_io_private_deps})

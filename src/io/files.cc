@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "roughlabel/io/float_tiff.h"
+
 namespace roughlabel::io {
 namespace fs = std::filesystem;
 
@@ -80,6 +82,11 @@ Status WriteImageAtomic(const std::string& path, const cv::Mat& image,
                         const std::vector<int>& params) {
   if (image.empty()) return Status::Error("refusing to write an empty image to " + path);
   const std::string ext = Lower(fs::path(path).extension().string());
+  if ((ext == ".tif" || ext == ".tiff") && image.type() == CV_32FC1) {
+    // OpenCV writes float TIFFs uncompressed; ours are deflated (float_tiff.h).
+    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string bytes, EncodeFloatTiff(image));
+    return WriteFileAtomic(path, bytes);
+  }
   cv::Mat to_encode;  // never aliases `image`: the caller's pixels stay RGB
   if (image.channels() == 3) {
     cv::cvtColor(image, to_encode, cv::COLOR_RGB2BGR);

@@ -1,12 +1,8 @@
-find_package(TIFF REQUIRED)  # float label images with deflate (float_tiff.h)
 roughlabel_library(NAME labeling
-  SRCS path_projection.cc perspective_labeler.cc render.cc float_tiff.cc float_tiff_raw.cc
-  DEPS roughlabel::core roughlabel::geometry roughlabel::imu opencv_core opencv_imgproc
-  PRIVATE_DEPS TIFF::TIFF)
+  SRCS path_projection.cc perspective_labeler.cc render.cc
+  DEPS roughlabel::core roughlabel::geometry roughlabel::imu opencv_core opencv_imgproc)
 roughlabel_test(NAME labeling_path_projection_test SRCS path_projection_test.cc
   DEPS roughlabel::labeling)
 roughlabel_test(NAME labeling_perspective_labeler_test SRCS perspective_labeler_test.cc
   DEPS roughlabel::labeling)
 roughlabel_test(NAME labeling_render_test SRCS render_test.cc DEPS roughlabel::labeling)
-roughlabel_test(NAME labeling_float_tiff_test SRCS float_tiff_test.cc
-  DEPS roughlabel::labeling opencv_imgcodecs)

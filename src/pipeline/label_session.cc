@@ -22,7 +22,6 @@
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
-#include "roughlabel/labeling/float_tiff.h"
 #include "roughlabel/labeling/render.h"
 
 namespace roughlabel::pipeline {
@@ -375,8 +374,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
         auto put_float = [&](const std::string& dir, const cv::Mat& img) -> Status {
           const std::string path = target(dir, ".tiff");
           if (io::FileExists(path)) return Status::Ok();
-          ROUGHLABEL_ASSIGN_OR_RETURN(const std::string bytes, labeling::EncodeFloatTiff(img));
-          ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(path, bytes));
+          ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, img));
           ++written;
           return Status::Ok();
         };

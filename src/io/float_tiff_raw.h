@@ -4,11 +4,11 @@
 
 #include <string>
 
-namespace roughlabel::labeling::internal {
+namespace roughlabel::io::internal {
 
 // Encodes width x height floats (row-major) as a deflate TIFF into *out. Returns "" on
 // success, else the error.
 std::string EncodeFloatTiffRaw(const float* data, int width, int height, int level,
                                std::string* out);
 
-}  // namespace roughlabel::labeling::internal
+}  // namespace roughlabel::io::internal

@@ -1,4 +1,4 @@
-#include "roughlabel/labeling/float_tiff.h"
+#include "roughlabel/io/float_tiff.h"
 
 #include <algorithm>
 #include <cstring>
@@ -6,7 +6,7 @@
 
 #include "float_tiff_raw.h"
 
-namespace roughlabel::labeling {
+namespace roughlabel::io {
 
 StatusOr<std::string> EncodeFloatTiff(const cv::Mat& image, int level) {
   if (image.empty() || image.type() != CV_32FC1) {
@@ -20,4 +20,4 @@ StatusOr<std::string> EncodeFloatTiff(const cv::Mat& image, int level) {
   return out;
 }
 
-}  // namespace roughlabel::labeling
+}  // namespace roughlabel::io

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <vector>
 
-namespace roughlabel::labeling::internal {
+namespace roughlabel::io::internal {
 namespace {
 
 // An in-memory file for TIFFClientOpen.
@@ -74,4 +74,4 @@ std::string EncodeFloatTiffRaw(const float* data, int width, int height, int lev
   return ok ? "" : "libtiff refused the image";
 }
 
-}  // namespace roughlabel::labeling::internal
+}  // namespace roughlabel::io::internal

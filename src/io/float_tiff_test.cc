@@ -1,4 +1,4 @@
-#include "roughlabel/labeling/float_tiff.h"
+#include "roughlabel/io/float_tiff.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
-namespace roughlabel::labeling {
+namespace roughlabel::io {
 namespace {
 
 TEST(FloatTiff, RoundTripsBitExactlyAndCompresses) {
@@ -43,4 +43,4 @@ TEST(FloatTiff, RejectsOtherTypes) {
 }
 
 }  // namespace
-}  // namespace roughlabel::labeling
+}  // namespace roughlabel::io
