@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <limits>
 #include <map>
@@ -76,6 +77,23 @@ bool StartsWithHeader(const std::string& definition) {
     return (type == "Header" || type == "std_msgs/Header") && name == "header";
   }
   return false;
+}
+
+// The header stamp of a message whose definition starts with `Header header`, read from the
+// serialized bytes (seq, stamp.sec, stamp.nsec) without knowing the message type; nullopt
+// when the stamp is zero. `buffer` is reused between calls.
+std::optional<double> RawHeaderStamp(const rosbag::MessageInstance& m,
+                                     std::vector<uint8_t>* buffer) {
+  buffer->resize(m.size());
+  ros::serialization::OStream stream(buffer->data(), static_cast<uint32_t>(buffer->size()));
+  m.write(stream);
+  uint32_t sec = 0, nsec = 0;
+  if (buffer->size() >= 12) {
+    std::memcpy(&sec, buffer->data() + 4, 4);
+    std::memcpy(&nsec, buffer->data() + 8, 4);
+  }
+  if (sec == 0 && nsec == 0) return std::nullopt;
+  return ros::Time(sec, nsec).toSec();
 }
 
 }  // namespace
@@ -166,18 +184,11 @@ StatusOr<BagSummary> BagReader::Summarize() const {
       const double receive_s = ToSeconds(m.getTime());
       double stamp_s = receive_s;
       if (a.s.has_header) {
-        buffer.resize(m.size());
-        ros::serialization::OStream stream(buffer.data(), static_cast<uint32_t>(buffer.size()));
-        m.write(stream);
-        if (buffer.size() >= 12) {
-          uint32_t sec = 0, nsec = 0;
-          std::memcpy(&sec, buffer.data() + 4, 4);
-          std::memcpy(&nsec, buffer.data() + 8, 4);
-          if (sec == 0 && nsec == 0) {
-            ++a.s.stamps.zero_stamps;
-          } else {
-            stamp_s = ros::Time(sec, nsec).toSec();
-          }
+        const std::optional<double> header = RawHeaderStamp(m, &buffer);
+        if (header) {
+          stamp_s = *header;
+        } else {
+          ++a.s.stamps.zero_stamps;
         }
       }
       const double offset = stamp_s - receive_s;
@@ -235,9 +246,7 @@ StatusOr<std::vector<ImuSample>> BagReader::ReadImu(const std::string& topic,
   } catch (const std::exception& e) {
     return Status::Error("error reading " + topic + " from " + path_ + ": " + Describe(e));
   }
-  const int zero = local.zero_stamps;
   SortByStamp(&samples, &local);
-  local.zero_stamps = zero;
   if (stats) *stats = local;
   return samples;
 }
@@ -269,9 +278,7 @@ StatusOr<std::vector<SpeedSample>> BagReader::ReadSpeed(const std::string& topic
   } catch (const std::exception& e) {
     return Status::Error("error reading " + topic + " from " + path_ + ": " + Describe(e));
   }
-  const int zero = local.zero_stamps;
   SortByStamp(&samples, &local);
-  local.zero_stamps = zero;
   if (stats) *stats = local;
   return samples;
 }
@@ -327,18 +334,11 @@ StatusOr<std::vector<double>> BagReader::ReadStamps(const std::string& topic,
     for (const rosbag::MessageInstance& m : view) {
       double t = ToSeconds(m.getTime());
       if (has_header) {
-        buffer.resize(m.size());
-        ros::serialization::OStream stream(buffer.data(), static_cast<uint32_t>(buffer.size()));
-        m.write(stream);
-        uint32_t sec = 0, nsec = 0;
-        if (buffer.size() >= 12) {
-          std::memcpy(&sec, buffer.data() + 4, 4);
-          std::memcpy(&nsec, buffer.data() + 8, 4);
-        }
-        if (sec == 0 && nsec == 0) {
-          ++local.zero_stamps;
+        const std::optional<double> header = RawHeaderStamp(m, &buffer);
+        if (header) {
+          t = *header;
         } else {
-          t = ros::Time(sec, nsec).toSec();
+          ++local.zero_stamps;
         }
       }
       stamps.push_back({t});
@@ -346,9 +346,7 @@ StatusOr<std::vector<double>> BagReader::ReadStamps(const std::string& topic,
   } catch (const std::exception& e) {
     return Status::Error("error reading " + topic + " from " + path_ + ": " + Describe(e));
   }
-  const int zero = local.zero_stamps;
   SortByStamp(&stamps, &local);
-  local.zero_stamps = zero;
   if (stats) *stats = local;
   std::vector<double> out;
   out.reserve(stamps.size());
