@@ -24,6 +24,12 @@ DEFINE_bool(calib_translation, true,
             "calibrate: estimate the camera position too (else hold the rig file's).");
 DEFINE_bool(calib_speed_scale, true, "calibrate: estimate the odometry speed scale.");
 DEFINE_bool(calib_gyro_bias, true, "calibrate: estimate the gyro yaw-rate bias.");
+DEFINE_bool(calib_body_tilt, true,
+            "calibrate: estimate per-keyframe body height, roll and pitch (false: planar model).");
+DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
+              "calibrate: prior sigma of each keyframe's roll and pitch about level (rad).");
+DEFINE_double(calib_tilt_rate_sigma_radps, 0.003,
+              "calibrate: roll/pitch-rate error integrated between keyframes (rad/s).");
 DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
 DEFINE_double(calib_keyframe_distance_m, 0.5, "calibrate: new keyframe after this distance.");
 DEFINE_int32(calib_max_features, 250, "calibrate: corners tracked per image.");
@@ -66,6 +72,9 @@ int RunCalibrate(const Args& args) {
   o.solver.estimate_translation = FLAGS_calib_translation;
   o.solver.estimate_speed_scale = FLAGS_calib_speed_scale;
   o.solver.estimate_gyro_bias = FLAGS_calib_gyro_bias;
+  o.solver.estimate_body_tilt = FLAGS_calib_body_tilt;
+  o.solver.tilt_prior_sigma_rad = FLAGS_calib_tilt_prior_sigma_rad;
+  o.solver.tilt_rate_sigma_radps = FLAGS_calib_tilt_rate_sigma_radps;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;
   o.solver.function_tolerance = FLAGS_calib_function_tolerance;

@@ -110,6 +110,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                                robot_from_cam0.translation().z()};
   double offset = offset0;
   std::array<double, 2> motion = {1.0, 0.0};
+  std::vector<std::array<double, 3>> tilts(num_kf, {0.0, 0.0, 0.0});  // z, roll, pitch
+  std::array<double, 2> tilt_bias = {0.0, 0.0};
 
   const PinholeCamera& cam = problem.camera;
   std::vector<std::array<double, 3>> landmarks;
@@ -161,6 +163,12 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                    new ceres::SubsetManifold(2, {options.estimate_speed_scale ? 1 : 0}));
   }
   for (auto& p : poses) pb.AddParameterBlock(p.data(), 3);
+  for (auto& z : tilts) {
+    pb.AddParameterBlock(z.data(), 3);
+    if (!options.estimate_body_tilt) pb.SetParameterBlockConstant(z.data());
+  }
+  pb.AddParameterBlock(tilt_bias.data(), 2);
+  if (!options.estimate_body_tilt) pb.SetParameterBlockConstant(tilt_bias.data());
 
   CalibrationResult result;
   std::vector<VisualResidual> visual;
@@ -178,7 +186,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
       }
       FrameTiming timing{&dr, problem.keyframe_stamps_s[o.keyframe], kf_time[o.keyframe]};
       if (LandmarkInCamera<double>(timing, poses[o.keyframe].data(), rig.data(), &offset,
-                                   landmarks[l].data(), motion.data())
+                                   landmarks[l].data(), motion.data(), tilts[o.keyframe].data())
               .z() < options.min_initial_depth_m) {
         ++result.num_observations_skipped;
         continue;
@@ -190,8 +198,9 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     for (const TrackObservation* op : usable) {
       const TrackObservation& o = *op;
       FrameTiming timing{&dr, problem.keyframe_stamps_s[o.keyframe], kf_time[o.keyframe]};
-      std::vector<double*> params = {poses[o.keyframe].data(), rig.data(), &offset,
-                                     landmarks[l].data(), motion.data()};
+      std::vector<double*> params = {
+          poses[o.keyframe].data(), rig.data(),    &offset,
+          landmarks[l].data(),      motion.data(), tilts[o.keyframe].data()};
       VisualResidual r;
       r.cost = ReprojectionCost::Create(timing, cam, o.pixel, options.pixel_sigma_px);
       r.params = params;
@@ -232,6 +241,37 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     inc.sigma_across_m = std::max(options.dr_min_sigma_m, 0.5 * dist * inc.sigma_theta_rad);
     pb.AddResidualBlock(DeadReckoningCost::Create(inc), nullptr, poses[k].data(),
                         poses[k + 1].data(), motion.data());
+  }
+  // Body tilt: chained by the gyro's roll and pitch rates, a weak level prior on each keyframe
+  // (the tilt gauge, see CalibrationOptions), the height gauge at the first keyframe.
+  if (options.estimate_body_tilt) {
+    for (int k = 0; k + 1 < num_kf; ++k) {
+      TiltIncrement inc;
+      inc.gyro_integral_rad = dr.GyroIntegral(kf_time[k], kf_time[k + 1]);
+      inc.dt_s = kf_time[k + 1] - kf_time[k];
+      const PathSample a = dr.PoseAt(kf_time[k]);
+      const PathSample b = dr.PoseAt(kf_time[k + 1]);
+      double dy, dth;
+      RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &inc.dx_m, &dy, &dth);
+      inc.sigma_tilt_rad =
+          std::max(options.tilt_min_sigma_rad, options.tilt_rate_sigma_radps * inc.dt_s);
+      inc.sigma_height_m = options.height_sigma_m + options.height_sigma_per_m * std::abs(inc.dx_m);
+      pb.AddResidualBlock(TiltIncrementCost::Create(inc), nullptr, tilts[k].data(),
+                          tilts[k + 1].data(), tilt_bias.data());
+    }
+    for (int k = 0; k < num_kf; ++k) {
+      // Only the first keyframe's height is held (1e-4 m); the others are left to the data.
+      const double sigma_z = k == 0 ? 1e-4 : 1e6;
+      pb.AddResidualBlock(
+          VectorPriorCost<3>::Create(
+              Eigen::Vector3d::Zero(),
+              Eigen::Vector3d(sigma_z, options.tilt_prior_sigma_rad, options.tilt_prior_sigma_rad)),
+          nullptr, tilts[k].data());
+    }
+    pb.AddResidualBlock(
+        VectorPriorCost<2>::Create(Eigen::Vector2d::Zero(),
+                                   Eigen::Vector2d::Constant(options.tilt_bias_sigma_radps)),
+        nullptr, tilt_bias.data());
   }
   // Priors: the rig file's sigmas; the gauge (first keyframe at its dead-reckoned pose).
   pb.AddResidualBlock(RigPriorCost::Create(q0, robot_from_cam0.translation(),
@@ -285,6 +325,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     if (landmark_used[l]) ordering->AddElementToGroup(landmarks[l].data(), 0);
   }
   for (auto& p : poses) ordering->AddElementToGroup(p.data(), 1);
+  for (auto& z : tilts) ordering->AddElementToGroup(z.data(), 1);
+  ordering->AddElementToGroup(tilt_bias.data(), 1);
   ordering->AddElementToGroup(rig.data(), 1);
   ordering->AddElementToGroup(&offset, 1);
   ordering->AddElementToGroup(motion.data(), 1);
@@ -367,7 +409,9 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   result.gyro_bias_radps = motion[1];
   for (int k = 0; k < num_kf; ++k) {
     result.keyframe_poses.push_back({kf_time[k], poses[k][0], poses[k][1], poses[k][2]});
+    result.keyframe_tilts.emplace_back(tilts[k][0], tilts[k][1], tilts[k][2]);
   }
+  result.tilt_bias_radps = Eigen::Vector2d(tilt_bias[0], tilt_bias[1]);
 
   // --- Uncertainty and observability. ---
   const Eigen::AngleAxisd change(q.normalized() * q0.conjugate());

@@ -21,7 +21,8 @@ std::vector<MotionSample> TurningMotion() {
   std::vector<MotionSample> m;
   for (int i = 0; i <= 400; ++i) {
     const double t = i * 0.005;
-    m.push_back({10.0 + t, 4.0 + std::sin(t), 0.3 * std::cos(2 * t)});
+    m.push_back({10.0 + t, 4.0 + std::sin(t), 0.3 * std::cos(2 * t), 0.2 * std::sin(7 * t),
+                 -0.15 * std::cos(5 * t)});
   }
   return m;
 }
@@ -31,7 +32,7 @@ void ExpectJacobiansMatch(const ceres::CostFunction* cost,
                           const std::vector<const double*>& params) {
   ceres::NumericDiffOptions nd;
   // Ridders steps must stay inside one IMU interval (the propagation has kinks at samples).
-  nd.ridders_relative_initial_step_size = 1e-3;
+  nd.ridders_relative_initial_step_size = 1e-4;
   ceres::GradientChecker checker(cost, &manifolds, nd);
   ceres::GradientChecker::ProbeResults results;
   EXPECT_TRUE(checker.Probe(params.data(), kJacobianTolerance, &results)) << results.error_log;
@@ -45,6 +46,7 @@ struct Fixture {
   double offset = 0.031;
   std::array<double, 3> landmark;
   std::array<double, 2> motion = {1.02, 0.003};
+  std::array<double, 3> tilt = {0.04, 0.02, -0.03};  // z, roll, pitch
   std::unique_ptr<ceres::Manifold> rig_manifold{NewRigManifold()};
   Fixture() {
     const Eigen::Isometry3d rfc = SyntheticCamFromRobot().inverse();
@@ -110,14 +112,16 @@ TEST(CostFunctionJacobianTest, Reprojection) {
   std::unique_ptr<ceres::CostFunction> cost(
       ReprojectionCost::Create(f.Timing(), cam, Eigen::Vector2d(500, 400), 1.3));
   ExpectJacobiansMatch(
-      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr},
-      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()});
+      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr, nullptr},
+      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data(), f.tilt.data()});
   // The residual depends on the offset (the pose moves along the path).
   double r0[2], r1[2];
-  const double* p0[] = {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()};
+  const double* p0[] = {f.pose.data(),     f.rig.data(),    &f.offset,
+                        f.landmark.data(), f.motion.data(), f.tilt.data()};
   ASSERT_TRUE(cost->Evaluate(p0, r0, nullptr));
   double offset2 = f.offset + 0.01;
-  const double* p1[] = {f.pose.data(), f.rig.data(), &offset2, f.landmark.data(), f.motion.data()};
+  const double* p1[] = {f.pose.data(),     f.rig.data(),    &offset2,
+                        f.landmark.data(), f.motion.data(), f.tilt.data()};
   ASSERT_TRUE(cost->Evaluate(p1, r1, nullptr));
   EXPECT_GT(std::hypot(r1[0] - r0[0], r1[1] - r0[1]), 0.1);
 }
@@ -128,7 +132,8 @@ TEST(CostFunctionJacobianTest, ReprojectionRejectsPointsBehindTheCamera) {
   std::unique_ptr<ceres::CostFunction> cost(
       ReprojectionCost::Create(f.Timing(), SyntheticCamera(), Eigen::Vector2d(500, 400), 1.0));
   double r[2];
-  const double* p[] = {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()};
+  const double* p[] = {f.pose.data(),     f.rig.data(),    &f.offset,
+                       f.landmark.data(), f.motion.data(), f.tilt.data()};
   EXPECT_FALSE(cost->Evaluate(p, r, nullptr));
 }
 
@@ -136,13 +141,70 @@ TEST(CostFunctionJacobianTest, Depth) {
   Fixture f;
   std::unique_ptr<ceres::CostFunction> cost(DepthCost::Create(f.Timing(), 11.0, 0.3));
   ExpectJacobiansMatch(
-      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr},
-      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data()});
+      cost.get(), {nullptr, f.rig_manifold.get(), nullptr, nullptr, nullptr, nullptr},
+      {f.pose.data(), f.rig.data(), &f.offset, f.landmark.data(), f.motion.data(), f.tilt.data()});
 }
 
 TEST(CostFunctionJacobianTest, DepthSigmaGrowsWithZSquared) {
   EXPECT_DOUBLE_EQ(DepthSigma(10.0, 0.02, 0.003), 0.02 + 0.3);
   EXPECT_DOUBLE_EQ(DepthSigma(20.0, 0.0, 0.003), 4 * DepthSigma(10.0, 0.0, 0.003));
+}
+
+TEST(CostFunctionJacobianTest, WorldToRobotMatchesEigenRotations) {
+  // R = Rz(θ) Ry(pitch) Rx(roll), the simulator's and the thesis's ZYX convention.
+  const double x = 1, y = -2, z = 0.3, th = 0.7, roll = 0.05, pitch = -0.08;
+  const double p[3] = {4.0, 1.0, -1.5};
+  Eigen::Isometry3d world_from_robot = Eigen::Isometry3d::Identity();
+  world_from_robot.linear() = (Eigen::AngleAxisd(th, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+  world_from_robot.translation() = Eigen::Vector3d(x, y, z);
+  const Eigen::Vector3d expected = world_from_robot.inverse() * Eigen::Vector3d(p[0], p[1], p[2]);
+  const Eigen::Vector3d got = WorldToRobot(x, y, z, th, roll, pitch, p);
+  EXPECT_LT((got - expected).norm(), 1e-12);
+}
+
+TEST(PropagationTest, GyroIntegralIsPiecewiseLinear) {
+  // ω = (0.1, -0.2, 0.5) for 1 s then (0.3, 0, 0) for 1 s.
+  DeadReckoningTable dr(
+      {{0.0, 1.0, 0.5, 0.1, -0.2}, {1.0, 1.0, 0.0, 0.3, 0.0}, {2.0, 1.0, 0, 0, 0}});
+  // Intervals use the mean of their two samples: [0, 1] (0.2, -0.1, 0.25), [1, 2] (0.15, 0, 0).
+  const Eigen::Vector3d w = dr.GyroIntegral(0.5, 1.5);
+  EXPECT_NEAR(w.x(), 0.5 * 0.2 + 0.5 * 0.15, 1e-12);
+  EXPECT_NEAR(w.y(), -0.05, 1e-12);
+  EXPECT_NEAR(w.z(), 0.125, 1e-12);
+}
+
+TEST(PropagationTest, TrapezoidIntervalsDoNotDelayARamp) {
+  // Yaw rate ω = t sampled at 200 Hz: θ(t) = t²/2 exactly with the interval means; holding
+  // each sample over the next interval would lag θ by half a sample (θ'·2.5 ms).
+  std::vector<MotionSample> m;
+  for (int i = 0; i <= 200; ++i) m.push_back({i * 0.005, 0.0, i * 0.005});
+  DeadReckoningTable dr(m);
+  EXPECT_NEAR(dr.PoseAt(1.0).theta_rad, 0.5, 1e-12);
+  EXPECT_NEAR(dr.PoseAt(0.5025).theta_rad, 0.5 * 0.5025 * 0.5025, 1e-5);
+}
+
+TEST(CostFunctionJacobianTest, TiltIncrement) {
+  TiltIncrement inc;
+  inc.gyro_integral_rad = Eigen::Vector3d(0.01, -0.02, 0.05);
+  inc.dx_m = 0.8;
+  inc.dt_s = 0.1;
+  inc.sigma_tilt_rad = 0.001;
+  inc.sigma_height_m = 0.03;
+  std::unique_ptr<ceres::CostFunction> cost(TiltIncrementCost::Create(inc));
+  std::array<double, 3> a = {0.1, 0.02, -0.01}, b = {0.12, 0.03, -0.03};
+  std::array<double, 2> bias = {0.001, -0.002};
+  ExpectJacobiansMatch(cost.get(), {nullptr, nullptr, nullptr}, {a.data(), b.data(), bias.data()});
+  // Hand-worked: mean roll 0.025, mean pitch -0.02; droll = 0.01 - 1e-4 - 0.02*0.05 = 0.0089,
+  // dpitch = -0.02 + 2e-4 - 0.025*0.05 = -0.02105, climb = -(-0.02)*0.8 = 0.016.
+  double r[3];
+  const double* p[] = {a.data(), b.data(), bias.data()};
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], (0.01 - 0.0089) / 0.001, 1e-9);
+  EXPECT_NEAR(r[1], (-0.02 + 0.02105) / 0.001, 1e-9);
+  EXPECT_NEAR(r[2], (0.02 - 0.016) / 0.03, 1e-9);
 }
 
 TEST(CostFunctionJacobianTest, DeadReckoning) {

@@ -5,21 +5,34 @@
 namespace roughlabel::calibration {
 
 DeadReckoningTable::DeadReckoningTable(const std::vector<MotionSample>& motion) : motion_(motion) {
+  interval_ = motion;
+  for (size_t i = 0; i + 1 < motion.size(); ++i) {
+    const MotionSample &a = motion[i], &b = motion[i + 1];
+    MotionSample& m = interval_[i];
+    m.speed_mps = 0.5 * (a.speed_mps + b.speed_mps);
+    m.yaw_rate_radps = 0.5 * (a.yaw_rate_radps + b.yaw_rate_radps);
+    m.roll_rate_radps = 0.5 * (a.roll_rate_radps + b.roll_rate_radps);
+    m.pitch_rate_radps = 0.5 * (a.pitch_rate_radps + b.pitch_rate_radps);
+  }
   poses_.reserve(motion.size());
+  gyro_integral_.reserve(motion.size());
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();
   PathSample p;
   if (!motion.empty()) p.t_s = motion.front().t_s;
   for (size_t i = 0; i < motion.size(); ++i) {
     if (i > 0) {
-      // Eq. 4.1 with sample i-1 driving the interval [t_{i-1}, t_i].
-      const MotionSample& m = motion[i - 1];
+      // Eq. 4.1 over [t_{i-1}, t_i] with the interval's (trapezoid) speed and rates.
+      const MotionSample& m = interval_[i - 1];
       const double dt = motion[i].t_s - motion[i - 1].t_s;
       p.theta_rad += 0.5 * m.yaw_rate_radps * dt;
       p.x_m += m.speed_mps * std::cos(p.theta_rad) * dt;
       p.y_m += m.speed_mps * std::sin(p.theta_rad) * dt;
       p.theta_rad += 0.5 * m.yaw_rate_radps * dt;
       p.t_s = motion[i].t_s;
+      integral += dt * Eigen::Vector3d(m.roll_rate_radps, m.pitch_rate_radps, m.yaw_rate_radps);
     }
     poses_.push_back(p);
+    gyro_integral_.push_back(integral);
   }
 }
 
@@ -40,7 +53,10 @@ std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
   for (const ImuSample& s : imu) {
     MotionSample m;
     m.t_s = s.t_s;
-    m.yaw_rate_radps = (robot_from_imu_rotation * s.gyro_radps).z();
+    const Eigen::Vector3d w = robot_from_imu_rotation * s.gyro_radps;
+    m.roll_rate_radps = w.x();
+    m.pitch_rate_radps = w.y();
+    m.yaw_rate_radps = w.z();
     if (!speed.empty()) {
       while (j + 1 < speed.size() && speed[j + 1].t_s <= s.t_s) ++j;
       if (s.t_s <= speed.front().t_s) {

@@ -73,6 +73,17 @@ struct CalibrationOptions {
   double max_time_offset_s = 0.5;  // bound on |time_offset_s - prior|
   // Observations closer than this to the camera at the initial guess are left out (m).
   double min_initial_depth_m = 0.5;
+  // Body tilt (cost_functions.h, tilt[3]): per-keyframe height, roll and pitch, chained by
+  // the gyro's roll and pitch rates and held near level by a weak prior (the gauge: a tilt
+  // shared by every keyframe is indistinguishable from a rig rotation, so the robot frame is
+  // the body's mean attitude over the session). false: the planar model (tilt fixed at 0).
+  bool estimate_body_tilt = true;
+  double tilt_prior_sigma_rad = 0.05;
+  double tilt_rate_sigma_radps = 0.003;  // roll/pitch increment sigma grows with dt
+  double tilt_min_sigma_rad = 0.0002;
+  double height_sigma_m = 0.02;         // height increment: heave between keyframes, plus
+  double height_sigma_per_m = 0.02;     // the climb model's error per metre driven
+  double tilt_bias_sigma_radps = 0.01;  // gyro roll/pitch-rate bias prior
   bool use_ground_plane = false;
   double ground_normal_sigma = 0.01;
   double ground_distance_sigma_m = 0.02;
@@ -102,7 +113,9 @@ struct CalibrationResult {
   double time_offset_s = 0.0;
   double speed_scale = 1.0;
   double gyro_bias_radps = 0.0;
-  Path keyframe_poses;                        // at the keyframes' IMU times (stamp + final offset)
+  Path keyframe_poses;  // at the keyframes' IMU times (stamp + final offset)
+  std::vector<Eigen::Vector3d> keyframe_tilts;  // (z m, roll rad, pitch rad) per keyframe
+  Eigen::Vector2d tilt_bias_radps = Eigen::Vector2d::Zero();
   std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...
   bool covariance_ok = false;
   std::string covariance_message;

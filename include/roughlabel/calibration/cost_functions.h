@@ -7,6 +7,11 @@
 //   landmark[3]  a point in the dead-reckoning frame (z up, robot origin at z = 0)
 //   motion[2]    odometry speed scale (true speed = scale * measured) and gyro yaw-rate bias
 //                (true yaw rate = measured - bias), rad/s
+//   tilt[3]      the body's height z (m) and tilt (roll, pitch, rad) at a keyframe time: the
+//                robot's attitude is R = Rz(θ) Ry(pitch) Rx(roll) (roll and pitch from the
+//                suspension and the terrain, which a planar model would fold into θ and the
+//                time offset), its origin at (x, y, z)
+//   tilt_bias[2] gyro roll- and pitch-rate biases (rad/s)
 // Every residual is whitened (divided by its standard deviation).
 #pragma once
 
@@ -30,17 +35,34 @@ struct PinholeCamera {
 // Where the camera of frame k was when it took its image: the frame's camera stamp t_k plus
 // the time offset gives its IMU time; the pose there is the keyframe pose (at the fixed IMU
 // time `keyframe_imu_time_s`) composed with the dead-reckoned increment between the two times,
-// scaled by the speed scale and corrected by the yaw-rate bias (SPEC §8).
+// scaled by the speed scale and corrected by the yaw-rate bias (SPEC §8). The body tilt is
+// carried over the same interval by the integrated roll and pitch rates (Euler kinematics to
+// first order in the tilt: d roll/dt = ω_x + pitch ω_z, d pitch/dt = ω_y - roll ω_z).
 struct FrameTiming {
   const DeadReckoningTable* dr = nullptr;
   double frame_stamp_s = 0.0;        // camera clock
   double keyframe_imu_time_s = 0.0;  // IMU clock, where the keyframe pose variable lives
 };
 
+// A world point in the frame of a robot at (x, y, z) with attitude Rz(θ) Ry(pitch) Rx(roll):
+// R^T (p_world - origin).
+template <typename T>
+Eigen::Matrix<T, 3, 1> WorldToRobot(const T& x, const T& y, const T& z, const T& theta,
+                                    const T& roll, const T& pitch, const T* p_world) {
+  const T c = cos(theta), s = sin(theta);
+  const T ex = p_world[0] - x, ey = p_world[1] - y, ez = p_world[2] - z;
+  const T ax = c * ex + s * ey, ay = -s * ex + c * ey;  // Rz^T
+  const T cp = cos(pitch), sp = sin(pitch);
+  const T bx = cp * ax - sp * ez, bz = sp * ax + cp * ez;  // Ry^T
+  const T cr = cos(roll), sr = sin(roll);
+  return Eigen::Matrix<T, 3, 1>(bx, cr * ay + sr * bz, -sr * ay + cr * bz);  // Rx^T
+}
+
 // The landmark in the camera's optical frame at the frame's true time.
 template <typename T>
 Eigen::Matrix<T, 3, 1> LandmarkInCamera(const FrameTiming& timing, const T* pose, const T* rig,
-                                        const T* offset, const T* landmark, const T* motion) {
+                                        const T* offset, const T* landmark, const T* motion,
+                                        const T* tilt) {
   // Increment from the keyframe time to the frame's IMU time along the dead-reckoned path.
   const double t0 = timing.keyframe_imu_time_s;
   const T t = timing.frame_stamp_s + offset[0];
@@ -55,10 +77,12 @@ Eigen::Matrix<T, 3, 1> LandmarkInCamera(const FrameTiming& timing, const T* pose
   dth -= motion[1] * (t - t0);
   T xr, yr, thr;
   ComposePose(pose[0], pose[1], pose[2], dx, dy, dth, &xr, &yr, &thr);
-  // World -> robot (planar pose, robot origin at z = 0) -> camera.
-  const T c = cos(thr), s = sin(thr);
-  const T ex = landmark[0] - xr, ey = landmark[1] - yr;
-  const Eigen::Matrix<T, 3, 1> p_robot(c * ex + s * ey, -s * ex + c * ey, landmark[2]);
+  const Eigen::Matrix<T, 3, 1> w = timing.dr->GyroIntegralAt(t) - timing.dr->GyroIntegralAt(T(t0));
+  const T roll = tilt[1] + w.x() + tilt[2] * w.z();
+  const T pitch = tilt[2] + w.y() - tilt[1] * w.z();
+  const T z = tilt[0] - tilt[2] * dx;  // climbing along the pitched heading
+  // World -> robot -> camera.
+  const Eigen::Matrix<T, 3, 1> p_robot = WorldToRobot(xr, yr, z, thr, roll, pitch, landmark);
   const Eigen::Map<const Eigen::Quaternion<T>> robot_from_cam_q(rig);
   const Eigen::Map<const Eigen::Matrix<T, 3, 1>> cam_position(rig + 4);
   return robot_from_cam_q.conjugate() * (p_robot - cam_position);
@@ -73,9 +97,9 @@ class ReprojectionCost {
 
   template <typename T>
   bool operator()(const T* pose, const T* rig, const T* offset, const T* landmark, const T* motion,
-                  T* residual) const {
+                  const T* tilt, T* residual) const {
     const Eigen::Matrix<T, 3, 1> pc =
-        LandmarkInCamera(timing_, pose, rig, offset, landmark, motion);
+        LandmarkInCamera(timing_, pose, rig, offset, landmark, motion, tilt);
     if (!(ScalarValue(pc.z()) > 1e-6)) return false;  // behind the camera
     const T u = (camera_.fx * pc.x() + camera_.cx * pc.z() + camera_.tx) / pc.z();
     const T v = (camera_.fy * pc.y() + camera_.cy * pc.z() + camera_.ty) / pc.z();
@@ -86,7 +110,7 @@ class ReprojectionCost {
 
   static ceres::CostFunction* Create(const FrameTiming& timing, const PinholeCamera& camera,
                                      const Eigen::Vector2d& pixel, double sigma_px) {
-    return new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 3, 7, 1, 3, 2>(
+    return new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 3, 7, 1, 3, 2, 3>(
         new ReprojectionCost(timing, camera, pixel, sigma_px));
   }
 
@@ -110,15 +134,15 @@ class DepthCost {
 
   template <typename T>
   bool operator()(const T* pose, const T* rig, const T* offset, const T* landmark, const T* motion,
-                  T* residual) const {
+                  const T* tilt, T* residual) const {
     const Eigen::Matrix<T, 3, 1> pc =
-        LandmarkInCamera(timing_, pose, rig, offset, landmark, motion);
+        LandmarkInCamera(timing_, pose, rig, offset, landmark, motion, tilt);
     residual[0] = (pc.z() - depth_m_) / sigma_m_;
     return true;
   }
 
   static ceres::CostFunction* Create(const FrameTiming& timing, double depth_m, double sigma_m) {
-    return new ceres::AutoDiffCostFunction<DepthCost, 1, 3, 7, 1, 3, 2>(
+    return new ceres::AutoDiffCostFunction<DepthCost, 1, 3, 7, 1, 3, 2, 3>(
         new DepthCost(timing, depth_m, sigma_m));
   }
 
@@ -169,6 +193,43 @@ class DeadReckoningCost {
  private:
   DeadReckoningIncrement m_;
   double heading_ = 0.0;
+};
+
+// Body-tilt factor between consecutive keyframes a and b: the roll and pitch change against
+// the integrated gyro roll and pitch rates (less their biases) with the first-order Euler
+// coupling to the yaw turned in between (see FrameTiming), and the height change against the
+// climb along the mean pitch over the forward distance dx. 3 residuals.
+struct TiltIncrement {
+  Eigen::Vector3d gyro_integral_rad = Eigen::Vector3d::Zero();  // ∫ω dt over [t_a, t_b]
+  double dx_m = 0.0;                                            // forward distance, frame a
+  double dt_s = 0.0;
+  double sigma_tilt_rad = 0.001;
+  double sigma_height_m = 0.02;
+};
+
+class TiltIncrementCost {
+ public:
+  explicit TiltIncrementCost(const TiltIncrement& m) : m_(m) {}
+
+  template <typename T>
+  bool operator()(const T* ta, const T* tb, const T* bias, T* residual) const {
+    const T roll_mean = 0.5 * (ta[1] + tb[1]), pitch_mean = 0.5 * (ta[2] + tb[2]);
+    const T droll =
+        m_.gyro_integral_rad.x() - bias[0] * m_.dt_s + pitch_mean * m_.gyro_integral_rad.z();
+    const T dpitch =
+        m_.gyro_integral_rad.y() - bias[1] * m_.dt_s - roll_mean * m_.gyro_integral_rad.z();
+    residual[0] = (tb[1] - ta[1] - droll) / m_.sigma_tilt_rad;
+    residual[1] = (tb[2] - ta[2] - dpitch) / m_.sigma_tilt_rad;
+    residual[2] = (tb[0] - ta[0] + pitch_mean * m_.dx_m) / m_.sigma_height_m;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const TiltIncrement& m) {
+    return new ceres::AutoDiffCostFunction<TiltIncrementCost, 3, 3, 3, 2>(new TiltIncrementCost(m));
+  }
+
+ private:
+  TiltIncrement m_;
 };
 
 // Prior on robot_from_cam from the rig file's sigmas: rotation error as the angle-axis of

@@ -7,6 +7,7 @@
 
 #include <ceres/jet.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -15,12 +16,15 @@
 
 namespace roughlabel::calibration {
 
-// Speed and yaw rate on the IMU clock: v interpolated to the IMU stamps, ω the yaw rate in
-// the robot frame ((R_robot_from_imu * gyro)_z, SPEC §4).
+// Speed and body rates on the IMU clock: v interpolated to the IMU stamps, ω the angular rate
+// in the robot frame (R_robot_from_imu * gyro, SPEC §4): z is the yaw rate of eq. 4.1, x and
+// y the roll and pitch rates the body-tilt model of the calibration integrates.
 struct MotionSample {
   double t_s = 0.0;
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
+  double roll_rate_radps = 0.0;
+  double pitch_rate_radps = 0.0;
 };
 
 // The value of a double or a Ceres Jet (its scalar part).
@@ -30,8 +34,11 @@ double ScalarValue(const ceres::Jet<J, N>& x) {
   return x.a;
 }
 
-// Eq. 4.1 from (0, 0, 0) at the first sample; sample i's speed and yaw rate drive the
-// interval [t_i, t_{i+1}].
+// Eq. 4.1 from (0, 0, 0) at the first sample. The interval [t_i, t_{i+1}] is driven by the
+// mean of samples i and i+1 (trapezoid) rather than by sample i alone as in the labeler's
+// eq. 4.1: a sample is the rate at its stamp, and holding it over the following interval
+// delays the path by half a sample period (2.5 ms at 200 Hz), which the calibration would
+// otherwise report as part of the camera-IMU time offset.
 class DeadReckoningTable {
  public:
   DeadReckoningTable() = default;
@@ -52,7 +59,7 @@ class DeadReckoningTable {
   void PoseAt(const T& t_s, T* x_m, T* y_m, T* theta_rad) const {
     const int i = IntervalIndex(ScalarValue(t_s));
     const PathSample& p = poses_[i];
-    const MotionSample& m = motion_[i];
+    const MotionSample& m = interval_[i];
     const T dt = t_s - p.t_s;
     const T theta_mid = p.theta_rad + 0.5 * m.yaw_rate_radps * dt;
     *x_m = p.x_m + m.speed_mps * cos(theta_mid) * dt;
@@ -65,12 +72,29 @@ class DeadReckoningTable {
     PoseAt(t_s, &s.x_m, &s.y_m, &s.theta_rad);
     return s;
   }
-  // The measured speed and yaw rate at time t (of the interval containing it).
-  const MotionSample& MotionAt(double t_s) const { return motion_[IntervalIndex(t_s)]; }
+  // The speed and rates that drive the interval containing t (mean of its two samples).
+  const MotionSample& MotionAt(double t_s) const { return interval_[IntervalIndex(t_s)]; }
+
+  // ∫ω dt (robot-frame roll, pitch, yaw rate) from the first sample to time t, piecewise
+  // linear like PoseAt, so a Jet time carries d/dt = ω into the Jacobians.
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> GyroIntegralAt(const T& t_s) const {
+    const int i = IntervalIndex(ScalarValue(t_s));
+    const MotionSample& m = interval_[i];
+    const T dt = t_s - poses_[i].t_s;
+    return Eigen::Matrix<T, 3, 1>(gyro_integral_[i].x() + m.roll_rate_radps * dt,
+                                  gyro_integral_[i].y() + m.pitch_rate_radps * dt,
+                                  gyro_integral_[i].z() + m.yaw_rate_radps * dt);
+  }
+  Eigen::Vector3d GyroIntegral(double t0_s, double t1_s) const {
+    return GyroIntegralAt(t1_s) - GyroIntegralAt(t0_s);
+  }
 
  private:
   std::vector<MotionSample> motion_;
+  std::vector<MotionSample> interval_;  // interval i: mean of samples i and i+1
   Path poses_;
+  std::vector<Eigen::Vector3d> gyro_integral_;  // at each sample's stamp
 };
 
 // Relative planar pose of b in a's frame: (dx, dy, dθ), both poses in one frame.
@@ -95,7 +119,7 @@ void ComposePose(const T& xa, const T& ya, const T& tha, const T& dx, const T& d
 }
 
 // Builds motion samples on the IMU stamps: speed linearly interpolated from `speed` (held at
-// the ends), yaw rate (R_robot_from_imu * gyro)_z (SPEC §4).
+// the ends), body rates R_robot_from_imu * gyro (yaw rate: its z, SPEC §4).
 std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
                                             const std::vector<SpeedSample>& speed,
                                             const Eigen::Matrix3d& robot_from_imu_rotation);
