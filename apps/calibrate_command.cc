@@ -28,6 +28,10 @@ DEFINE_bool(calib_body_tilt, true,
             "calibrate: estimate per-keyframe body height, roll and pitch (false: planar model).");
 DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
               "calibrate: prior sigma of each keyframe's roll and pitch about level (rad).");
+DEFINE_double(calib_height_sigma_m, 0.02,
+              "calibrate: body height change between keyframes beyond the climb model (m).");
+DEFINE_double(calib_height_sigma_per_m, 0.02,
+              "calibrate: ... plus this much per metre driven (m/m).");
 DEFINE_double(calib_tilt_rate_sigma_radps, 0.003,
               "calibrate: roll/pitch-rate error integrated between keyframes (rad/s).");
 DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
@@ -75,6 +79,8 @@ int RunCalibrate(const Args& args) {
   o.solver.estimate_body_tilt = FLAGS_calib_body_tilt;
   o.solver.tilt_prior_sigma_rad = FLAGS_calib_tilt_prior_sigma_rad;
   o.solver.tilt_rate_sigma_radps = FLAGS_calib_tilt_rate_sigma_radps;
+  o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;
+  o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;
   o.solver.function_tolerance = FLAGS_calib_function_tolerance;

@@ -1,6 +1,6 @@
 // `roughlabel calibrate` end to end on a short simulated session, starting from the
-// simulator's perturbed rig_nominal.yaml: it must improve the time offset and the camera
-// rotation on the nominal rig, write every output, and refuse sessions it cannot calibrate.
+// simulator's perturbed rig_nominal.yaml: it must recover the time offset and the camera
+// rotation, write every output, and refuse sessions it cannot calibrate.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,21 +41,19 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   const auto report = io::ReadFile(dir + "/cal/calibration_report.json");
   ASSERT_TRUE(report.ok());
   const auto j = nlohmann::json::parse(*report);
-  // KNOWN PROBLEM (docs/calibration.md): the issue asks for the offset within a few ms and
-  // the rotation within a few tenths of a degree; on simulated sessions neither the coarse
-  // search nor the joint solve achieves that reliably yet (errors of 5-30 ms and 0.1-0.7 deg
-  // were measured). This test checks that calibration improves on the nominal rig and prints
-  // the errors; tighten it when the model handles the vehicle's pitch and height.
+  // Issue 7: the offset within a few ms and the rotation within a few tenths of a degree
+  // (measured: -0.18 ms and 0.19 deg from 35 ms and 2 deg; docs/calibration.md).
   const double nominal_offset_error = std::abs(nominal->time_offset_s - truth->time_offset_s);
+  const double offset_error = std::abs(c->time_offset_s - truth->time_offset_s);
   std::cout << "time offset error: coarse "
             << 1e3 * (j["coarse_time_offset_s"].get<double>() - truth->time_offset_s)
             << " ms, joint solve " << 1e3 * (c->time_offset_s - truth->time_offset_s)
             << " ms, nominal " << 1e3 * nominal_offset_error << " ms\n";
-  EXPECT_LT(std::abs(c->time_offset_s - truth->time_offset_s), nominal_offset_error);
+  EXPECT_LT(offset_error, 0.003);
   const double before = RotationDeg(nominal->cam_from_robot, truth->cam_from_robot);
   const double after = RotationDeg(c->cam_from_robot, truth->cam_from_robot);
   std::cout << "rotation error: nominal " << before << " deg, calibrated " << after << " deg\n";
-  EXPECT_LT(after, 0.5 * before);
+  EXPECT_LT(after, 0.4);
   // The other outputs: trajectory at IMU rate on the IMU clock, report text and JSON.
   const auto traj = io::ReadTrajectoryCsv(dir + "/cal/trajectory.csv");
   ASSERT_TRUE(traj.ok()) << traj.status().message();
@@ -67,7 +65,12 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   ASSERT_TRUE(yaml.ok());
   EXPECT_NE(yaml->find("std_devs:"), std::string::npos);
   EXPECT_NE(yaml->find("observability:"), std::string::npos);
-  EXPECT_NE(yaml->find("camera_z_m: prior"), std::string::npos);  // planar driving
+  // The height: without the ground plane only body roll and pitch reveal it, so it is either
+  // reported as prior-determined or close to the truth.
+  const double z_error = c->cam_from_robot.inverse().translation().z() -
+                         truth->cam_from_robot.inverse().translation().z();
+  EXPECT_TRUE(yaml->find("camera_z_m: prior") != std::string::npos || std::abs(z_error) < 0.02)
+      << "camera z error " << z_error << " m reported as data-determined";
 }
 
 TEST(Calibrate, RefusesATooShortSessionWithAReason) {

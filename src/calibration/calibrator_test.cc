@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "roughlabel/calibration/synthetic.h"
 
@@ -83,6 +84,47 @@ TEST(CalibratorTest, NoiseFreeRecoversSpeedScaleAndGyroBias) {
   EXPECT_NEAR(r->gyro_bias_radps, 0.002, 1e-5);
   EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-5);
   EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 1e-5);
+}
+
+// A body that rolls and pitches (1.5°, suspension-like): the tilt model recovers the rig and
+// the offset; the planar model (body_tilt off) folds the tilt into them. Noise-free, so the
+// remaining error is the model's: the gyro's yaw rate is the body z rate, not dψ/dt.
+TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.body_tilt_amplitude_rad = 0.026;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const double rot_deg = RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double off_ms = 1e3 * std::abs(r->time_offset_s - so.time_offset_s);
+  EXPECT_LT(rot_deg, 0.01);
+  EXPECT_LT(off_ms, 0.1);
+  EXPECT_LT(r->final_reprojection_rms_px, 0.05);
+  // The recovered body tilt follows the truth's 1.5° oscillation.
+  ASSERT_EQ(r->keyframe_tilts.size(), s.truth_tilt_at_keyframes.size());
+  double max_tilt_error = 0.0;
+  for (size_t k = 0; k < r->keyframe_tilts.size(); ++k) {
+    const Eigen::Vector2d e = r->keyframe_tilts[k].tail<2>() - s.truth_tilt_at_keyframes[k];
+    max_tilt_error = std::max(max_tilt_error, e.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(max_tilt_error, 0.1 * M_PI / 180);
+
+  o.estimate_body_tilt = false;
+  const auto planar = Calibrate(s.problem, o);
+  ASSERT_TRUE(planar.ok()) << planar.status().message();
+  const double planar_rot_deg =
+      RotationErrorRad(planar->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double planar_off_ms = 1e3 * std::abs(planar->time_offset_s - so.time_offset_s);
+  std::cout << "body tilt model: rotation error " << rot_deg << " deg, offset error " << off_ms
+            << " ms, reprojection RMS " << r->final_reprojection_rms_px
+            << " px; planar model: " << planar_rot_deg << " deg, " << planar_off_ms << " ms, "
+            << planar->final_reprojection_rms_px << " px\n";
+  EXPECT_GT(planar->final_reprojection_rms_px, 10 * r->final_reprojection_rms_px);
+  EXPECT_GT(planar_rot_deg + planar_off_ms, 10 * (rot_deg + off_ms));
 }
 
 TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedWithIt) {

@@ -57,6 +57,14 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
   // True motion: speed changes and turns both ways; seed shifts the phases.
   const double ph1 = rng.Uniform(0, 2 * M_PI), ph2 = rng.Uniform(0, 2 * M_PI);
   const int n_imu = static_cast<int>(o.duration_s * o.imu_rate_hz) + 1;
+  const double ph3 = rng.Uniform(0, 2 * M_PI), ph4 = rng.Uniform(0, 2 * M_PI);
+  const double wr = 2 * M_PI * 0.7, wp = 2 * M_PI * 1.1, a = o.body_tilt_amplitude_rad;
+  auto tilt_at = [&](double t, double* roll, double* pitch, double* roll_rate, double* pitch_rate) {
+    *roll = a * std::sin(wr * t + ph3);
+    *pitch = a * std::sin(wp * t + ph4);
+    *roll_rate = a * wr * std::cos(wr * t + ph3);
+    *pitch_rate = a * wp * std::cos(wp * t + ph4);
+  };
   std::vector<MotionSample> truth_motion, measured;
   for (int i = 0; i < n_imu; ++i) {
     MotionSample m;
@@ -71,7 +79,16 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
     truth_motion.push_back(m);
     MotionSample meas = m;
     meas.speed_mps = m.speed_mps / o.speed_scale;
-    meas.yaw_rate_radps = m.yaw_rate_radps + o.gyro_bias_radps;
+    // Body rates of the ZYX attitude: ω = (ṙ - sin p ψ̇, cos r ṗ + sin r cos p ψ̇,
+    // -sin r ṗ + cos r cos p ψ̇).
+    double roll, pitch, roll_rate, pitch_rate;
+    tilt_at(m.t_s, &roll, &pitch, &roll_rate, &pitch_rate);
+    const double psi_dot = m.yaw_rate_radps;
+    meas.roll_rate_radps = roll_rate - std::sin(pitch) * psi_dot;
+    meas.pitch_rate_radps =
+        std::cos(roll) * pitch_rate + std::sin(roll) * std::cos(pitch) * psi_dot;
+    meas.yaw_rate_radps = -std::sin(roll) * pitch_rate +
+                          std::cos(roll) * std::cos(pitch) * psi_dot + o.gyro_bias_radps;
     measured.push_back(meas);
   }
   s.true_motion = truth_motion;
@@ -99,12 +116,19 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
     s.problem.keyframe_stamps_s.push_back(stamp);
     const PathSample p = truth_dr.PoseAt(stamp + o.time_offset_s);
     s.truth_poses_at_keyframes.push_back(p);
-    const double c = std::cos(p.theta_rad), sn = std::sin(p.theta_rad);
+    double roll, pitch, unused_rate;
+    tilt_at(stamp + o.initial_time_offset_s, &roll, &pitch, &unused_rate, &unused_rate);
+    s.truth_tilt_at_keyframes.emplace_back(roll, pitch);
+    tilt_at(stamp + o.time_offset_s, &roll, &pitch, &unused_rate, &unused_rate);
+    Eigen::Isometry3d world_from_robot = Eigen::Isometry3d::Identity();
+    world_from_robot.linear() = (Eigen::AngleAxisd(p.theta_rad, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+    world_from_robot.translation() = Eigen::Vector3d(p.x_m, p.y_m, 0.0);
+    const Eigen::Isometry3d cam_from_world = (world_from_robot * robot_from_cam).inverse();
     for (size_t l = 0; l < landmarks.size(); ++l) {
-      const Eigen::Vector3d& L = landmarks[l];
-      const double ex = L.x() - p.x_m, ey = L.y() - p.y_m;
-      const Eigen::Vector3d pr(c * ex + sn * ey, -sn * ex + c * ey, L.z());
-      const Eigen::Vector3d pc = robot_from_cam.inverse() * pr;
+      const Eigen::Vector3d pc = cam_from_world * landmarks[l];
       if (pc.z() < 2.0 || pc.z() > 40.0) continue;
       const double u = cam.fx * pc.x() / pc.z() + cam.cx;
       const double v = cam.fy * pc.y() / pc.z() + cam.cy;
@@ -119,8 +143,8 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
     if (o.ground_planes) {
       GroundPlaneMeasurement g;
       g.keyframe = k;
-      g.normal_cam = s.truth.cam_from_robot.linear() * Eigen::Vector3d::UnitZ();
-      g.distance_m = robot_from_cam.translation().z() + h;
+      g.normal_cam = cam_from_world.linear() * Eigen::Vector3d::UnitZ();
+      g.distance_m = (world_from_robot * robot_from_cam).translation().z() + h;
       s.problem.ground_planes.push_back(g);
     }
   }

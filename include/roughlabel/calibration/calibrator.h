@@ -113,7 +113,9 @@ struct CalibrationResult {
   double time_offset_s = 0.0;
   double speed_scale = 1.0;
   double gyro_bias_radps = 0.0;
-  Path keyframe_poses;  // at the keyframes' IMU times (stamp + final offset)
+  // At the keyframe variables' IMU times: stamp + the initial (coarse) offset, where the pose
+  // variables live; frames are propagated from there to stamp + final offset.
+  Path keyframe_poses;
   std::vector<Eigen::Vector3d> keyframe_tilts;  // (z m, roll rad, pitch rad) per keyframe
   Eigen::Vector2d tilt_bias_radps = Eigen::Vector2d::Zero();
   std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...

@@ -29,12 +29,17 @@ struct SyntheticOptions {
   double initial_time_offset_s = 0.0;
   bool ground_planes = false;    // add exact per-keyframe ground-plane measurements
   bool constant_motion = false;  // constant speed and yaw rate (hides the time offset)
+  // Body roll and pitch (suspension): A sin(2π f t + phase) each, f = 0.7 and 1.1 Hz; the
+  // gyro then measures the body rates of R = Rz(θ) Ry(pitch) Rx(roll) exactly.
+  double body_tilt_amplitude_rad = 0.0;
 };
 
 struct SyntheticSession {
   CalibrationProblem problem;  // initial_rig = the perturbed rig
   Rig truth;
   Path truth_poses_at_keyframes;  // true poses at the keyframes' true IMU times
+  // True (roll, pitch) at the keyframe variables' time, stamp + initial_time_offset_s (rad).
+  std::vector<Eigen::Vector2d> truth_tilt_at_keyframes;
   std::vector<MotionSample> true_motion;
 };
 
