@@ -1,7 +1,8 @@
 // The calibration solve on a synthetic 60 s session (600 keyframes at 10 Hz, 1500 landmarks,
 // 0.5 px noise) against a baseline measured in the same process: the same problem with 30 s
 // (half the keyframes), so the ratio shows how the solve scales with session length. A second
-// pair measures the covariance step against the solve alone.
+// pair measures the covariance step against the solve alone, a third the body-tilt model
+// against the planar model on the same 60 s problem.
 // Run: build/bench/calibrate_bench  (prints the ratios at the end)
 #include <benchmark/benchmark.h>
 
@@ -35,10 +36,12 @@ const SyntheticSession& Session(double duration_s) {
   return it->second;
 }
 
-void Run(benchmark::State& state, double duration_s, bool covariance, const std::string& name) {
+void Run(benchmark::State& state, double duration_s, bool covariance, const std::string& name,
+         bool body_tilt = true) {
   const SyntheticSession& s = Session(duration_s);
   CalibrationOptions o;
   o.compute_covariance = covariance;
+  o.estimate_body_tilt = body_tilt;
   o.num_threads = 2;
   double total = 0;
   int n = 0;
@@ -54,10 +57,12 @@ void Run(benchmark::State& state, double duration_s, bool covariance, const std:
 void BM_Solve60s(benchmark::State& s) { Run(s, 60.0, false, "solve60"); }
 void BM_Solve30sBaseline(benchmark::State& s) { Run(s, 30.0, false, "solve30"); }
 void BM_SolveAndCovariance60s(benchmark::State& s) { Run(s, 60.0, true, "cov60"); }
+void BM_Solve60sPlanarBaseline(benchmark::State& s) { Run(s, 60.0, false, "planar60", false); }
 
 BENCHMARK(BM_Solve30sBaseline)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Solve60s)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SolveAndCovariance60s)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Solve60sPlanarBaseline)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
@@ -72,6 +77,10 @@ int main(int argc, char** argv) {
   if (t.count("cov60") && t.count("solve60") && t["solve60"] > 0) {
     std::printf("solve + covariance %.2f s = %.2fx the solve alone\n", t["cov60"],
                 t["cov60"] / t["solve60"]);
+  }
+  if (t.count("planar60") && t.count("solve60") && t["planar60"] > 0) {
+    std::printf("body-tilt model %.2f s = %.2fx the planar model (%.2f s)\n", t["solve60"],
+                t["solve60"] / t["planar60"], t["planar60"]);
   }
   return 0;
 }
