@@ -28,6 +28,10 @@ DEFINE_bool(calib_body_tilt, true,
             "calibrate: estimate per-keyframe body height, roll and pitch (false: planar model).");
 DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
               "calibrate: prior sigma of each keyframe's roll and pitch about level (rad).");
+DEFINE_double(calib_min_depth_m, 0.5,
+              "calibrate: leave out observations nearer than this at the initial guess (m).");
+DEFINE_double(calib_dr_min_sigma_m, 0.005,
+              "calibrate: floor of the dead-reckoning factor's translation sigma (m).");
 DEFINE_double(calib_height_sigma_m, 0.02,
               "calibrate: body height change between keyframes beyond the climb model (m).");
 DEFINE_double(calib_height_sigma_per_m, 0.02,
@@ -80,6 +84,8 @@ int RunCalibrate(const Args& args) {
   o.solver.tilt_prior_sigma_rad = FLAGS_calib_tilt_prior_sigma_rad;
   o.solver.tilt_rate_sigma_radps = FLAGS_calib_tilt_rate_sigma_radps;
   o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;
+  o.solver.min_initial_depth_m = FLAGS_calib_min_depth_m;
+  o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;
