@@ -226,7 +226,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
         "no landmark is in front of the camera in two keyframes at the initial guess: check "
         "the rig's cam_from_robot (is the camera looking forward?)");
   }
-  // Dead-reckoning factors between consecutive keyframes.
+  // Dead-reckoning and body-tilt factors between consecutive keyframes, from one increment.
   for (int k = 0; k + 1 < num_kf; ++k) {
     const PathSample a = dr.PoseAt(kf_time[k]);
     const PathSample b = dr.PoseAt(kf_time[k + 1]);
@@ -241,24 +241,20 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     inc.sigma_across_m = std::max(options.dr_min_sigma_m, 0.5 * dist * inc.sigma_theta_rad);
     pb.AddResidualBlock(DeadReckoningCost::Create(inc), nullptr, poses[k].data(),
                         poses[k + 1].data(), motion.data());
+    if (!options.estimate_body_tilt) continue;
+    TiltIncrement tilt;
+    tilt.gyro_integral_rad = dr.GyroIntegral(kf_time[k], kf_time[k + 1]);
+    tilt.dx_m = inc.dx_m;
+    tilt.dt_s = inc.dt_s;
+    tilt.sigma_tilt_rad =
+        std::max(options.tilt_min_sigma_rad, options.tilt_rate_sigma_radps * inc.dt_s);
+    tilt.sigma_height_m = options.height_sigma_m + options.height_sigma_per_m * std::abs(inc.dx_m);
+    pb.AddResidualBlock(TiltIncrementCost::Create(tilt), nullptr, tilts[k].data(),
+                        tilts[k + 1].data(), tilt_bias.data());
   }
-  // Body tilt: chained by the gyro's roll and pitch rates, a weak level prior on each keyframe
-  // (the tilt gauge, see CalibrationOptions), the height gauge at the first keyframe.
+  // Body tilt: a weak level prior on each keyframe (the tilt gauge, see CalibrationOptions),
+  // the height gauge at the first keyframe.
   if (options.estimate_body_tilt) {
-    for (int k = 0; k + 1 < num_kf; ++k) {
-      TiltIncrement inc;
-      inc.gyro_integral_rad = dr.GyroIntegral(kf_time[k], kf_time[k + 1]);
-      inc.dt_s = kf_time[k + 1] - kf_time[k];
-      const PathSample a = dr.PoseAt(kf_time[k]);
-      const PathSample b = dr.PoseAt(kf_time[k + 1]);
-      double dy, dth;
-      RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &inc.dx_m, &dy, &dth);
-      inc.sigma_tilt_rad =
-          std::max(options.tilt_min_sigma_rad, options.tilt_rate_sigma_radps * inc.dt_s);
-      inc.sigma_height_m = options.height_sigma_m + options.height_sigma_per_m * std::abs(inc.dx_m);
-      pb.AddResidualBlock(TiltIncrementCost::Create(inc), nullptr, tilts[k].data(),
-                          tilts[k + 1].data(), tilt_bias.data());
-    }
     for (int k = 0; k < num_kf; ++k) {
       // Only the first keyframe's height is held (1e-4 m); the others are left to the data.
       const double sigma_z = k == 0 ? 1e-4 : 1e6;
