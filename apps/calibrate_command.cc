@@ -40,6 +40,9 @@ DEFINE_double(calib_tilt_rate_sigma_radps, 0.003,
               "calibrate: roll/pitch-rate error integrated between keyframes (rad/s).");
 DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
 DEFINE_double(calib_keyframe_distance_m, 0.5, "calibrate: new keyframe after this distance.");
+DEFINE_int32(calib_max_track_keyframes, 4,
+             "calibrate: a landmark lives for at most this many keyframes (KLT drifts; 0 = no "
+             "limit).");
 DEFINE_int32(calib_max_features, 250, "calibrate: corners tracked per image.");
 DEFINE_double(calib_search_range_s, 0.3,
               "calibrate: coarse time-offset search over nominal +- this (s).");
@@ -93,6 +96,7 @@ int RunCalibrate(const Args& args) {
   o.solver.max_iterations = FLAGS_calib_max_iterations;
   o.keyframes.max_keyframes = FLAGS_calib_max_keyframes;
   o.keyframes.min_distance_m = FLAGS_calib_keyframe_distance_m;
+  o.keyframes.max_track_keyframes = FLAGS_calib_max_track_keyframes;
   o.features.max_features = FLAGS_calib_max_features;
   o.search.min_offset_s = -FLAGS_calib_search_range_s;
   o.search.max_offset_s = FLAGS_calib_search_range_s;

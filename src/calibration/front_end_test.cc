@@ -158,6 +158,25 @@ TEST(KeyframeTest, SpacingAndCap) {
   EXPECT_EQ(tracks[0].observations[1].keyframe, 1);
 }
 
+TEST(KeyframeTest, LongTracksAreCutIntoSegmentsSharingAKeyframe) {
+  // One track seen in 6 keyframes; segments of at most 3: [0 1 2] [2 3 4] [4 5].
+  std::vector<TrackedFrame> frames(6);
+  for (int k = 0; k < 6; ++k) frames[k].points = {{7, {10.0 + k, 20.0}, 3.0}};
+  const std::vector<int> kf = {0, 1, 2, 3, 4, 5};
+  const auto tracks = TracksAtKeyframes(frames, kf, 3);
+  ASSERT_EQ(tracks.size(), 3u);
+  const std::vector<std::vector<int>> expected = {{0, 1, 2}, {2, 3, 4}, {4, 5}};
+  for (size_t t = 0; t < 3; ++t) {
+    ASSERT_EQ(tracks[t].observations.size(), expected[t].size());
+    for (size_t i = 0; i < expected[t].size(); ++i) {
+      EXPECT_EQ(tracks[t].observations[i].keyframe, expected[t][i]);
+      EXPECT_DOUBLE_EQ(tracks[t].observations[i].pixel.x(), 10.0 + expected[t][i]);
+    }
+  }
+  EXPECT_EQ(TracksAtKeyframes(frames, kf, 0).size(), 1u);  // no limit
+  EXPECT_EQ(TracksAtKeyframes(frames, kf, 6).size(), 1u);  // fits
+}
+
 TEST(GroundPlaneTest, FitsThePlaneOfASyntheticDepthImage) {
   const PinholeCamera cam = SyntheticCamera();
   const Eigen::Isometry3d cfr = SyntheticCamFromRobot();

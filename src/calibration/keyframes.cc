@@ -1,5 +1,6 @@
 #include "roughlabel/calibration/keyframes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -33,7 +34,7 @@ std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const Dead
 }
 
 std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
-                                     const std::vector<int>& keyframes) {
+                                     const std::vector<int>& keyframes, int max_track_keyframes) {
   std::map<int64_t, Track> by_id;
   for (size_t k = 0; k < keyframes.size(); ++k) {
     for (const FeaturePoint& p : frames[keyframes[k]].points) {
@@ -45,8 +46,20 @@ std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
     }
   }
   std::vector<Track> tracks;
+  const size_t max_len = max_track_keyframes >= 2 ? max_track_keyframes : 0;
   for (auto& [id, t] : by_id) {
-    if (t.observations.size() >= 2) tracks.push_back(std::move(t));
+    const std::vector<TrackObservation>& obs = t.observations;
+    if (obs.size() < 2) continue;
+    if (max_len == 0 || obs.size() <= max_len) {
+      tracks.push_back(std::move(t));
+      continue;
+    }
+    // Segments [i, i + max_len) starting every max_len - 1 observations (one shared).
+    for (size_t i = 0; i + 1 < obs.size(); i += max_len - 1) {
+      Track segment;
+      segment.observations.assign(obs.begin() + i, obs.begin() + std::min(obs.size(), i + max_len));
+      tracks.push_back(std::move(segment));
+    }
   }
   return tracks;
 }

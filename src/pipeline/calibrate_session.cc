@@ -215,7 +215,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   problem.camera = cam;
   problem.motion = motion;
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
-  problem.tracks = calibration::TracksAtKeyframes(frames, kf);
+  problem.tracks = calibration::TracksAtKeyframes(frames, kf, o.keyframes.max_track_keyframes);
   s.tracks_used = static_cast<int>(problem.tracks.size());
   for (size_t k = 0; k < kf.size(); ++k) {
     auto it = planes.find(kf[k]);

@@ -16,6 +16,12 @@ struct KeyframeOptions {
   double min_rotation_rad = 0.05;
   double max_interval_s = 0.5;
   int max_keyframes = 400;
+  // A landmark lives for at most this many keyframes; a longer track is cut into segments that
+  // overlap by one keyframe, each its own landmark (0 = no limit). KLT drifts: on simulated
+  // 60 s sessions the error of a track against the truth grows from 0.35 px at its second
+  // keyframe to 1.7 px after twelve, and long drifting tracks pulled the camera's forward
+  // position 5-11 cm off (docs/calibration.md).
+  int max_track_keyframes = 4;
 };
 
 // Indices into `stamps_s` (camera clock) of the keyframes; motion measured by dead reckoning
@@ -26,6 +32,7 @@ std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const Dead
 // Tracks seen in at least two keyframes, in track-id order, with keyframe indices 0..K-1 into
 // `keyframes`.
 std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
-                                     const std::vector<int>& keyframes);
+                                     const std::vector<int>& keyframes,
+                                     int max_track_keyframes = 0);
 
 }  // namespace roughlabel::calibration
