@@ -1,0 +1,199 @@
+// Accuracy bench of the calibration's front end on a simulated session (needs its truth/):
+//   1. KLT track error against the truth: each track is triangulated with the true camera
+//      poses (truth/frames.csv) and its observations compared with the reprojections, by the
+//      observation's age in keyframes (drift);
+//   2. the joint solve on the real tracks, on "perfect" tracks (the same observations moved to
+//      their truth reprojections, depth to the true z) and on the real tracks cut into
+//      segments of 2-8 keyframes, each against the true rig.
+// Run: build/bench/calibration_tracks_bench S [coarse_offset_s]
+//      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
+//      default 0.036 s, about what the coarse search finds on default sessions)
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "roughlabel/calibration/calibrator.h"
+#include "roughlabel/calibration/features.h"
+#include "roughlabel/calibration/keyframes.h"
+#include "roughlabel/io/bag_reader.h"
+#include "roughlabel/io/rig_io.h"
+
+namespace {
+
+using namespace roughlabel;
+using namespace roughlabel::calibration;
+
+void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const Rig& truth) {
+  if (!r.ok()) {
+    std::printf("%-34s failed: %s\n", name.c_str(), r.status().message().c_str());
+    return;
+  }
+  // Rotation error as a left perturbation of robot_from_cam (robot axes), in degrees.
+  const Eigen::Matrix3d e = r->cam_from_robot.linear().transpose() * truth.cam_from_robot.linear();
+  const Eigen::Vector3d w =
+      0.5 * Eigen::Vector3d(e(2, 1) - e(1, 2), e(0, 2) - e(2, 0), e(1, 0) - e(0, 1)) * 180.0 / M_PI;
+  const Eigen::Vector3d dp = 100.0 * (r->cam_from_robot.inverse().translation() -
+                                      truth.cam_from_robot.inverse().translation());
+  std::printf(
+      "%-34s rotation err r/p/y %+.3f %+.3f %+.3f deg | camera x/y/z err %+.2f %+.2f %+.2f cm | "
+      "offset err %+.2f ms | RMS %.3f px\n",
+      name.c_str(), w.x(), w.y(), w.z(), dp.x(), dp.y(), dp.z(),
+      1e3 * (r->time_offset_s - truth.time_offset_s), r->final_reprojection_rms_px);
+}
+
+// True world_from_cam per frame, keyed by the frame stamp (relative, 10 µs).
+std::map<long long, Eigen::Isometry3d> ReadTruthFrames(const std::string& path, double t_base) {
+  std::map<long long, Eigen::Isometry3d> out;
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);  // index,stamp_s,...,cam_x,cam_y,cam_z,cam_qw,cam_qx,cam_qy,cam_qz
+  while (std::getline(f, line)) {
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    if (v.size() < 17) continue;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(v[10], v[11], v[12]);
+    t.linear() = Eigen::Quaterniond(v[13], v[14], v[15], v[16]).normalized().toRotationMatrix();
+    out[std::llround((v[1] - t_base) * 1e5)] = t;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SESSION_DIR [coarse_offset_s]\n", argv[0]);
+    return 1;
+  }
+  const std::string dir = argv[1];
+  const double offset0 = argc > 2 ? std::atof(argv[2]) : 0.036;
+  auto rig_or = io::LoadRig(dir + "/rig_nominal.yaml");
+  auto truth_or = io::LoadRig(dir + "/truth/rig.yaml");
+  auto bag_or = io::BagReader::Open(dir + "/session.bag");
+  if (!rig_or.ok() || !truth_or.ok() || !bag_or.ok()) {
+    std::fprintf(stderr, "%s: needs rig_nominal.yaml, truth/rig.yaml and session.bag\n",
+                 dir.c_str());
+    return 1;
+  }
+  const Rig rig = *rig_or, truth = *truth_or;
+  const auto& bag = *bag_or;
+  auto imu = bag->ReadImu(rig.topics.imu);
+  auto speed = bag->ReadSpeed(rig.topics.odom);
+  auto info = bag->ReadCameraInfo(rig.topics.camera_info);
+  if (!imu.ok() || !speed.ok() || !info.ok() || !info->has_value()) {
+    std::fprintf(stderr, "%s: IMU, odometry or CameraInfo missing\n", dir.c_str());
+    return 1;
+  }
+  PinholeCamera cam;
+  cam.fx = (*info)->P(0, 0);
+  cam.fy = (*info)->P(1, 1);
+  cam.cx = (*info)->P(0, 2);
+  cam.cy = (*info)->P(1, 2);
+  cam.width = (*info)->width;
+  cam.height = (*info)->height;
+  const double t_base = imu->front().t_s;
+  std::vector<MotionSample> motion =
+      MotionFromSensors(*imu, *speed, rig.imu_from_robot.inverse().rotation());
+  for (auto& m : motion) m.t_s -= t_base;
+  const DeadReckoningTable dr(motion);
+  const auto truth_frames = ReadTruthFrames(dir + "/truth/frames.csv", t_base);
+
+  // Front end and keyframes as in `roughlabel calibrate` (its default options).
+  FeatureTrackerOptions fo;
+  fo.max_features = 250;
+  FeatureTracker tracker(fo);
+  std::vector<TrackedFrame> frames;
+  const Status visit = bag->ForEachFrame(
+      rig.topics.image, rig.topics.depth,
+      [&](const io::ImageFrame& image, const io::ImageFrame* depth) -> Status {
+        frames.push_back(tracker.Process(image.image, depth ? depth->image : cv::Mat(),
+                                         image.stamp_s - t_base, image.index));
+        return Status::Ok();
+      });
+  if (!visit.ok()) {
+    std::fprintf(stderr, "%s\n", visit.message().c_str());
+    return 1;
+  }
+  std::vector<double> stamps;
+  for (const auto& f : frames) stamps.push_back(f.stamp_s);
+  KeyframeOptions ko;
+  ko.max_keyframes = 300;
+  const std::vector<int> kf = SelectKeyframes(stamps, dr, offset0, ko);
+  CalibrationProblem problem;
+  problem.camera = cam;
+  problem.motion = motion;
+  for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
+  problem.tracks = TracksAtKeyframes(frames, kf, 0);
+  problem.initial_rig = rig;
+  problem.initial_rig.time_offset_s = offset0;
+  problem.prior_time_offset_s = rig.time_offset_s;
+  std::vector<Eigen::Isometry3d> world_from_cam;
+  for (double s : problem.keyframe_stamps_s) {
+    const auto it = truth_frames.find(std::llround(s * 1e5));
+    if (it == truth_frames.end()) {
+      std::fprintf(stderr, "no truth for the frame stamped %.6f\n", s + t_base);
+      return 1;
+    }
+    world_from_cam.push_back(it->second);
+  }
+
+  // 1. Track error against the truth, and the perfect tracks.
+  CalibrationProblem perfect = problem;
+  std::map<int, std::array<double, 3>> by_age;  // sum |e|, count > 2 px, count
+  for (size_t t = 0; t < problem.tracks.size(); ++t) {
+    const auto& obs = problem.tracks[t].observations;
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (const auto& o : obs) {  // least-squares intersection of the viewing rays
+      const Eigen::Isometry3d& T = world_from_cam[o.keyframe];
+      const Eigen::Vector3d d = (T.linear() * Eigen::Vector3d((o.pixel.x() - cam.cx) / cam.fx,
+                                                              (o.pixel.y() - cam.cy) / cam.fy, 1.0))
+                                    .normalized();
+      const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - d * d.transpose();
+      a += p;
+      b += p * T.translation();
+    }
+    const Eigen::Vector3d x = a.ldlt().solve(b);
+    std::vector<TrackObservation> kept;
+    for (const auto& o : obs) {
+      const Eigen::Vector3d pc = world_from_cam[o.keyframe].inverse() * x;
+      if (pc.z() < 0.5) continue;
+      const Eigen::Vector2d uv(cam.fx * pc.x() / pc.z() + cam.cx,
+                               cam.fy * pc.y() / pc.z() + cam.cy);
+      const double e = (o.pixel - uv).norm();
+      if (e > 5.0) continue;  // a lost track, not drift
+      auto& s = by_age[std::min(o.keyframe - obs.front().keyframe, 12)];
+      s[0] += e;
+      s[1] += e > 2.0;
+      s[2] += 1;
+      TrackObservation q = o;
+      q.pixel = uv;
+      if (std::isfinite(q.depth_m)) q.depth_m = pc.z();
+      kept.push_back(q);
+    }
+    perfect.tracks[t].observations = kept;
+  }
+  std::printf("%zu tracks in >= 2 of %zu keyframes; error against the truth by age:\n",
+              problem.tracks.size(), kf.size());
+  for (const auto& [age, s] : by_age) {
+    std::printf("  %2d%s keyframes after the first: mean %.3f px, %.1f %% above 2 px (n %.0f)\n",
+                age, age == 12 ? "+" : " ", s[0] / s[2], 100.0 * s[1] / s[2], s[2]);
+  }
+
+  // 2. The joint solve.
+  CalibrationOptions co;
+  co.num_threads = 2;
+  Report("real tracks, no length limit", Calibrate(problem, co), truth);
+  Report("perfect tracks", Calibrate(perfect, co), truth);
+  for (int len : {2, 3, 4, 6, 8}) {
+    CalibrationProblem p = problem;
+    p.tracks = TracksAtKeyframes(frames, kf, len);
+    Report("real tracks, segments of " + std::to_string(len), Calibrate(p, co), truth);
+  }
+  return 0;
+}
