@@ -24,6 +24,8 @@ DEFINE_bool(calib_translation, true,
             "calibrate: estimate the camera position too (else hold the rig file's).");
 DEFINE_bool(calib_speed_scale, true, "calibrate: estimate the odometry speed scale.");
 DEFINE_bool(calib_gyro_bias, true, "calibrate: estimate the gyro yaw-rate bias.");
+DEFINE_bool(calib_rest_bias, true,
+            "calibrate: gyro-bias priors from the samples where the vehicle stands still.");
 DEFINE_bool(calib_body_tilt, true,
             "calibrate: estimate per-keyframe body height, roll and pitch (false: planar model).");
 DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
@@ -84,6 +86,7 @@ int RunCalibrate(const Args& args) {
   o.solver.estimate_speed_scale = FLAGS_calib_speed_scale;
   o.solver.estimate_gyro_bias = FLAGS_calib_gyro_bias;
   o.solver.estimate_body_tilt = FLAGS_calib_body_tilt;
+  o.solver.rest_bias_prior = FLAGS_calib_rest_bias;
   o.solver.tilt_prior_sigma_rad = FLAGS_calib_tilt_prior_sigma_rad;
   o.solver.tilt_rate_sigma_radps = FLAGS_calib_tilt_rate_sigma_radps;
   o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;

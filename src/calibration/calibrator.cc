@@ -252,6 +252,19 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     pb.AddResidualBlock(TiltIncrementCost::Create(tilt), nullptr, tilts[k].data(),
                         tilts[k + 1].data(), tilt_bias.data());
   }
+  // Gyro-bias priors: at rest, or the options' zero-mean ones.
+  Eigen::Vector3d bias_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_sigma(options.tilt_bias_sigma_radps, options.tilt_bias_sigma_radps,
+                             options.gyro_bias_sigma_radps);
+  if (options.rest_bias_prior) {
+    const auto rest =
+        EstimateRestGyroBias(problem.motion, options.rest_max_speed_mps, options.rest_min_samples);
+    if (rest.has_value()) {
+      bias_mean = rest->rate_radps;
+      bias_sigma = rest->sigma_radps.cwiseMax(options.rest_bias_min_sigma_radps);
+      result.rest_samples = rest->samples;
+    }
+  }
   // Body tilt: a weak level prior on each keyframe (the tilt gauge, see CalibrationOptions),
   // the height gauge at the first keyframe.
   if (options.estimate_body_tilt) {
@@ -264,10 +277,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
               Eigen::Vector3d(sigma_z, options.tilt_prior_sigma_rad, options.tilt_prior_sigma_rad)),
           nullptr, tilts[k].data());
     }
-    pb.AddResidualBlock(
-        VectorPriorCost<2>::Create(Eigen::Vector2d::Zero(),
-                                   Eigen::Vector2d::Constant(options.tilt_bias_sigma_radps)),
-        nullptr, tilt_bias.data());
+    pb.AddResidualBlock(VectorPriorCost<2>::Create(bias_mean.head<2>(), bias_sigma.head<2>()),
+                        nullptr, tilt_bias.data());
   }
   // Priors: the rig file's sigmas; the gauge (first keyframe at its dead-reckoned pose).
   pb.AddResidualBlock(RigPriorCost::Create(q0, robot_from_cam0.translation(),
@@ -281,10 +292,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
       VectorPriorCost<1>::Create(Eigen::Matrix<double, 1, 1>(offset_prior),
                                  Eigen::Matrix<double, 1, 1>(rig0.sigmas.time_offset_s)),
       nullptr, &offset);
-  pb.AddResidualBlock(VectorPriorCost<2>::Create(Eigen::Vector2d(1.0, 0.0),
-                                                 Eigen::Vector2d(options.speed_scale_sigma,
-                                                                 options.gyro_bias_sigma_radps)),
-                      nullptr, motion.data());
+  pb.AddResidualBlock(
+      VectorPriorCost<2>::Create(Eigen::Vector2d(1.0, bias_mean.z()),
+                                 Eigen::Vector2d(options.speed_scale_sigma, bias_sigma.z())),
+      nullptr, motion.data());
   pb.AddResidualBlock(
       VectorPriorCost<3>::Create(Eigen::Vector3d(poses[0][0], poses[0][1], poses[0][2]),
                                  Eigen::Vector3d(1e-4, 1e-4, 1e-5)),
@@ -425,7 +436,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     result.parameters.push_back({"speed_scale", motion[0], options.speed_scale_sigma});
   }
   if (options.estimate_gyro_bias) {
-    result.parameters.push_back({"gyro_bias_radps", motion[1], options.gyro_bias_sigma_radps});
+    result.parameters.push_back({"gyro_bias_radps", motion[1], bias_sigma.z()});
   }
   if (options.compute_covariance) {
     const auto t_cov = std::chrono::steady_clock::now();

@@ -186,6 +186,25 @@ TEST(PropagationTest, TrapezoidIntervalsDoNotDelayARamp) {
   EXPECT_NEAR(dr.PoseAt(0.5025).theta_rad, 0.5 * 0.5025 * 0.5025, 1e-5);
 }
 
+TEST(PropagationTest, RestGyroBiasIsTheMeanRateWhileStandingStill) {
+  // 100 samples at rest: rates (0.001, -0.002, 0.003) ± 0.001 alternating; 50 moving samples
+  // with other rates are left out. Standard error = 0.001 / sqrt(100).
+  std::vector<MotionSample> m;
+  for (int i = 0; i < 100; ++i) {
+    const double e = i % 2 == 0 ? 0.001 : -0.001;
+    m.push_back({i * 0.005, 0.05, 0.003 + e, 0.001 + e, -0.002 + e});
+  }
+  for (int i = 0; i < 50; ++i) m.push_back({0.5 + i * 0.005, 3.0, 0.3, 0.1, 0.1});
+  const auto b = EstimateRestGyroBias(m, 0.15, 100);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->samples, 100);
+  EXPECT_NEAR(b->rate_radps.x(), 0.001, 1e-12);
+  EXPECT_NEAR(b->rate_radps.y(), -0.002, 1e-12);
+  EXPECT_NEAR(b->rate_radps.z(), 0.003, 1e-12);
+  EXPECT_NEAR(b->sigma_radps.x(), 1e-4, 1e-9);
+  EXPECT_FALSE(EstimateRestGyroBias(m, 0.15, 101).has_value());  // too few at rest
+}
+
 TEST(CostFunctionJacobianTest, TiltIncrement) {
   TiltIncrement inc;
   inc.gyro_integral_rad = Eigen::Vector3d(0.01, -0.02, 0.05);

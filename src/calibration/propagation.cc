@@ -44,6 +44,26 @@ int DeadReckoningTable::IntervalIndex(double t_s) const {
   return std::clamp(i, 0, static_cast<int>(poses_.size()) - 2);
 }
 
+std::optional<RestGyroBias> EstimateRestGyroBias(const std::vector<MotionSample>& motion,
+                                                 double max_speed_mps, int min_samples) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const MotionSample& m : motion) {
+    if (std::abs(m.speed_mps) > max_speed_mps) continue;
+    const Eigen::Vector3d w(m.roll_rate_radps, m.pitch_rate_radps, m.yaw_rate_radps);
+    sum += w;
+    sum2 += w.cwiseProduct(w);
+    ++n;
+  }
+  if (n < std::max(2, min_samples)) return std::nullopt;
+  RestGyroBias b;
+  b.samples = n;
+  b.rate_radps = sum / n;
+  const Eigen::Vector3d var = (sum2 / n - b.rate_radps.cwiseProduct(b.rate_radps)).cwiseMax(0.0);
+  b.sigma_radps = (var / n).cwiseSqrt();
+  return b;
+}
+
 std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
                                             const std::vector<SpeedSample>& speed,
                                             const Eigen::Matrix3d& robot_from_imu_rotation) {

@@ -84,6 +84,14 @@ struct CalibrationOptions {
   double height_sigma_m = 0.02;         // height increment: heave between keyframes, plus
   double height_sigma_per_m = 0.02;     // the climb model's error per metre driven
   double tilt_bias_sigma_radps = 0.01;  // gyro roll/pitch-rate bias prior
+  // Gyro-bias priors from the samples where the vehicle stands still (speed at most
+  // rest_max_speed_mps, at least rest_min_samples of them): mean = the rate measured there,
+  // sigma = its standard error, at least rest_bias_min_sigma_radps (bias drift). Without
+  // them a mean body roll or pitch looks like a roll/pitch-rate bias times the mean yaw rate.
+  bool rest_bias_prior = true;
+  double rest_max_speed_mps = 0.15;
+  int rest_min_samples = 100;
+  double rest_bias_min_sigma_radps = 0.0003;
   bool use_ground_plane = false;
   double ground_normal_sigma = 0.01;
   double ground_distance_sigma_m = 0.02;
@@ -118,6 +126,7 @@ struct CalibrationResult {
   Path keyframe_poses;
   std::vector<Eigen::Vector3d> keyframe_tilts;  // (z m, roll rad, pitch rad) per keyframe
   Eigen::Vector2d tilt_bias_radps = Eigen::Vector2d::Zero();
+  int rest_samples = 0;  // IMU samples at rest behind the gyro-bias priors (0: none used)
   std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...
   bool covariance_ok = false;
   std::string covariance_message;
