@@ -24,7 +24,7 @@ DEFINE_bool(calib_translation, true,
             "calibrate: estimate the camera position too (else hold the rig file's).");
 DEFINE_bool(calib_speed_scale, true, "calibrate: estimate the odometry speed scale.");
 DEFINE_bool(calib_gyro_bias, true, "calibrate: estimate the gyro yaw-rate bias.");
-DEFINE_bool(calib_rest_bias, true,
+DEFINE_bool(calib_rest_bias, false,
             "calibrate: gyro-bias priors from the samples where the vehicle stands still.");
 DEFINE_bool(calib_body_tilt, true,
             "calibrate: estimate per-keyframe body height, roll and pitch (false: planar model).");

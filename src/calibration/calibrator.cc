@@ -257,8 +257,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   Eigen::Vector3d bias_sigma(options.tilt_bias_sigma_radps, options.tilt_bias_sigma_radps,
                              options.gyro_bias_sigma_radps);
   if (options.rest_bias_prior) {
-    const auto rest =
-        EstimateRestGyroBias(problem.motion, options.rest_max_speed_mps, options.rest_min_samples);
+    const auto rest = EstimateRestGyroBias(problem.motion, options.rest_max_speed_mps,
+                                           options.rest_min_samples, options.rest_margin_s);
     if (rest.has_value()) {
       bias_mean = rest->rate_radps;
       bias_sigma = rest->sigma_radps.cwiseMax(options.rest_bias_min_sigma_radps);

@@ -203,6 +203,11 @@ TEST(PropagationTest, RestGyroBiasIsTheMeanRateWhileStandingStill) {
   EXPECT_NEAR(b->rate_radps.z(), 0.003, 1e-12);
   EXPECT_NEAR(b->sigma_radps.x(), 1e-4, 1e-9);
   EXPECT_FALSE(EstimateRestGyroBias(m, 0.15, 101).has_value());  // too few at rest
+  // With a 0.1 s margin the 20 samples just before the start (t > 0.395 s) are left out too.
+  const auto margin = EstimateRestGyroBias(m, 0.15, 50, 0.1);
+  ASSERT_TRUE(margin.has_value());
+  EXPECT_EQ(margin->samples, 80);
+  EXPECT_NEAR(margin->rate_radps.z(), 0.003, 1e-12);
 }
 
 TEST(CostFunctionJacobianTest, TiltIncrement) {

@@ -2,6 +2,8 @@
 
 #include <glog/logging.h>
 
+#include <limits>
+
 namespace roughlabel::calibration {
 
 DeadReckoningTable::DeadReckoningTable(const std::vector<MotionSample>& motion) : motion_(motion) {
@@ -45,11 +47,33 @@ int DeadReckoningTable::IntervalIndex(double t_s) const {
 }
 
 std::optional<RestGyroBias> EstimateRestGyroBias(const std::vector<MotionSample>& motion,
-                                                 double max_speed_mps, int min_samples) {
+                                                 double max_speed_mps, int min_samples,
+                                                 double margin_s) {
+  // Time since the previous and until the next moving sample: a sample is at rest only when
+  // the vehicle stands still for margin_s on either side (the body pitches as it starts).
+  const size_t count = motion.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto moving = [&](size_t i) { return std::abs(motion[i].speed_mps) > max_speed_mps; };
+  std::vector<double> since(count, inf), until(count, inf);
+  for (size_t i = 0; i < count; ++i) {
+    if (moving(i)) {
+      since[i] = 0.0;
+    } else if (i > 0) {
+      since[i] = since[i - 1] + (motion[i].t_s - motion[i - 1].t_s);
+    }
+  }
+  for (size_t i = count; i-- > 0;) {
+    if (moving(i)) {
+      until[i] = 0.0;
+    } else if (i + 1 < count) {
+      until[i] = until[i + 1] + (motion[i + 1].t_s - motion[i].t_s);
+    }
+  }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
   int n = 0;
-  for (const MotionSample& m : motion) {
-    if (std::abs(m.speed_mps) > max_speed_mps) continue;
+  for (size_t i = 0; i < count; ++i) {
+    const MotionSample& m = motion[i];
+    if (std::min(since[i], until[i]) <= margin_s) continue;
     const Eigen::Vector3d w(m.roll_rate_radps, m.pitch_rate_radps, m.yaw_rate_radps);
     sum += w;
     sum2 += w.cwiseProduct(w);

@@ -85,11 +85,15 @@ struct CalibrationOptions {
   double height_sigma_per_m = 0.02;     // the climb model's error per metre driven
   double tilt_bias_sigma_radps = 0.01;  // gyro roll/pitch-rate bias prior
   // Gyro-bias priors from the samples where the vehicle stands still (speed at most
-  // rest_max_speed_mps, at least rest_min_samples of them): mean = the rate measured there,
-  // sigma = its standard error, at least rest_bias_min_sigma_radps (bias drift). Without
-  // them a mean body roll or pitch looks like a roll/pitch-rate bias times the mean yaw rate.
-  bool rest_bias_prior = true;
+  // rest_max_speed_mps for rest_margin_s on either side, at least rest_min_samples of them): mean =
+  // the rate measured there, sigma = its standard error, at least rest_bias_min_sigma_radps (bias
+  // drift). Without them a mean body roll or pitch looks like a roll/pitch-rate bias times the mean
+  // yaw rate.
+  // Off by default: on simulated sessions it changed the rotation error by < 0.02° (60 s) and
+  // made a 20 s session worse (0.23 -> 0.30°); docs/calibration.md.
+  bool rest_bias_prior = false;
   double rest_max_speed_mps = 0.15;
+  double rest_margin_s = 0.3;  // ... for this long before and after the sample
   int rest_min_samples = 100;
   double rest_bias_min_sigma_radps = 0.0003;
   bool use_ground_plane = false;

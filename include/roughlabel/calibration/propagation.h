@@ -119,15 +119,17 @@ void ComposePose(const T& xa, const T& ya, const T& tha, const T& dx, const T& d
   *th = tha + dth;
 }
 
-// Gyro bias from the samples where the vehicle stands still (|speed| <= max_speed_mps): the
-// mean robot-frame rate there, and its standard error. nullopt with fewer than min_samples.
+// Gyro bias from the samples where the vehicle stands still (|speed| <= max_speed_mps, and
+// so for margin_s before and after): the mean robot-frame rate there, and its standard error.
+// nullopt with fewer than min_samples.
 struct RestGyroBias {
   Eigen::Vector3d rate_radps = Eigen::Vector3d::Zero();  // (roll, pitch, yaw) rate bias
   Eigen::Vector3d sigma_radps = Eigen::Vector3d::Zero();
   int samples = 0;
 };
 std::optional<RestGyroBias> EstimateRestGyroBias(const std::vector<MotionSample>& motion,
-                                                 double max_speed_mps, int min_samples);
+                                                 double max_speed_mps, int min_samples,
+                                                 double margin_s = 0.0);
 
 // Builds motion samples on the IMU stamps: speed linearly interpolated from `speed` (held at
 // the ends), body rates R_robot_from_imu * gyro (yaw rate: its z, SPEC §4).
