@@ -32,7 +32,10 @@ DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
               "calibrate: prior sigma of each keyframe's roll and pitch about level (rad).");
 DEFINE_double(calib_min_depth_m, 0.5,
               "calibrate: leave out observations nearer than this at the initial guess (m).");
-DEFINE_double(calib_dr_min_sigma_m, 0.005,
+DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
+              "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
+              "noise measured from the bag (m/s).");
+DEFINE_double(calib_dr_min_sigma_m, 0.002,
               "calibrate: floor of the dead-reckoning factor's translation sigma (m).");
 DEFINE_double(calib_height_sigma_m, 0.02,
               "calibrate: body height change between keyframes beyond the climb model (m).");
@@ -92,6 +95,7 @@ int RunCalibrate(const Args& args) {
   o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;
   o.solver.min_initial_depth_m = FLAGS_calib_min_depth_m;
   o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
+  o.solver.dr_speed_sigma_mps = FLAGS_calib_dr_speed_sigma_mps;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;

@@ -8,6 +8,7 @@
 // Run: build/bench/calibration_tracks_bench S [coarse_offset_s]
 //      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
 //      default 0.036 s, about what the coarse search finds on default sessions)
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "roughlabel/calibration/calibrator.h"
 #include "roughlabel/calibration/features.h"
 #include "roughlabel/calibration/keyframes.h"
+#include "roughlabel/calibration/sensor_noise.h"
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/rig_io.h"
 
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
   CalibrationProblem problem;
   problem.camera = cam;
   problem.motion = motion;
+  if (const auto noise = EstimateSpeedNoise(*speed)) problem.speed_noise_density = noise->density;
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = TracksAtKeyframes(frames, kf, 0);
   problem.initial_rig = rig;
@@ -144,6 +147,8 @@ int main(int argc, char** argv) {
 
   // 1. Track error against the truth, and the perfect tracks.
   CalibrationProblem perfect = problem;
+  CalibrationProblem perfect_pixels = problem;  // true pixels, the measured depth
+  std::array<double, 3> along_flow{};           // sum along, sum across, count
   std::map<int, std::array<double, 3>> by_age;  // sum |e|, count > 2 px, count
   for (size_t t = 0; t < problem.tracks.size(); ++t) {
     const auto& obs = problem.tracks[t].observations;
@@ -159,7 +164,7 @@ int main(int argc, char** argv) {
       b += p * T.translation();
     }
     const Eigen::Vector3d x = a.ldlt().solve(b);
-    std::vector<TrackObservation> kept;
+    std::vector<TrackObservation> kept, kept_measured_depth;
     for (const auto& o : obs) {
       const Eigen::Vector3d pc = world_from_cam[o.keyframe].inverse() * x;
       if (pc.z() < 0.5) continue;
@@ -173,10 +178,23 @@ int main(int argc, char** argv) {
       s[2] += 1;
       TrackObservation q = o;
       q.pixel = uv;
+      kept_measured_depth.push_back(q);
       if (std::isfinite(q.depth_m)) q.depth_m = pc.z();
       kept.push_back(q);
+      // The error's component along the image motion since the previous observation.
+      if (!kept.empty() && kept.size() >= 2) {
+        const Eigen::Vector2d flow = uv - kept[kept.size() - 2].pixel;
+        if (flow.norm() > 1.0) {
+          const Eigen::Vector2d dir = flow.normalized();
+          const Eigen::Vector2d err = o.pixel - uv;
+          along_flow[0] += err.dot(dir);
+          along_flow[1] += err.x() * dir.y() - err.y() * dir.x();
+          along_flow[2] += 1;
+        }
+      }
     }
     perfect.tracks[t].observations = kept;
+    perfect_pixels.tracks[t].observations = kept_measured_depth;
   }
   std::printf("%zu tracks in >= 2 of %zu keyframes; error against the truth by age:\n",
               problem.tracks.size(), kf.size());
@@ -185,12 +203,29 @@ int main(int argc, char** argv) {
                 age, age == 12 ? "+" : " ", s[0] / s[2], 100.0 * s[1] / s[2], s[2]);
   }
 
+  std::printf("  error along the image motion: mean %+.4f px, across it %+.4f px (n %.0f)\n",
+              along_flow[0] / along_flow[2], along_flow[1] / along_flow[2], along_flow[2]);
+
   // 2. The joint solve.
   CalibrationOptions co;
   co.num_threads = 2;
   Report("real tracks, no length limit", Calibrate(problem, co), truth);
   Report("perfect tracks", Calibrate(perfect, co), truth);
-  for (int len : {2, 3, 4, 6, 8}) {
+  CalibrationProblem perfect4 = perfect;
+  perfect4.tracks.clear();
+  for (const Track& t : perfect.tracks) {
+    // The perfect tracks cut like the real ones (KeyframeOptions::max_track_keyframes = 4).
+    for (size_t b = 0; b + 1 < t.observations.size(); b += 3) {
+      Track seg;
+      for (size_t i = b; i < std::min(b + 4, t.observations.size()); ++i) {
+        seg.observations.push_back(t.observations[i]);
+      }
+      perfect4.tracks.push_back(seg);
+    }
+  }
+  Report("perfect tracks, segments of 4", Calibrate(perfect4, co), truth);
+  Report("perfect pixels, measured depth", Calibrate(perfect_pixels, co), truth);
+  for (int len : {2, 4, 8}) {
     CalibrationProblem p = problem;
     p.tracks = TracksAtKeyframes(frames, kf, len);
     Report("real tracks, segments of " + std::to_string(len), Calibrate(p, co), truth);

@@ -3,6 +3,7 @@
 // rotation, write every output, and refuse sessions it cannot calibrate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -42,7 +43,7 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   ASSERT_TRUE(report.ok());
   const auto j = nlohmann::json::parse(*report);
   // Issue 7: the offset within a few ms and the rotation within a few tenths of a degree
-  // (measured: -0.29 ms and 0.32 deg from 35 ms and 2 deg; docs/calibration.md).
+  // (measured: -0.33 ms and 0.19 deg from 35 ms and 2 deg; docs/calibration.md).
   const double nominal_offset_error = std::abs(nominal->time_offset_s - truth->time_offset_s);
   const double offset_error = std::abs(c->time_offset_s - truth->time_offset_s);
   std::cout << "time offset error: coarse "
@@ -61,6 +62,13 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   EXPECT_GT(j["reprojection_rms_px"]["before"].get<double>(),
             j["reprojection_rms_px"]["after"].get<double>());
   EXPECT_GT(j["landmarks"].get<int>(), 100);
+  // The odometry noise the dead-reckoning factors are weighted with, measured from the bag
+  // (the simulator's default: 0.05 m/s per sample at 50 Hz).
+  EXPECT_NEAR(j["odometry_speed_noise"]["sigma_mps"].get<double>(), 0.05, 0.01);
+  const auto keyframes = io::ReadFile(dir + "/cal/calibration_report_keyframes.csv");
+  ASSERT_TRUE(keyframes.ok()) << keyframes.status().message();
+  EXPECT_EQ(keyframes->rfind("t_s,x_m,y_m,theta_rad,z_m,roll_rad,pitch_rad\n", 0), 0u);
+  EXPECT_EQ(std::count(keyframes->begin(), keyframes->end(), '\n'), j["keyframes"].get<int>() + 1);
   const auto yaml = io::ReadFile(dir + "/cal/C.yaml");
   ASSERT_TRUE(yaml.ok());
   EXPECT_NE(yaml->find("std_devs:"), std::string::npos);

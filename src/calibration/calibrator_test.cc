@@ -127,6 +127,34 @@ TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
   EXPECT_GT(planar_rot_deg + planar_off_ms, 10 * (rot_deg + off_ms));
 }
 
+TEST(CalibratorTest, ABodyLeanIsNotFoldedIntoTheCameraRoll) {
+  // A vehicle leaning 0.57° to one side (a load) while it turns: yaw about the leaning body's
+  // z couples into pitch (TiltIncrementCost), which is what separates the lean from the
+  // camera's roll. (A constant pitch lean would contradict the climb model: the robot frame's
+  // x axis is along the ground, SPEC §2.)
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.body_tilt_amplitude_rad = 0.01;
+  so.body_lean_roll_rad = 0.01;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const double rot_deg = RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  EXPECT_LT(rot_deg, 0.01);
+  // Holding every keyframe level instead folds the lean into the camera's roll.
+  o.tilt_prior_sigma_rad = 1e-5;
+  const auto level = Calibrate(s.problem, o);
+  ASSERT_TRUE(level.ok()) << level.status().message();
+  const double level_deg =
+      RotationErrorRad(level->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  std::cout << "lean 0.57 deg: rotation error " << rot_deg << " deg; held level: " << level_deg
+            << " deg\n";
+  EXPECT_GT(level_deg, 0.3);
+}
+
 TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedWithIt) {
   SyntheticOptions so;
   so.duration_s = 8.0;

@@ -60,8 +60,8 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
   const double ph3 = rng.Uniform(0, 2 * M_PI), ph4 = rng.Uniform(0, 2 * M_PI);
   const double wr = 2 * M_PI * 0.7, wp = 2 * M_PI * 1.1, a = o.body_tilt_amplitude_rad;
   auto tilt_at = [&](double t, double* roll, double* pitch, double* roll_rate, double* pitch_rate) {
-    *roll = a * std::sin(wr * t + ph3);
-    *pitch = a * std::sin(wp * t + ph4);
+    *roll = o.body_lean_roll_rad + a * std::sin(wr * t + ph3);
+    *pitch = o.body_lean_pitch_rad + a * std::sin(wp * t + ph4);
     *roll_rate = a * wr * std::cos(wr * t + ph3);
     *pitch_rate = a * wp * std::cos(wp * t + ph4);
   };

@@ -37,6 +37,21 @@ std::string Num(double x, int precision = 9) {
   return s.str();
 }
 
+// One row per keyframe: the solved planar pose (IMU clock), and with the body-tilt model the
+// height above the first keyframe and the body roll and pitch (R = Rz(theta) Ry(pitch) Rx(roll)).
+std::string KeyframeStatesCsv(const calibration::CalibrationResult& r) {
+  std::ostringstream c;
+  c << std::setprecision(17) << "t_s,x_m,y_m,theta_rad,z_m,roll_rad,pitch_rad\n";
+  for (size_t k = 0; k < r.keyframe_poses.size(); ++k) {
+    const PathSample& p = r.keyframe_poses[k];
+    const Eigen::Vector3d tilt =
+        k < r.keyframe_tilts.size() ? r.keyframe_tilts[k] : Eigen::Vector3d::Zero();
+    c << p.t_s << ',' << p.x_m << ',' << p.y_m << ',' << p.theta_rad << ',' << tilt[0] << ','
+      << tilt[1] << ',' << tilt[2] << '\n';
+  }
+  return c.str();
+}
+
 }  // namespace
 
 StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions& o) {
@@ -54,6 +69,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
       o.report_out_prefix.empty() ? DirOf(o.out_path) + "/calibration_report" : o.report_out_prefix;
   s.report_txt_path = prefix + ".txt";
   s.report_json_path = prefix + ".json";
+  s.keyframes_path = prefix + "_keyframes.csv";
 
   auto rig_or = io::LoadRig(o.rig_path);
   if (!rig_or.ok()) return rig_or.status().WithContext("--rig " + o.rig_path);
@@ -214,6 +230,10 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   calibration::CalibrationProblem problem;
   problem.camera = cam;
   problem.motion = motion;
+  if (const auto noise = calibration::EstimateSpeedNoise(speed)) {
+    s.speed_noise = *noise;
+    problem.speed_noise_density = noise->density;
+  }
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = calibration::TracksAtKeyframes(frames, kf, o.keyframes.max_track_keyframes);
   s.tracks_used = static_cast<int>(problem.tracks.size());
@@ -253,6 +273,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(s.trajectory_path, trajectory));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s.report_txt_path, FormatCalibrationReport(s)));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s.report_json_path, CalibrationReportJson(s)));
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s.keyframes_path, KeyframeStatesCsv(s.result)));
   ROUGHLABEL_RETURN_IF_ERROR(io::SaveRig(s.calibrated_rig, s.out_path, CalibrationExtraYaml(s)));
   return s;
 }
@@ -315,6 +336,9 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << "  time offset    " << r.time_offset_s * 1e3 << " ms (nominal "
     << s.initial_rig.time_offset_s * 1e3 << " ms)\n"
     << "  speed scale    " << r.speed_scale << ", gyro bias " << r.gyro_bias_radps << " rad/s\n"
+    << "  odometry noise " << s.speed_noise.sigma << " m/s per sample at "
+    << (s.speed_noise.sample_period_s > 0 ? 1.0 / s.speed_noise.sample_period_s : 0.0) << " Hz ("
+    << s.speed_noise.samples << " samples)\n"
     << "  parameter                  value          sigma          prior sigma    verdict\n";
   for (const auto& p : r.parameters) {
     t << "  " << std::left << std::setw(26) << p.name << " " << std::setw(14) << p.value << " "
@@ -346,6 +370,9 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
                    {"ransac", s.front_end.rejected_ransac}};
   j["coarse_time_offset_s"] = s.coarse_time_offset_s;
   j["coarse_correlation"] = s.coarse_correlation;
+  j["odometry_speed_noise"] = {{"sigma_mps", s.speed_noise.sigma},
+                               {"sample_period_s", s.speed_noise.sample_period_s},
+                               {"samples", s.speed_noise.samples}};
   j["landmarks"] = r.num_landmarks;
   j["observations"] = r.num_observations;
   j["ground_planes"] = s.ground_planes;

@@ -46,6 +46,10 @@ struct CalibrationProblem {
   // Prior mean of the time offset (the rig file's); the initial value may differ (coarse
   // search). NaN: the initial rig's time_offset_s.
   double prior_time_offset_s = std::numeric_limits<double>::quiet_NaN();
+  // White-noise density of the odometry's speed (m/s * s^0.5, EstimateSpeedNoise): the
+  // dead-reckoned distance over dt then errs by density * sqrt(dt). NaN: unknown (only the
+  // options' slowly varying part is used).
+  double speed_noise_density = std::numeric_limits<double>::quiet_NaN();
 };
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
@@ -57,11 +61,13 @@ struct CalibrationOptions {
   bool use_depth_factors = true;
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.0;  // in units of sigma
-  // Dead-reckoning factor noise: speed error (m/s) and yaw-rate error (rad/s), integrated over
-  // the interval as a slowly varying error (sigma grows with dt), plus floors.
-  double dr_speed_sigma_mps = 0.1;
+  // Dead-reckoning factor noise over a keyframe interval dt. Along track: the odometry's white
+  // noise (CalibrationProblem::speed_noise_density * sqrt(dt)) and a slowly varying speed
+  // error (wheel slip; dr_speed_sigma_mps * dt), added in quadrature. Heading: a slowly varying
+  // yaw-rate error * dt. Both with floors.
+  double dr_speed_sigma_mps = 0.01;
   double dr_yaw_rate_sigma_radps = 0.01;
-  double dr_min_sigma_m = 0.005;
+  double dr_min_sigma_m = 0.002;
   double dr_min_sigma_rad = 0.0005;
   // false: the camera position is held at the rig file's (a 1e-6 m prior); only the rotation
   // and the time offset of the rig are estimated.

@@ -32,6 +32,10 @@ struct SyntheticOptions {
   // Body roll and pitch (suspension): A sin(2π f t + phase) each, f = 0.7 and 1.1 Hz; the
   // gyro then measures the body rates of R = Rz(θ) Ry(pitch) Rx(roll) exactly.
   double body_tilt_amplitude_rad = 0.0;
+  // A constant lean added to the body roll and pitch (a loaded or leaning vehicle); the level
+  // prior alone would fold it into the camera's roll and pitch.
+  double body_lean_roll_rad = 0.0;
+  double body_lean_pitch_rad = 0.0;
 };
 
 struct SyntheticSession {

@@ -11,6 +11,7 @@
 #include "roughlabel/calibration/features.h"
 #include "roughlabel/calibration/ground_plane.h"
 #include "roughlabel/calibration/keyframes.h"
+#include "roughlabel/calibration/sensor_noise.h"
 #include "roughlabel/calibration/time_offset_search.h"
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
@@ -45,6 +46,7 @@ struct CalibrateSessionOptions {
 
 struct CalibrateSessionSummary {
   std::string bag_path, rig_path, out_path, trajectory_path, report_txt_path, report_json_path;
+  std::string keyframes_path;  // <report prefix>_keyframes.csv: the solved keyframe states
   Rig initial_rig;
   Rig calibrated_rig;
   double duration_s = 0.0;
@@ -58,6 +60,8 @@ struct CalibrateSessionSummary {
   int ground_planes = 0;
   double coarse_time_offset_s = 0.0;
   double coarse_correlation = 0.0;
+  // The odometry's white speed noise measured from the bag (0 samples: not measurable).
+  calibration::WhiteNoiseEstimate speed_noise;
   calibration::CalibrationResult result;
   int trajectory_samples = 0;
   double front_end_time_s = 0.0;

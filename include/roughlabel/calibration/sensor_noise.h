@@ -1,0 +1,34 @@
+#pragma once
+// White-noise level of a sampled signal, estimated from the signal itself, so that the
+// dead-reckoning factors are weighted by the noise the bag actually has instead of a guess.
+
+#include <optional>
+#include <vector>
+
+#include "roughlabel/core/sensor_data.h"
+
+namespace roughlabel::calibration {
+
+struct WhiteNoiseEstimate {
+  double sigma = 0.0;            // per sample, in the signal's unit
+  double sample_period_s = 0.0;  // median spacing of the samples used
+  // sigma * sqrt(sample_period_s): the noise of the signal's integral over an interval T
+  // is density * sqrt(T) (unit * s^0.5).
+  double density = 0.0;
+  int samples = 0;  // second differences used
+};
+
+// sigma from the second differences d_i = v_{i-1} - 2 v_i + v_{i+1}: for white noise
+// var(d) = 6 sigma², while a smooth signal contributes only its second derivative * dt²
+// (e.g. 1 m/s³ of jerk at 50 Hz: 4e-4 m/s). Robust: sigma = 1.4826 MAD(d) / sqrt(6). Only
+// triples whose three values all satisfy |v| > min_abs_value are used (wheel encoders of a
+// standing vehicle read exactly zero). nullopt with fewer than min_samples triples.
+std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& t_s,
+                                                     const std::vector<double>& values,
+                                                     double min_abs_value = 0.0,
+                                                     int min_samples = 50);
+
+// The odometry's forward-speed noise.
+std::optional<WhiteNoiseEstimate> EstimateSpeedNoise(const std::vector<SpeedSample>& speed);
+
+}  // namespace roughlabel::calibration

@@ -1,0 +1,52 @@
+#include "roughlabel/calibration/sensor_noise.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace roughlabel::calibration {
+namespace {
+
+TEST(SensorNoiseTest, HandWorkedSecondDifferences) {
+  // Second differences 0, 1, -2, 1, 0: median 0, MAD 1 -> sigma = 1.4826 / sqrt(6).
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const std::vector<double> v = {1, 1, 1, 2, 1, 1, 1};
+  const auto e = EstimateWhiteNoise(t, v, 0.0, 5);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->samples, 5);
+  EXPECT_NEAR(e->sigma, 1.4826 / std::sqrt(6.0), 1e-12);
+  EXPECT_NEAR(e->sample_period_s, 0.1, 1e-12);
+  EXPECT_NEAR(e->density, e->sigma * std::sqrt(0.1), 1e-12);
+  EXPECT_FALSE(EstimateWhiteNoise(t, v, 0.0, 6).has_value());
+}
+
+TEST(SensorNoiseTest, RecoversTheNoiseOfASmoothlyAcceleratingSpeed) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<SpeedSample> speed;
+  for (int i = 0; i < 3000; ++i) {  // 60 s at 50 Hz
+    const double t = i / 50.0;
+    SpeedSample s;
+    s.t_s = t;
+    s.speed_mps = 3.0 + 2.0 * std::sin(0.7 * t) + noise(rng);
+    speed.push_back(s);
+  }
+  // Standing still for 2 s: exact zeros are not noise and are left out.
+  for (int i = 0; i < 100; ++i) speed.push_back({60.0 + i / 50.0, 0.0, 0.0});
+  const auto e = EstimateSpeedNoise(speed);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->samples, 2998);
+  // MAD's relative standard error is about 1.2 / sqrt(n) = 2 %; 3 sigma.
+  EXPECT_NEAR(e->sigma, 0.05, 0.05 * 0.07);
+  EXPECT_NEAR(e->sample_period_s, 0.02, 1e-9);
+
+  // The smooth part alone is not mistaken for noise: 2 * 0.49 * 0.02² = 4e-4 m/s at most.
+  for (auto& s : speed) s.speed_mps = s.t_s < 60.0 ? 3.0 + 2.0 * std::sin(0.7 * s.t_s) : 0.0;
+  const auto smooth = EstimateSpeedNoise(speed);
+  ASSERT_TRUE(smooth.has_value());
+  EXPECT_LT(smooth->sigma, 4e-4);
+}
+
+}  // namespace
+}  // namespace roughlabel::calibration
