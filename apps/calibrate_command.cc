@@ -15,6 +15,8 @@ DEFINE_string(calib_report_out, "",
 DEFINE_string(calib_loss, "huber", "calibrate: robust loss on visual factors: huber|cauchy|none.");
 DEFINE_double(calib_loss_scale, 2.0, "calibrate: robust loss scale (in sigmas).");
 DEFINE_double(calib_pixel_sigma_px, 1.0, "calibrate: feature position noise (px).");
+DEFINE_double(calib_depth_sigma0_m, 0.02,
+              "calibrate: depth factor sigma at zero range (m); sigma = sigma0 + k z^2.");
 DEFINE_double(calib_depth_sigma_per_m2, 0.003,
               "calibrate: depth noise grows as sigma0 + k z^2; this is k (1/m).");
 DEFINE_bool(calib_ground_plane, false,
@@ -49,6 +51,9 @@ DEFINE_int32(calib_max_track_keyframes, 4,
              "calibrate: a landmark lives for at most this many keyframes (KLT drifts; 0 = no "
              "limit).");
 DEFINE_int32(calib_max_features, 250, "calibrate: corners tracked per image.");
+DEFINE_int32(calib_klt_window_px, 15, "calibrate: Lucas-Kanade window side (px).");
+DEFINE_int32(calib_klt_max_iterations, 50, "calibrate: Lucas-Kanade iterations per level.");
+DEFINE_double(calib_klt_epsilon_px, 0.001, "calibrate: Lucas-Kanade step that stops a level (px).");
 DEFINE_double(calib_search_range_s, 0.3,
               "calibrate: coarse time-offset search over nominal +- this (s).");
 DEFINE_int32(calib_max_frames, 0, "calibrate: use only the first N images (0 = all).");
@@ -95,6 +100,7 @@ int RunCalibrate(const Args& args) {
   o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;
   o.solver.min_initial_depth_m = FLAGS_calib_min_depth_m;
   o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
+  o.solver.depth_sigma0_m = FLAGS_calib_depth_sigma0_m;
   o.solver.dr_speed_sigma_mps = FLAGS_calib_dr_speed_sigma_mps;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
@@ -105,6 +111,9 @@ int RunCalibrate(const Args& args) {
   o.keyframes.min_distance_m = FLAGS_calib_keyframe_distance_m;
   o.keyframes.max_track_keyframes = FLAGS_calib_max_track_keyframes;
   o.features.max_features = FLAGS_calib_max_features;
+  o.features.window_px = FLAGS_calib_klt_window_px;
+  o.features.klt_max_iterations = FLAGS_calib_klt_max_iterations;
+  o.features.klt_epsilon_px = FLAGS_calib_klt_epsilon_px;
   o.search.min_offset_s = -FLAGS_calib_search_range_s;
   o.search.max_offset_s = FLAGS_calib_search_range_s;
   o.max_frames = FLAGS_calib_max_frames;

@@ -49,10 +49,12 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
     std::vector<cv::Point2f> next, back;
     std::vector<uchar> st, st_back;
     std::vector<float> err;
+    const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                options_.klt_max_iterations, options_.klt_epsilon_px);
     cv::calcOpticalFlowPyrLK(prev_gray_, gray, prev_points_, next, st, err, win,
-                             options_.pyramid_levels);
+                             options_.pyramid_levels, stop);
     cv::calcOpticalFlowPyrLK(gray, prev_gray_, next, back, st_back, err, win,
-                             options_.pyramid_levels);
+                             options_.pyramid_levels, stop);
     std::vector<cv::Point2f> p0, p1;
     std::vector<int64_t> kept;
     const float b = static_cast<float>(options_.border_px);

@@ -20,8 +20,11 @@ struct FeatureTrackerOptions {
   double min_distance_px = 15.0;
   int block_size = 7;
   int border_px = 8;
-  int window_px = 21;
+  int window_px = 15;
   int pyramid_levels = 3;
+  // Lucas-Kanade stopping rule per pyramid level: this many iterations or a step below this.
+  int klt_max_iterations = 50;
+  double klt_epsilon_px = 0.001;
   double forward_backward_px = 1.0;
   double ransac_threshold_px = 1.0;
   double ransac_confidence = 0.999;
