@@ -11,6 +11,8 @@
 #include <memory>
 #include <sstream>
 
+#include "roughlabel/calibration/sensor_noise.h"
+
 namespace roughlabel::calibration {
 
 ceres::Manifold* NewRigManifold() {
@@ -237,11 +239,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     const double dist = std::hypot(inc.dx_m, inc.dy_m);
     inc.sigma_theta_rad =
         std::max(options.dr_min_sigma_rad, options.dr_yaw_rate_sigma_radps * inc.dt_s);
-    const double white_m = std::isfinite(problem.speed_noise_density)
-                               ? problem.speed_noise_density * std::sqrt(inc.dt_s)
-                               : 0.0;
-    inc.sigma_along_m = std::max(options.dr_min_sigma_m,
-                                 std::hypot(white_m, options.dr_speed_sigma_mps * inc.dt_s));
+    inc.sigma_along_m = IntegratedNoiseSigma(
+        problem.speed_noise_density, options.dr_speed_sigma_mps, inc.dt_s, options.dr_min_sigma_m);
     inc.sigma_across_m = std::max(options.dr_min_sigma_m, 0.5 * dist * inc.sigma_theta_rad);
     pb.AddResidualBlock(DeadReckoningCost::Create(inc), nullptr, poses[k].data(),
                         poses[k + 1].data(), motion.data());

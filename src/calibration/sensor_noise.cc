@@ -38,6 +38,11 @@ std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& 
   return e;
 }
 
+double IntegratedNoiseSigma(double density, double slow_rate_sigma, double dt_s, double floor) {
+  const double white = std::isfinite(density) ? density * std::sqrt(std::max(dt_s, 0.0)) : 0.0;
+  return std::max(floor, std::hypot(white, slow_rate_sigma * dt_s));
+}
+
 std::optional<WhiteNoiseEstimate> EstimateSpeedNoise(const std::vector<SpeedSample>& speed) {
   std::vector<double> t, v;
   t.reserve(speed.size());

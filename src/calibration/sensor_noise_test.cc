@@ -48,5 +48,15 @@ TEST(SensorNoiseTest, RecoversTheNoiseOfASmoothlyAcceleratingSpeed) {
   EXPECT_LT(smooth->sigma, 4e-4);
 }
 
+TEST(SensorNoiseTest, IntegratedNoiseSigmaAddsWhiteAndSlowErrorsInQuadrature) {
+  // 0.05 m/s per sample at 50 Hz: density 0.05 sqrt(0.02) m/s^0.5; over 0.2 s that is
+  // 0.05 sqrt(0.02 * 0.2) = 0.0031623 m; slow 0.01 m/s * 0.2 s = 0.002 m; hypot = 0.0037417.
+  const double density = 0.05 * std::sqrt(0.02);
+  EXPECT_NEAR(IntegratedNoiseSigma(density, 0.01, 0.2, 0.002), 0.0037417, 1e-7);
+  EXPECT_NEAR(IntegratedNoiseSigma(density, 0.0, 0.2, 0.0), 0.0031623, 1e-7);
+  EXPECT_NEAR(IntegratedNoiseSigma(std::nan(""), 0.01, 0.2, 0.0), 0.002, 1e-12);  // unknown
+  EXPECT_EQ(IntegratedNoiseSigma(density, 0.01, 0.2, 0.01), 0.01);                // the floor
+}
+
 }  // namespace
 }  // namespace roughlabel::calibration

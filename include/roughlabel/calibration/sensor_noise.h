@@ -28,6 +28,12 @@ std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& 
                                                      double min_abs_value = 0.0,
                                                      int min_samples = 50);
 
+// Standard deviation of a rate's integral over dt seconds: white noise of the given density
+// (unit * s^0.5; NaN or 0: none) and a slowly varying error of slow_rate_sigma (unit, constant
+// over the interval), independent, so sigma = max(floor, hypot(density sqrt(dt),
+// slow_rate_sigma dt)).
+double IntegratedNoiseSigma(double density, double slow_rate_sigma, double dt_s, double floor);
+
 // The odometry's forward-speed noise.
 std::optional<WhiteNoiseEstimate> EstimateSpeedNoise(const std::vector<SpeedSample>& speed);
 
