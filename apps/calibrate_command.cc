@@ -37,6 +37,10 @@ DEFINE_double(calib_min_depth_m, 0.5,
 DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
               "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
               "noise measured from the bag (m/s).");
+DEFINE_double(calib_dr_yaw_rate_sigma_radps, 0.01,
+              "calibrate: slowly varying yaw-rate error of the dead reckoning (rad/s).");
+DEFINE_double(calib_dr_min_sigma_rad, 0.0005,
+              "calibrate: floor of the dead-reckoning factor's heading sigma (rad).");
 DEFINE_double(calib_dr_min_sigma_m, 0.002,
               "calibrate: floor of the dead-reckoning factor's translation sigma (m).");
 DEFINE_double(calib_height_sigma_m, 0.02,
@@ -102,6 +106,8 @@ int RunCalibrate(const Args& args) {
   o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
   o.solver.depth_sigma0_m = FLAGS_calib_depth_sigma0_m;
   o.solver.dr_speed_sigma_mps = FLAGS_calib_dr_speed_sigma_mps;
+  o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
+  o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
   o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
   o.solver.verbose = FLAGS_calib_verbose;
