@@ -34,6 +34,9 @@ DEFINE_double(calib_tilt_prior_sigma_rad, 0.05,
               "calibrate: prior sigma of each keyframe's roll and pitch about level (rad).");
 DEFINE_double(calib_min_depth_m, 0.5,
               "calibrate: leave out observations nearer than this at the initial guess (m).");
+DEFINE_bool(calib_measure_odometry_noise, true,
+            "calibrate: weight the dead reckoning by the odometry's white noise measured from "
+            "the bag (false: --calib_dr_speed_sigma_mps alone).");
 DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
               "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
               "noise measured from the bag (m/s).");
@@ -106,6 +109,7 @@ int RunCalibrate(const Args& args) {
   o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
   o.solver.depth_sigma0_m = FLAGS_calib_depth_sigma0_m;
   o.solver.dr_speed_sigma_mps = FLAGS_calib_dr_speed_sigma_mps;
+  o.measure_odometry_noise = FLAGS_calib_measure_odometry_noise;
   o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
   o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -16,6 +17,7 @@
 namespace roughlabel {
 namespace {
 using testing_util::RunRoughlabel;
+using testing_util::RunShell;
 
 // Half resolution, 20 s: small enough for CI, long enough for turns and speed changes.
 const char kSession[] =
@@ -55,6 +57,15 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   const double after = RotationDeg(c->cam_from_robot, truth->cam_from_robot);
   std::cout << "rotation error: nominal " << before << " deg, calibrated " << after << " deg\n";
   EXPECT_LT(after, 0.4);
+  // scripts/rig_errors.py (the experiment script's measure) agrees with this test's.
+  const auto script =
+      RunShell(std::string("/usr/bin/python3 ") + ROUGHLABEL_SOURCE_DIR +
+               "/scripts/rig_errors.py " + dir + "/sim/truth/rig.yaml " + dir + "/cal/C.yaml");
+  ASSERT_EQ(script.exit_code, 0) << script.stderr_text;
+  double script_deg = -1.0;
+  ASSERT_EQ(std::sscanf(script.stdout_text.c_str(), "rotation %lf deg", &script_deg), 1)
+      << script.stdout_text;
+  EXPECT_NEAR(script_deg, after, 1e-3) << script.stdout_text;
   // The other outputs: trajectory at IMU rate on the IMU clock, report text and JSON.
   const auto traj = io::ReadTrajectoryCsv(dir + "/cal/trajectory.csv");
   ASSERT_TRUE(traj.ok()) << traj.status().message();

@@ -232,7 +232,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   problem.motion = motion;
   if (const auto noise = calibration::EstimateSpeedNoise(speed)) {
     s.speed_noise = *noise;
-    problem.speed_noise_density = noise->density;
+    if (o.measure_odometry_noise) problem.speed_noise_density = noise->density;
   }
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = calibration::TracksAtKeyframes(frames, kf, o.keyframes.max_track_keyframes);

@@ -32,6 +32,9 @@ struct CalibrateSessionOptions {
   calibration::CalibrationOptions solver;
   calibration::TimeOffsetSearchOptions search;
   bool coarse_time_offset_search = true;
+  // Weight the dead reckoning by the odometry's white noise measured from the bag (false:
+  // only solver.dr_speed_sigma_mps, the ablation of the fixed guess).
+  bool measure_odometry_noise = true;
   calibration::GroundPlaneOptions ground;  // used with solver.use_ground_plane
   int frame_step = 1;                      // use every n-th image
   int max_frames = 0;                      // 0 = all
