@@ -19,6 +19,14 @@ ceres::Manifold* NewRigManifold() {
   return new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>();
 }
 
+std::array<double, 6> RigSigmasFromTangentCovariance(const double* covariance_6x6) {
+  std::array<double, 6> sigma{};
+  for (int i = 0; i < 6; ++i) {
+    sigma[i] = (i < 3 ? 2.0 : 1.0) * std::sqrt(std::max(0.0, covariance_6x6[i * 6 + i]));
+  }
+  return sigma;
+}
+
 namespace {
 
 struct VisualResidual {
@@ -478,7 +486,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
       covariance->GetCovarianceBlockInTangentSpace(rig.data(), rig.data(), c_rig.data());
       covariance->GetCovarianceBlock(&offset, &offset, c_off.data());
       std::vector<double> sig;
-      for (int i = 0; i < 6; ++i) sig.push_back(std::sqrt(std::max(0.0, c_rig[i * 6 + i])));
+      for (double v : RigSigmasFromTangentCovariance(c_rig.data())) sig.push_back(v);
       sig.push_back(std::sqrt(std::max(0.0, c_off[0])));
       if (motion_free) {
         covariance->GetCovarianceBlock(motion.data(), motion.data(), c_m.data());

@@ -2,6 +2,7 @@
 // (ceres::GradientChecker), and hand-worked values of the propagation (eq. 4.1).
 #include "roughlabel/calibration/cost_functions.h"
 
+#include <ceres/covariance.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
@@ -270,6 +271,26 @@ TEST(CostFunctionJacobianTest, RigPrior) {
   ASSERT_TRUE(cost->Evaluate(p1, r, nullptr));
   EXPECT_NEAR(r[2], 1.0, 1e-9);
   EXPECT_NEAR(r[5], 1.0, 1e-9);
+}
+
+TEST(RigCovarianceTest, APriorOnlyRigHasThePriorsSigmas) {
+  // Only the rig prior: the posterior must be the prior (0.03 rad, 0.05 m), which needs the
+  // quaternion tangent's factor of 2 (it is half the rotation vector).
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Eigen::Vector3d p(0.3, 0.0, -0.1);
+  double rig[7] = {q.x(), q.y(), q.z(), q.w(), p.x(), p.y(), p.z()};
+  ceres::Problem problem;
+  problem.AddParameterBlock(rig, 7, NewRigManifold());
+  problem.AddResidualBlock(RigPriorCost::Create(q, p, 0.03, 0.05), nullptr, rig);
+  ceres::Covariance::Options co;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{rig, rig}};
+  ASSERT_TRUE(covariance.Compute(blocks, &problem));
+  double c[36];
+  covariance.GetCovarianceBlockInTangentSpace(rig, rig, c);
+  const auto sigma = RigSigmasFromTangentCovariance(c);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(sigma[i], 0.03, 1e-9) << i;
+  for (int i = 3; i < 6; ++i) EXPECT_NEAR(sigma[i], 0.05, 1e-9) << i;
 }
 
 TEST(CostFunctionJacobianTest, GroundPlane) {

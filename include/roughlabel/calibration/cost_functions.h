@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 
 #include "roughlabel/calibration/propagation.h"
@@ -330,5 +331,11 @@ class GroundPlaneCost {
 
 // The manifold of the rig block.
 ceres::Manifold* NewRigManifold();
+
+// Standard deviations of the rig block from its 6x6 tangent-space covariance (row-major):
+// rotation about the robot axes (rad), then the camera position (m). EigenQuaternionManifold's
+// tangent is half the rotation vector (Plus: q = [cos|d|, sin|d| d/|d|] * x turns by 2|d|), so
+// the rotation sigmas are twice the tangent's.
+std::array<double, 6> RigSigmasFromTangentCovariance(const double* covariance_6x6);
 
 }  // namespace roughlabel::calibration
