@@ -45,7 +45,7 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   ASSERT_TRUE(report.ok());
   const auto j = nlohmann::json::parse(*report);
   // Issue 7: the offset within a few ms and the rotation within a few tenths of a degree
-  // (measured: -0.33 ms and 0.19 deg from 35 ms and 2 deg; docs/calibration.md).
+  // (measured: -0.06 ms and 0.13 deg from 35 ms and 2 deg; docs/calibration.md).
   const double nominal_offset_error = std::abs(nominal->time_offset_s - truth->time_offset_s);
   const double offset_error = std::abs(c->time_offset_s - truth->time_offset_s);
   std::cout << "time offset error: coarse "
@@ -63,9 +63,18 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
                "/scripts/rig_errors.py " + dir + "/sim/truth/rig.yaml " + dir + "/cal/C.yaml");
   ASSERT_EQ(script.exit_code, 0) << script.stderr_text;
   double script_deg = -1.0;
-  ASSERT_EQ(std::sscanf(script.stdout_text.c_str(), "rotation %lf deg", &script_deg), 1)
+  double roll = 0, pitch = 0, yaw = 0, dx = 0, dy = 0, dz = 0;
+  ASSERT_EQ(std::sscanf(script.stdout_text.c_str(),
+                        "rotation %lf deg (roll %lf pitch %lf yaw %lf); camera x/y/z %lf %lf %lf",
+                        &script_deg, &roll, &pitch, &yaw, &dx, &dy, &dz),
+            7)
       << script.stdout_text;
   EXPECT_NEAR(script_deg, after, 1e-3) << script.stdout_text;
+  const Eigen::Vector3d dp = 100.0 * (c->cam_from_robot.inverse().translation() -
+                                      truth->cam_from_robot.inverse().translation());
+  EXPECT_NEAR(dx, dp.x(), 0.01);
+  EXPECT_NEAR(dy, dp.y(), 0.01);
+  EXPECT_NEAR(dz, dp.z(), 0.01);
   // The other outputs: trajectory at IMU rate on the IMU clock, report text and JSON.
   const auto traj = io::ReadTrajectoryCsv(dir + "/cal/trajectory.csv");
   ASSERT_TRUE(traj.ok()) << traj.status().message();
@@ -80,6 +89,21 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   ASSERT_TRUE(keyframes.ok()) << keyframes.status().message();
   EXPECT_EQ(keyframes->rfind("t_s,x_m,y_m,theta_rad,z_m,roll_rad,pitch_rad\n", 0), 0u);
   EXPECT_EQ(std::count(keyframes->begin(), keyframes->end(), '\n'), j["keyframes"].get<int>() + 1);
+  {  // The first keyframe is the height gauge (z = 0); times increase.
+    std::istringstream rows(*keyframes);
+    std::string line;
+    std::getline(rows, line);
+    double previous_t = -1.0;
+    for (int row = 0; std::getline(rows, line); ++row) {
+      double t = 0, x = 0, y = 0, theta = 0, z = 0;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &x, &y, &theta, &z), 5);
+      if (row == 0) {
+        EXPECT_NEAR(z, 0.0, 1e-3);
+      }
+      EXPECT_GT(t, previous_t);
+      previous_t = t;
+    }
+  }
   const auto yaml = io::ReadFile(dir + "/cal/C.yaml");
   ASSERT_TRUE(yaml.ok());
   EXPECT_NE(yaml->find("std_devs:"), std::string::npos);
@@ -116,6 +140,17 @@ TEST(Calibrate, MissingInputsAreErrors) {
                                  " --out /tmp/x.yaml");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.stderr_text.find("nonexistent.bag"), std::string::npos) << bad.stderr_text;
+  // Settings that OpenCV or the whitening would reject are named before any work is done.
+  for (const std::string flag :
+       {"--calib_klt_window_px 1", "--calib_klt_max_iterations 0", "--calib_dr_min_sigma_m 0"}) {
+    const auto setting = RunRoughlabel(
+        "calibrate --bag /nonexistent.bag --rig x.yaml --out "
+        "/tmp/x.yaml " +
+        flag);
+    EXPECT_EQ(setting.exit_code, 1) << flag;
+    EXPECT_NE(setting.stderr_text.find(flag.substr(0, flag.find(' '))), std::string::npos)
+        << flag << ": " << setting.stderr_text;
+  }
 }
 
 }  // namespace

@@ -20,8 +20,10 @@ std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& 
   const size_t n = std::min(t_s.size(), values.size());
   std::vector<double> d, dt;
   for (size_t i = 1; i + 1 < n; ++i) {
-    if (std::abs(values[i - 1]) <= min_abs_value || std::abs(values[i]) <= min_abs_value ||
-        std::abs(values[i + 1]) <= min_abs_value) {
+    // !(|v| > min) also skips NaN values.
+    if (!(std::abs(values[i - 1]) > min_abs_value) || !(std::abs(values[i]) > min_abs_value) ||
+        !(std::abs(values[i + 1]) > min_abs_value) || !std::isfinite(t_s[i - 1]) ||
+        !std::isfinite(t_s[i])) {
       continue;
     }
     d.push_back(values[i - 1] - 2.0 * values[i] + values[i + 1]);

@@ -19,6 +19,12 @@ TEST(SensorNoiseTest, HandWorkedSecondDifferences) {
   EXPECT_NEAR(e->sample_period_s, 0.1, 1e-12);
   EXPECT_NEAR(e->density, e->sigma * std::sqrt(0.1), 1e-12);
   EXPECT_FALSE(EstimateWhiteNoise(t, v, 0.0, 6).has_value());
+  // A NaN sample removes the three triples it is part of, and nothing else.
+  std::vector<double> with_nan = v;
+  with_nan[1] = std::nan("");
+  const auto n = EstimateWhiteNoise(t, with_nan, 0.0, 1);
+  ASSERT_TRUE(n.has_value());
+  EXPECT_EQ(n->samples, 3);
 }
 
 TEST(SensorNoiseTest, RecoversTheNoiseOfASmoothlyAcceleratingSpeed) {
@@ -37,8 +43,9 @@ TEST(SensorNoiseTest, RecoversTheNoiseOfASmoothlyAcceleratingSpeed) {
   const auto e = EstimateSpeedNoise(speed);
   ASSERT_TRUE(e.has_value());
   EXPECT_EQ(e->samples, 2998);
-  // MAD's relative standard error is about 1.2 / sqrt(n) = 2 %; 3 sigma.
-  EXPECT_NEAR(e->sigma, 0.05, 0.05 * 0.07);
+  // MAD's relative standard error is about 1.2 / sqrt(n) = 2 % for independent values; the
+  // second differences of neighbours are correlated (rho = -2/3), about 3 %: 10 % is 3 sigma.
+  EXPECT_NEAR(e->sigma, 0.05, 0.05 * 0.10);
   EXPECT_NEAR(e->sample_period_s, 0.02, 1e-9);
 
   // The smooth part alone is not mistaken for noise: 2 * 0.49 * 0.02² = 4e-4 m/s at most.

@@ -37,6 +37,29 @@ std::string Num(double x, int precision = 9) {
   return s.str();
 }
 
+// Settings OpenCV or the whitening would otherwise reject with an exception or a division by
+// zero.
+Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
+  const auto bad = [](const std::string& what) {
+    return Status::Error("invalid calibration setting: " + what);
+  };
+  if (o.features.window_px < 3) return bad("--calib_klt_window_px must be at least 3 px");
+  if (o.features.klt_max_iterations < 1 || o.features.klt_max_iterations > 100) {
+    return bad("--calib_klt_max_iterations must be in 1..100 (OpenCV's range)");
+  }
+  if (!(o.features.klt_epsilon_px > 0.0)) return bad("--calib_klt_epsilon_px must be > 0");
+  if (!(o.solver.pixel_sigma_px > 0.0)) return bad("--calib_pixel_sigma_px must be > 0");
+  if (!(o.solver.depth_sigma0_m > 0.0)) return bad("--calib_depth_sigma0_m must be > 0");
+  if (!(o.solver.dr_min_sigma_m > 0.0)) return bad("--calib_dr_min_sigma_m must be > 0");
+  if (!(o.solver.dr_min_sigma_rad > 0.0)) return bad("--calib_dr_min_sigma_rad must be > 0");
+  if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("the tilt sigma floor must be > 0");
+  if (o.solver.dr_speed_sigma_mps < 0.0 || o.solver.dr_yaw_rate_sigma_radps < 0.0 ||
+      o.solver.tilt_rate_sigma_radps < 0.0) {
+    return bad("noise sigmas (--calib_dr_*_sigma_*, --calib_tilt_rate_sigma_radps) must be >= 0");
+  }
+  return Status::Ok();
+}
+
 // One row per keyframe: the solved planar pose (IMU clock), and with the body-tilt model the
 // height above the first keyframe and the body roll and pitch (R = Rz(theta) Ry(pitch) Rx(roll)).
 std::string KeyframeStatesCsv(const calibration::CalibrationResult& r) {
@@ -59,6 +82,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   if (o.bag_path.empty()) return Status::Error("--bag is required");
   if (o.rig_path.empty()) return Status::Error("--rig is required (the nominal rig YAML)");
   if (o.out_path.empty()) return Status::Error("--out is required (the calibration YAML to write)");
+  ROUGHLABEL_RETURN_IF_ERROR(ValidateCalibrateOptions(o));
   CalibrateSessionSummary s;
   s.bag_path = o.bag_path;
   s.rig_path = o.rig_path;
@@ -232,7 +256,8 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   problem.motion = motion;
   if (const auto noise = calibration::EstimateSpeedNoise(speed)) {
     s.speed_noise = *noise;
-    if (o.measure_odometry_noise) problem.speed_noise_density = noise->density;
+    s.speed_noise_used = o.measure_odometry_noise;
+    if (s.speed_noise_used) problem.speed_noise_density = noise->density;
   }
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = calibration::TracksAtKeyframes(frames, kf, o.keyframes.max_track_keyframes);
@@ -336,9 +361,13 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << "  time offset    " << r.time_offset_s * 1e3 << " ms (nominal "
     << s.initial_rig.time_offset_s * 1e3 << " ms)\n"
     << "  speed scale    " << r.speed_scale << ", gyro bias " << r.gyro_bias_radps << " rad/s\n"
-    << "  odometry noise " << s.speed_noise.sigma << " m/s per sample at "
-    << (s.speed_noise.sample_period_s > 0 ? 1.0 / s.speed_noise.sample_period_s : 0.0) << " Hz ("
-    << s.speed_noise.samples << " samples)\n"
+    << "  odometry noise "
+    << (s.speed_noise.samples == 0 ? std::string("not measurable (too few moving samples)")
+                                   : Num(s.speed_noise.sigma, 4) + " m/s per sample at " +
+                                         Num(1.0 / s.speed_noise.sample_period_s, 4) + " Hz (" +
+                                         std::to_string(s.speed_noise.samples) + " samples)")
+    << (s.speed_noise_used ? "" : "; dead reckoning weighted by --calib_dr_speed_sigma_mps alone")
+    << "\n"
     << "  parameter                  value          sigma          prior sigma    verdict\n";
   for (const auto& p : r.parameters) {
     t << "  " << std::left << std::setw(26) << p.name << " " << std::setw(14) << p.value << " "
@@ -370,9 +399,12 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
                    {"ransac", s.front_end.rejected_ransac}};
   j["coarse_time_offset_s"] = s.coarse_time_offset_s;
   j["coarse_correlation"] = s.coarse_correlation;
-  j["odometry_speed_noise"] = {{"sigma_mps", s.speed_noise.sigma},
-                               {"sample_period_s", s.speed_noise.sample_period_s},
-                               {"samples", s.speed_noise.samples}};
+  j["odometry_speed_noise"] = {{"samples", s.speed_noise.samples}, {"used", s.speed_noise_used}};
+  j["odometry_speed_noise"]["sigma_mps"] =
+      s.speed_noise.samples > 0 ? nlohmann::json(s.speed_noise.sigma) : nlohmann::json(nullptr);
+  j["odometry_speed_noise"]["sample_period_s"] = s.speed_noise.samples > 0
+                                                     ? nlohmann::json(s.speed_noise.sample_period_s)
+                                                     : nlohmann::json(nullptr);
   j["landmarks"] = r.num_landmarks;
   j["observations"] = r.num_observations;
   j["ground_planes"] = s.ground_planes;

@@ -22,7 +22,9 @@ struct WhiteNoiseEstimate {
 // var(d) = 6 sigma², while a smooth signal contributes only its second derivative * dt²
 // (e.g. 1 m/s³ of jerk at 50 Hz: 4e-4 m/s). Robust: sigma = 1.4826 MAD(d) / sqrt(6). Only
 // triples whose three values all satisfy |v| > min_abs_value are used (wheel encoders of a
-// standing vehicle read exactly zero). nullopt with fewer than min_samples triples.
+// standing vehicle read exactly zero; NaN values and times are skipped). nullopt with fewer
+// than min_samples triples. It assumes the noise is white: odometry that is filtered before
+// it is published has a smaller sample-to-sample noise than its integral's error.
 std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& t_s,
                                                      const std::vector<double>& values,
                                                      double min_abs_value = 0.0,

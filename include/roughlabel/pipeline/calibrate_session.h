@@ -65,6 +65,7 @@ struct CalibrateSessionSummary {
   double coarse_correlation = 0.0;
   // The odometry's white speed noise measured from the bag (0 samples: not measurable).
   calibration::WhiteNoiseEstimate speed_noise;
+  bool speed_noise_used = false;  // it weighted the dead reckoning
   calibration::CalibrationResult result;
   int trajectory_samples = 0;
   double front_end_time_s = 0.0;
