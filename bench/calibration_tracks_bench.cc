@@ -44,6 +44,15 @@ void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const
       "offset err %+.2f ms | RMS %.3f px\n",
       name.c_str(), w.x(), w.y(), w.z(), dp.x(), dp.y(), dp.z(),
       1e3 * (r->time_offset_s - truth.time_offset_s), r->final_reprojection_rms_px);
+  // The posterior sigmas of the same quantities (rig block: rotation deg, camera cm).
+  if (r->parameters.size() >= 6 && std::isfinite(r->parameters[0].posterior_sigma)) {
+    std::printf("%-34s   sigma r/p/y %.3f %.3f %.3f deg | camera x/y/z sigma %.2f %.2f %.2f cm\n",
+                "", r->parameters[0].posterior_sigma * 180 / M_PI,
+                r->parameters[1].posterior_sigma * 180 / M_PI,
+                r->parameters[2].posterior_sigma * 180 / M_PI,
+                100 * r->parameters[3].posterior_sigma, 100 * r->parameters[4].posterior_sigma,
+                100 * r->parameters[5].posterior_sigma);
+  }
 }
 
 // True world_from_cam per frame, keyed by the frame stamp (relative, 10 µs).
