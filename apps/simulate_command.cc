@@ -54,6 +54,9 @@ DEFINE_double(world_cell_m, 0.05, "simulate: height-map resolution near the path
 DEFINE_double(world_margin_m, 35.0,
               "simulate: the fine height map covers this distance either side of the path (m).");
 DEFINE_double(hill_amplitude_m, 1.2, "simulate: amplitude of the low-frequency hills (m).");
+DEFINE_int32(render_supersample, 1,
+             "simulate: colour from N x N samples per pixel (1: the pixel centre only, which "
+             "aliases texture finer than a pixel).");
 DEFINE_double(roughness_scale, 1.0,
               "simulate: multiplies every surface's grain and relief amplitude.");
 DEFINE_string(image_encoding, "rgb8",
@@ -124,6 +127,11 @@ int RunSimulate(const Args& args) {
   }
   o.sim.label_rows = FLAGS_truth_label_rows;
   o.sim.truth_radius_m = FLAGS_truth_p2p_radius_m;
+  if (FLAGS_render_supersample < 1 || FLAGS_render_supersample > 8) {
+    return Fail("simulate", "--render_supersample must be in 1..8, got " +
+                                std::to_string(FLAGS_render_supersample));
+  }
+  o.sim.render.supersample = FLAGS_render_supersample;
   o.sim.render.threads = FLAGS_threads > 0
                              ? FLAGS_threads
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

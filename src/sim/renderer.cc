@@ -120,19 +120,43 @@ void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begi
       }
       t_prev = t_hit;
       const Eigen::Vector3d p = origin + t_hit * d;
-      const Eigen::Vector3f albedo = world_.Albedo(p.x(), p.y());
       const Eigen::Vector3d n = world_.Normal(p.x(), p.y());
-      const double lambert = std::max(0.0, n.dot(o.sun_direction));
-      // Sub-cell grain: white noise on a 1.25 cm lattice, fixed to the ground.
-      const double grain =
-          1.0 + o.grain * LatticeValue(static_cast<int64_t>(std::floor(p.x() * 80.0)),
-                                       static_cast<int64_t>(std::floor(p.y() * 80.0)), 4242);
-      const double shade = (o.ambient + (1.0 - o.ambient) * lambert) * grain * 1.25;
-      const double distance = t_hit * length;
-      const double haze = 1.0 - std::exp(-distance / o.haze_distance_m);
+      // The ground's colour seen along camera-frame direction d_s hitting it at p_s.
+      auto ground_colour = [&](const Eigen::Vector3d& p_s, const Eigen::Vector3d& n_s,
+                               double distance) {
+        const Eigen::Vector3f albedo = world_.Albedo(p_s.x(), p_s.y());
+        const double lambert = std::max(0.0, n_s.dot(o.sun_direction));
+        // Sub-cell grain: white noise on a 1.25 cm lattice, fixed to the ground.
+        const double grain =
+            1.0 + o.grain * LatticeValue(static_cast<int64_t>(std::floor(p_s.x() * 80.0)),
+                                         static_cast<int64_t>(std::floor(p_s.y() * 80.0)), 4242);
+        const double shade = (o.ambient + (1.0 - o.ambient) * lambert) * grain * 1.25;
+        const double haze = 1.0 - std::exp(-distance / o.haze_distance_m);
+        Eigen::Vector3d c;
+        for (int k = 0; k < 3; ++k) c[k] = albedo[k] * shade * (1.0 - haze) + sky_horizon[k] * haze;
+        return c;
+      };
+      Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+      const int s = std::max(1, o.supersample);
+      if (s == 1) {
+        colour = ground_colour(p, n, t_hit * length);
+      } else {
+        for (int i = 0; i < s; ++i) {
+          for (int j = 0; j < s; ++j) {
+            const double du = (i + 0.5) / s - 0.5, dv = (j + 0.5) / s - 0.5;
+            const Eigen::Vector3d d_s =
+                R * Eigen::Vector3d((u + du - K.cx) / K.fx, (v + dv - K.cy) / K.fy, 1.0);
+            const double facing = n.dot(d_s);
+            // Hit of the sub-ray on the tangent plane (the centre's hit if it grazes it).
+            const double t_s = facing < -1e-9 ? n.dot(p - origin) / facing : t_hit;
+            const Eigen::Vector3d p_s = origin + t_s * d_s;
+            colour += ground_colour(p_s, world_.Normal(p_s.x(), p_s.y()), t_s * d_s.norm());
+          }
+        }
+        colour /= s * s;
+      }
       for (int k = 0; k < 3; ++k) {
-        const double c = albedo[k] * shade * (1.0 - haze) + sky_horizon[k] * haze;
-        pixel[k] = static_cast<uint8_t>(std::clamp(c, 0.0, 1.0) * 255.0 + 0.5);
+        pixel[k] = static_cast<uint8_t>(std::clamp(colour[k], 0.0, 1.0) * 255.0 + 0.5);
       }
       depth = static_cast<float>(t_hit);
     }

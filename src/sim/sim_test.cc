@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <vector>
 
@@ -234,6 +235,37 @@ TEST(RendererTest, DepthAgreesWithTheHeightMapAndItsNoiseModel) {
     for (int u = 0; u < f.truth_class.cols; ++u) ASSERT_EQ(f.truth_class.at<uint8_t>(v, u), 4);
   }
   EXPECT_NE(f.truth_class.at<uint8_t>(f.truth_class.rows - 1, 128), 4);
+}
+
+TEST(RendererTest, SupersamplingAveragesThePixelAreaAndKeepsTheDepth) {
+  const SimulatorOptions o = SmallSession();
+  auto sc = BuildScenario(o);
+  ASSERT_TRUE(sc.ok()) << sc.status().message();
+  RenderOptions ro = o.render;
+  const Renderer point(sc->world, o.camera, ro);
+  ro.supersample = 3;
+  const Renderer area(sc->world, o.camera, ro);
+  const Eigen::Isometry3d world_from_cam =
+      sc->vehicle.WorldFromRobot(sc->frames[20].capture_s) * sc->true_rig.cam_from_robot.inverse();
+  const RenderedFrame a = point.Render(world_from_cam), b = area.Render(world_from_cam);
+  // Same depth (the centre ray), same mean colour; less pixel-to-pixel grain noise.
+  double mean_a = 0.0, mean_b = 0.0, grad_a = 0.0, grad_b = 0.0;
+  int n = 0;
+  for (int v = a.rgb.rows / 2; v < a.rgb.rows; ++v) {  // ground rows
+    for (int u = 1; u < a.rgb.cols; ++u) {
+      ASSERT_EQ(a.depth.at<float>(v, u), b.depth.at<float>(v, u));
+      const double ga = a.rgb.at<cv::Vec3b>(v, u)[1], gb = b.rgb.at<cv::Vec3b>(v, u)[1];
+      mean_a += ga;
+      mean_b += gb;
+      grad_a += std::abs(ga - a.rgb.at<cv::Vec3b>(v, u - 1)[1]);
+      grad_b += std::abs(gb - b.rgb.at<cv::Vec3b>(v, u - 1)[1]);
+      ++n;
+    }
+  }
+  EXPECT_NEAR(mean_a / n, mean_b / n, 2.0);  // grey levels
+  std::cout << "mean |horizontal difference|: point " << grad_a / n << ", 3x3 " << grad_b / n
+            << " grey levels\n";
+  EXPECT_LT(grad_b, 0.8 * grad_a);
 }
 
 TEST(RendererTest, ProjectedTruthPathLandsOnTheTrail) {

@@ -23,6 +23,10 @@ struct RenderOptions {
   double haze_distance_m = 250.0;  // exp(-distance / haze) of the ground colour survives
   double grain = 0.10;             // sub-cell texture grain (fraction of the albedo)
   int threads = 1;                 // columns are split between threads; output is identical
+  // Colour from s x s samples over each pixel's area, as a camera's pixel integrates the light
+  // (1: the pixel centre only, which aliases texture finer than a pixel). The sub-samples hit
+  // the plane tangent to the ground at the centre ray's hit; the depth stays the centre's.
+  int supersample = 1;
 };
 
 struct RenderedFrame {
