@@ -220,18 +220,8 @@ int main(int argc, char** argv) {
   co.num_threads = 2;
   Report("real tracks, no length limit", Calibrate(problem, co), truth);
   Report("perfect tracks", Calibrate(perfect, co), truth);
-  CalibrationProblem perfect4 = perfect;
-  perfect4.tracks.clear();
-  for (const Track& t : perfect.tracks) {
-    // The perfect tracks cut like the real ones (KeyframeOptions::max_track_keyframes = 4).
-    for (size_t b = 0; b + 1 < t.observations.size(); b += 3) {
-      Track seg;
-      for (size_t i = b; i < std::min(b + 4, t.observations.size()); ++i) {
-        seg.observations.push_back(t.observations[i]);
-      }
-      perfect4.tracks.push_back(seg);
-    }
-  }
+  CalibrationProblem perfect4 = perfect;  // cut like the real ones (max_track_keyframes = 4)
+  perfect4.tracks = SplitTracks(perfect.tracks, 4);
   Report("perfect tracks, segments of 4", Calibrate(perfect4, co), truth);
   Report("perfect pixels, measured depth", Calibrate(perfect_pixels, co), truth);
   for (int len : {2, 4, 8}) {

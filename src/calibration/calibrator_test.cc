@@ -14,6 +14,9 @@ namespace {
 double RotationErrorRad(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.rotation() * b.rotation().transpose()).angle();
 }
+double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return RotationErrorRad(a, b) * 180 / M_PI;
+}
 Eigen::Vector3d CameraPosition(const Eigen::Isometry3d& cam_from_robot) {
   return cam_from_robot.inverse().translation();
 }
@@ -99,7 +102,7 @@ TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
   CalibrationOptions o = NoiseFreeOptions();
   const auto r = Calibrate(s.problem, o);
   ASSERT_TRUE(r.ok()) << r.status().message();
-  const double rot_deg = RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double rot_deg = RotationErrorDeg(r->cam_from_robot, s.truth.cam_from_robot);
   const double off_ms = 1e3 * std::abs(r->time_offset_s - so.time_offset_s);
   EXPECT_LT(rot_deg, 0.01);
   EXPECT_LT(off_ms, 0.1);
@@ -116,8 +119,7 @@ TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
   o.estimate_body_tilt = false;
   const auto planar = Calibrate(s.problem, o);
   ASSERT_TRUE(planar.ok()) << planar.status().message();
-  const double planar_rot_deg =
-      RotationErrorRad(planar->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double planar_rot_deg = RotationErrorDeg(planar->cam_from_robot, s.truth.cam_from_robot);
   const double planar_off_ms = 1e3 * std::abs(planar->time_offset_s - so.time_offset_s);
   std::cout << "body tilt model: rotation error " << rot_deg << " deg, offset error " << off_ms
             << " ms, reprojection RMS " << r->final_reprojection_rms_px
@@ -142,14 +144,13 @@ TEST(CalibratorTest, ABodyLeanIsNotFoldedIntoTheCameraRoll) {
   CalibrationOptions o = NoiseFreeOptions();
   const auto r = Calibrate(s.problem, o);
   ASSERT_TRUE(r.ok()) << r.status().message();
-  const double rot_deg = RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double rot_deg = RotationErrorDeg(r->cam_from_robot, s.truth.cam_from_robot);
   EXPECT_LT(rot_deg, 0.01);
   // Holding every keyframe level instead folds the lean into the camera's roll.
   o.tilt_prior_sigma_rad = 1e-5;
   const auto level = Calibrate(s.problem, o);
   ASSERT_TRUE(level.ok()) << level.status().message();
-  const double level_deg =
-      RotationErrorRad(level->cam_from_robot, s.truth.cam_from_robot) * 180 / M_PI;
+  const double level_deg = RotationErrorDeg(level->cam_from_robot, s.truth.cam_from_robot);
   std::cout << "lean 0.57 deg: rotation error " << rot_deg << " deg; held level: " << level_deg
             << " deg\n";
   EXPECT_GT(level_deg, 0.3);

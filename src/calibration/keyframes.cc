@@ -33,6 +33,26 @@ std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const Dead
   return kf;
 }
 
+std::vector<Track> SplitTracks(std::vector<Track> tracks, int max_track_keyframes) {
+  std::vector<Track> out;
+  const size_t max_len = max_track_keyframes >= 2 ? max_track_keyframes : 0;
+  for (Track& t : tracks) {
+    const std::vector<TrackObservation>& obs = t.observations;
+    if (obs.size() < 2) continue;
+    if (max_len == 0 || obs.size() <= max_len) {
+      out.push_back(std::move(t));
+      continue;
+    }
+    // Segments [i, i + max_len) starting every max_len - 1 observations (one shared).
+    for (size_t i = 0; i + 1 < obs.size(); i += max_len - 1) {
+      Track segment;
+      segment.observations.assign(obs.begin() + i, obs.begin() + std::min(obs.size(), i + max_len));
+      out.push_back(std::move(segment));
+    }
+  }
+  return out;
+}
+
 std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
                                      const std::vector<int>& keyframes, int max_track_keyframes) {
   std::map<int64_t, Track> by_id;
@@ -46,22 +66,9 @@ std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
     }
   }
   std::vector<Track> tracks;
-  const size_t max_len = max_track_keyframes >= 2 ? max_track_keyframes : 0;
-  for (auto& [id, t] : by_id) {
-    const std::vector<TrackObservation>& obs = t.observations;
-    if (obs.size() < 2) continue;
-    if (max_len == 0 || obs.size() <= max_len) {
-      tracks.push_back(std::move(t));
-      continue;
-    }
-    // Segments [i, i + max_len) starting every max_len - 1 observations (one shared).
-    for (size_t i = 0; i + 1 < obs.size(); i += max_len - 1) {
-      Track segment;
-      segment.observations.assign(obs.begin() + i, obs.begin() + std::min(obs.size(), i + max_len));
-      tracks.push_back(std::move(segment));
-    }
-  }
-  return tracks;
+  tracks.reserve(by_id.size());
+  for (auto& [id, t] : by_id) tracks.push_back(std::move(t));
+  return SplitTracks(std::move(tracks), max_track_keyframes);
 }
 
 }  // namespace roughlabel::calibration

@@ -29,6 +29,10 @@ struct KeyframeOptions {
 std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const DeadReckoningTable& dr,
                                  double time_offset_s, const KeyframeOptions& options);
 
+// Tracks with at least two observations; a track longer than max_track_keyframes (>= 2; else
+// no limit) is cut into segments of that many observations that share one with the next.
+std::vector<Track> SplitTracks(std::vector<Track> tracks, int max_track_keyframes);
+
 // Tracks seen in at least two keyframes, in track-id order, with keyframe indices 0..K-1 into
 // `keyframes`.
 std::vector<Track> TracksAtKeyframes(const std::vector<TrackedFrame>& frames,
