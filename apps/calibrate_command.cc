@@ -37,6 +37,18 @@ DEFINE_double(calib_min_depth_m, 0.5,
 DEFINE_bool(calib_measure_odometry_noise, true,
             "calibrate: weight the dead reckoning by the odometry's white noise measured from "
             "the bag (false: --calib_dr_speed_sigma_mps alone).");
+DEFINE_bool(calib_gyro_rotation, true,
+            "calibrate: chain the keyframe attitudes by the gyro's integrated rotation (exact "
+            "kinematics; false: first-order roll/pitch increments and the dead-reckoned "
+            "heading).");
+DEFINE_bool(calib_measure_gyro_noise, true,
+            "calibrate: weight the gyro rotation factors by the gyro's white noise measured "
+            "from the bag.");
+DEFINE_double(calib_gyro_rate_sigma_radps, 0.0003,
+              "calibrate: slowly varying gyro rate error (bias drift) in the rotation factors "
+              "(rad/s).");
+DEFINE_double(calib_gyro_min_sigma_rad, 0.00002,
+              "calibrate: floor of the gyro rotation factors' sigma (rad).");
 DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
               "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
               "noise measured from the bag (m/s).");
@@ -52,6 +64,8 @@ DEFINE_double(calib_height_sigma_per_m, 0.02,
               "calibrate: ... plus this much per metre driven (m/m).");
 DEFINE_double(calib_tilt_rate_sigma_radps, 0.003,
               "calibrate: roll/pitch-rate error integrated between keyframes (rad/s).");
+DEFINE_double(calib_tilt_min_sigma_rad, 0.0002,
+              "calibrate: floor of the roll/pitch increment sigma between keyframes (rad).");
 DEFINE_int32(calib_max_keyframes, 300, "calibrate: cap on keyframes (spread evenly).");
 DEFINE_double(calib_keyframe_distance_m, 0.5, "calibrate: new keyframe after this distance.");
 DEFINE_int32(calib_max_track_keyframes, 4,
@@ -61,6 +75,14 @@ DEFINE_int32(calib_max_features, 250, "calibrate: corners tracked per image.");
 DEFINE_int32(calib_klt_window_px, 15, "calibrate: Lucas-Kanade window side (px).");
 DEFINE_int32(calib_klt_max_iterations, 50, "calibrate: Lucas-Kanade iterations per level.");
 DEFINE_double(calib_klt_epsilon_px, 0.001, "calibrate: Lucas-Kanade step that stops a level (px).");
+DEFINE_bool(calib_affine_refinement, true,
+            "calibrate: refine each tracked position by aligning the feature's first-sight patch "
+            "with an affine warp (false: translation-only KLT positions).");
+DEFINE_int32(calib_affine_radius_px, 7, "calibrate: affine template half-size (px).");
+DEFINE_double(calib_affine_min_ncc, 0.8,
+              "calibrate: an affine alignment counts when the patches correlate this well.");
+DEFINE_double(calib_affine_max_scale, 1.4,
+              "calibrate: re-take a feature's template when its patch has scaled this far.");
 DEFINE_double(calib_search_range_s, 0.3,
               "calibrate: coarse time-offset search over nominal +- this (s).");
 DEFINE_int32(calib_max_frames, 0, "calibrate: use only the first N images (0 = all).");
@@ -104,12 +126,17 @@ int RunCalibrate(const Args& args) {
   o.solver.rest_bias_prior = FLAGS_calib_rest_bias;
   o.solver.tilt_prior_sigma_rad = FLAGS_calib_tilt_prior_sigma_rad;
   o.solver.tilt_rate_sigma_radps = FLAGS_calib_tilt_rate_sigma_radps;
+  o.solver.tilt_min_sigma_rad = FLAGS_calib_tilt_min_sigma_rad;
   o.solver.height_sigma_m = FLAGS_calib_height_sigma_m;
   o.solver.min_initial_depth_m = FLAGS_calib_min_depth_m;
   o.solver.dr_min_sigma_m = FLAGS_calib_dr_min_sigma_m;
   o.solver.depth_sigma0_m = FLAGS_calib_depth_sigma0_m;
   o.solver.dr_speed_sigma_mps = FLAGS_calib_dr_speed_sigma_mps;
   o.measure_odometry_noise = FLAGS_calib_measure_odometry_noise;
+  o.measure_gyro_noise = FLAGS_calib_measure_gyro_noise;
+  o.solver.gyro_rotation_factor = FLAGS_calib_gyro_rotation;
+  o.solver.gyro_rate_sigma_radps = FLAGS_calib_gyro_rate_sigma_radps;
+  o.solver.gyro_min_sigma_rad = FLAGS_calib_gyro_min_sigma_rad;
   o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
   o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
@@ -124,6 +151,10 @@ int RunCalibrate(const Args& args) {
   o.features.window_px = FLAGS_calib_klt_window_px;
   o.features.klt_max_iterations = FLAGS_calib_klt_max_iterations;
   o.features.klt_epsilon_px = FLAGS_calib_klt_epsilon_px;
+  o.features.affine_refinement = FLAGS_calib_affine_refinement;
+  o.features.affine.radius_px = FLAGS_calib_affine_radius_px;
+  o.features.affine.min_ncc = FLAGS_calib_affine_min_ncc;
+  o.features.affine.max_scale = FLAGS_calib_affine_max_scale;
   o.search.min_offset_s = -FLAGS_calib_search_range_s;
   o.search.max_offset_s = FLAGS_calib_search_range_s;
   o.max_frames = FLAGS_calib_max_frames;

@@ -28,6 +28,8 @@ namespace {
 using namespace roughlabel;
 using namespace roughlabel::calibration;
 
+// The simulator's odometry reports 1.02 x the true speed (sim::OdometryOptions::scale_error),
+// so a right speed scale is 1 / 1.02.
 void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const Rig& truth) {
   if (!r.ok()) {
     std::printf("%-34s failed: %s\n", name.c_str(), r.status().message().c_str());
@@ -41,9 +43,10 @@ void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const
                                       truth.cam_from_robot.inverse().translation());
   std::printf(
       "%-34s rotation err r/p/y %+.3f %+.3f %+.3f deg | camera x/y/z err %+.2f %+.2f %+.2f cm | "
-      "offset err %+.2f ms | RMS %.3f px\n",
+      "offset err %+.2f ms | speed scale x 1.02 %+.3f %% | RMS %.3f px\n",
       name.c_str(), w.x(), w.y(), w.z(), dp.x(), dp.y(), dp.z(),
-      1e3 * (r->time_offset_s - truth.time_offset_s), r->final_reprojection_rms_px);
+      1e3 * (r->time_offset_s - truth.time_offset_s), 100.0 * (r->speed_scale * 1.02 - 1.0),
+      r->final_reprojection_rms_px);
   // The posterior sigmas of the same quantities (rig block: rotation deg, camera cm).
   if (r->parameters.size() >= 6 && std::isfinite(r->parameters[0].posterior_sigma)) {
     std::printf("%-34s   sigma r/p/y %.3f %.3f %.3f deg | camera x/y/z sigma %.2f %.2f %.2f cm\n",
@@ -139,6 +142,7 @@ int main(int argc, char** argv) {
   problem.camera = cam;
   problem.motion = motion;
   if (const auto noise = EstimateSpeedNoise(*speed)) problem.speed_noise_density = noise->density;
+  if (const auto noise = EstimateGyroNoise(*imu)) problem.gyro_noise_density = noise->density;
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = TracksAtKeyframes(frames, kf, 0);
   problem.initial_rig = rig;
@@ -224,6 +228,29 @@ int main(int argc, char** argv) {
   perfect4.tracks = SplitTracks(perfect.tracks, 4);
   Report("perfect tracks, segments of 4", Calibrate(perfect4, co), truth);
   Report("perfect pixels, measured depth", Calibrate(perfect_pixels, co), truth);
+  // The information bound on the camera's lateral offset y: the camera's forward speed is
+  // v - ω y, so with a perfectly known camera motion y is a regression of the odometry's
+  // white speed noise (density q) on the yaw rate: sigma_y >= q / sqrt(∫ω² dt).
+  {
+    double w2 = 0.0;
+    const double t0 = problem.keyframe_stamps_s.front() + offset0;
+    const double t1 = problem.keyframe_stamps_s.back() + offset0;
+    for (size_t i = 1; i < motion.size(); ++i) {
+      if (motion[i].t_s < t0 || motion[i].t_s > t1) continue;
+      const double w = 0.5 * (motion[i].yaw_rate_radps + motion[i - 1].yaw_rate_radps);
+      w2 += w * w * (motion[i].t_s - motion[i - 1].t_s);
+    }
+    std::printf(
+        "information bound on camera y: odometry white noise %.5f m/s*s^0.5, "
+        "integral of yaw rate^2 %.3f rad^2/s -> sigma_y >= %.2f cm\n",
+        problem.speed_noise_density, w2, 100.0 * problem.speed_noise_density / std::sqrt(w2));
+    CalibrationOptions tight = co;  // near-exact vision and only the odometry's white noise
+    tight.pixel_sigma_px = 0.05;
+    tight.depth_sigma0_m = 0.002;
+    tight.dr_speed_sigma_mps = 0.0;
+    tight.dr_min_sigma_m = 1e-4;
+    Report("perfect tracks, 0.05 px, white DR", Calibrate(perfect, tight), truth);
+  }
   for (int len : {2, 4, 8}) {
     CalibrationProblem p = problem;
     p.tracks = TracksAtKeyframes(frames, kf, len);

@@ -250,10 +250,24 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     inc.sigma_along_m = IntegratedNoiseSigma(
         problem.speed_noise_density, options.dr_speed_sigma_mps, inc.dt_s, options.dr_min_sigma_m);
     inc.sigma_across_m = std::max(options.dr_min_sigma_m, 0.5 * dist * inc.sigma_theta_rad);
+    const bool gyro_rotation = options.estimate_body_tilt && options.gyro_rotation_factor;
+    inc.use_heading = !gyro_rotation;
     pb.AddResidualBlock(DeadReckoningCost::Create(inc), nullptr, poses[k].data(),
                         poses[k + 1].data(), motion.data());
     if (!options.estimate_body_tilt) continue;
+    if (gyro_rotation) {
+      GyroRotationIncrement rot;
+      rot.delta = dr.GyroRotation(kf_time[k], kf_time[k + 1]);
+      rot.dt_s = inc.dt_s;
+      rot.sigma_rad =
+          IntegratedNoiseSigma(problem.gyro_noise_density, options.gyro_rate_sigma_radps, inc.dt_s,
+                               options.gyro_min_sigma_rad);
+      pb.AddResidualBlock(GyroRotationCost::Create(rot), nullptr, poses[k].data(),
+                          poses[k + 1].data(), tilts[k].data(), tilts[k + 1].data(),
+                          tilt_bias.data(), motion.data());
+    }
     TiltIncrement tilt;
+    tilt.use_tilt = !gyro_rotation;
     tilt.gyro_integral_rad = dr.GyroIntegral(kf_time[k], kf_time[k + 1]);
     tilt.dx_m = inc.dx_m;
     tilt.dt_s = inc.dt_s;

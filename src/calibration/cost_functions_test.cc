@@ -232,6 +232,65 @@ TEST(CostFunctionJacobianTest, TiltIncrement) {
   EXPECT_NEAR(r[2], (0.02 - 0.016) / 0.03, 1e-9);
 }
 
+TEST(PropagationTest, GyroRotationComposesTheIntervalsInOrder) {
+  // ω = (0.4, 0, 0) over [0, 1] then (0, 0.3, 0) over [1, 2] (interval means of the samples):
+  // over [0.5, 2] the body turns Rx(0.2) then Ry(0.3) about its own (moved) axes.
+  DeadReckoningTable dr({{0.0, 1.0, 0.0, 0.4, 0.0},
+                         {1.0, 1.0, 0.0, 0.4, 0.0},
+                         {1.0 + 1e-9, 1.0, 0, 0, 0.3},
+                         {2.0, 1.0, 0.0, 0.0, 0.3}});
+  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()) *
+                                    Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
+                                       .toRotationMatrix();
+  const Eigen::Matrix3d got = dr.GyroRotation(0.5, 2.0).toRotationMatrix();
+  EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-7);  // the 1 ns interval's mean rates
+  // The other order is a different rotation (by 0.03 rad): the composition order matters.
+  const Eigen::Matrix3d swapped = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
+  EXPECT_GT((got - swapped).cwiseAbs().maxCoeff(), 0.02);
+  EXPECT_TRUE(dr.GyroRotation(1.5, 1.5).isApprox(Eigen::Quaterniond::Identity()));
+}
+
+TEST(CostFunctionJacobianTest, BodyAttitudeIsZyx) {
+  const double pose[3] = {0, 0, 0.7}, tilt[3] = {0, -0.2, 0.1};  // θ, roll, pitch
+  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                                    Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX()))
+                                       .toRotationMatrix();
+  EXPECT_LT((BodyAttitude(pose, tilt) - expected).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(CostFunctionJacobianTest, GyroRotation) {
+  std::array<double, 3> pa = {1.0, 2.0, 0.4}, pb = {1.8, 2.5, 0.47};
+  std::array<double, 3> ta = {0.0, 0.02, -0.01}, tb = {0.01, 0.035, -0.02};
+  std::array<double, 2> tilt_bias = {0.001, -0.002}, motion = {1.01, 0.003};
+  GyroRotationIncrement inc;
+  inc.dt_s = 0.2;
+  inc.sigma_rad = 1e-4;
+  // The measurement that makes the residual zero: ΔR Exp(-b dt) = R_aᵀ R_b.
+  const Eigen::Matrix3d rel =
+      BodyAttitude(pa.data(), ta.data()).transpose() * BodyAttitude(pb.data(), tb.data());
+  const Eigen::Vector3d b_dt = inc.dt_s * Eigen::Vector3d(tilt_bias[0], tilt_bias[1], motion[1]);
+  inc.delta = Eigen::Quaterniond(rel * Eigen::AngleAxisd(b_dt.norm(), b_dt.normalized()));
+  std::unique_ptr<ceres::CostFunction> cost(GyroRotationCost::Create(inc));
+  const double* p[] = {pa.data(), pb.data(), ta.data(), tb.data(), tilt_bias.data(), motion.data()};
+  double r[3];
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  for (double x : r) EXPECT_NEAR(x, 0.0, 1e-9);
+  // Hand-worked: turning b by a further 1e-4 rad about the world's z is, in b's body axes, a
+  // rotation of 1e-4 rad about R_bᵀ e_z, so the residual is R_bᵀ e_z · 1e-4 / σ = R_bᵀ e_z.
+  pb[2] += 1e-4;
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  const Eigen::Vector3d expected =
+      BodyAttitude(pb.data(), tb.data()).transpose() * Eigen::Vector3d::UnitZ();
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r[i], expected[i], 1e-4);
+  ta[1] += 0.003;  // away from the zero residual, where the angle-axis map is not smooth
+  ExpectJacobiansMatch(
+      cost.get(), {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr},
+      {pa.data(), pb.data(), ta.data(), tb.data(), tilt_bias.data(), motion.data()});
+}
+
 TEST(CostFunctionJacobianTest, DeadReckoning) {
   DeadReckoningIncrement inc{0.9, 0.05, 0.03, 0.2, 0.02, 0.01, 0.002};
   std::unique_ptr<ceres::CostFunction> cost(DeadReckoningCost::Create(inc));

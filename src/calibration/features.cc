@@ -42,8 +42,11 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
     gray = image;
   }
   ++stats_.frames;
+  cv::Mat gray_f;
+  if (options_.affine_refinement) gray.convertTo(gray_f, CV_32F);
   std::vector<cv::Point2f> points;
   std::vector<int64_t> ids;
+  std::vector<AffinePatch> patches;
   const cv::Size win(options_.window_px, options_.window_px);
   if (!prev_gray_.empty() && !prev_points_.empty() && prev_gray_.size() == gray.size()) {
     std::vector<cv::Point2f> next, back;
@@ -57,6 +60,7 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
                              options_.pyramid_levels, stop);
     std::vector<cv::Point2f> p0, p1;
     std::vector<int64_t> kept;
+    std::vector<size_t> kept_index;
     const float b = static_cast<float>(options_.border_px);
     for (size_t i = 0; i < next.size(); ++i) {
       if (!st[i] || next[i].x < b || next[i].y < b || next[i].x > gray.cols - 1 - b ||
@@ -72,6 +76,7 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
       p0.push_back(prev_points_[i]);
       p1.push_back(next[i]);
       kept.push_back(prev_ids_[i]);
+      kept_index.push_back(i);
     }
     std::vector<uchar> inlier(p1.size(), 1);
     if (p1.size() >= 12) {
@@ -86,6 +91,38 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
       }
       points.push_back(p1[i]);
       ids.push_back(kept[i]);
+      if (options_.affine_refinement) {
+        AffinePatch patch = prev_patches_[kept_index[i]];
+        const Eigen::Vector2d klt(p1[i].x, p1[i].y);
+        if (patch.valid() && patch.Align(gray_f, klt)) {
+          ++stats_.affine_refined;
+          points.back() = cv::Point2f(static_cast<float>(patch.center().x()),
+                                      static_cast<float>(patch.center().y()));
+          if (patch.NeedsNewTemplate()) {
+            ++stats_.affine_retemplated;
+            patch.Reset(gray_f, patch.center(), options_.affine);
+          }
+        } else {
+          ++stats_.affine_failed;
+          if (patch.valid()) {
+            switch (patch.last_failure()) {
+              case AlignFailure::kOutsideImage:
+                ++stats_.affine_outside;
+                break;
+              case AlignFailure::kNotConverged:
+                ++stats_.affine_not_converged;
+                break;
+              case AlignFailure::kLowCorrelation:
+                ++stats_.affine_low_ncc;
+                break;
+              case AlignFailure::kNone:
+                break;
+            }
+          }
+          patch.Reset(gray_f, klt, options_.affine);
+        }
+        patches.push_back(std::move(patch));
+      }
     }
     stats_.tracked += static_cast<int64_t>(points.size());
   }
@@ -104,6 +141,10 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
     for (const cv::Point2f& c : corners) {
       points.push_back(c);
       ids.push_back(next_id_++);
+      if (options_.affine_refinement) {
+        patches.emplace_back();
+        patches.back().Reset(gray_f, Eigen::Vector2d(c.x, c.y), options_.affine);
+      }
     }
     stats_.detected += static_cast<int64_t>(corners.size());
   }
@@ -121,6 +162,7 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
   prev_gray_ = gray.clone();
   prev_points_ = std::move(points);
   prev_ids_ = std::move(ids);
+  prev_patches_ = std::move(patches);
   return frame;
 }
 

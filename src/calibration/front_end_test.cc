@@ -52,6 +52,49 @@ TEST(FeatureTrackerTest, TracksAShiftAndKeepsTrackIds) {
   EXPECT_EQ(tracker.stats().frames, 2);
 }
 
+// Mean distance of the tracked positions after a zoom sequence from where the first frame's
+// corners truly went: frame k is the first scaled by 1.03^k about (300, 200) and shifted.
+double ZoomTrackError(bool affine) {
+  const cv::Mat a = Texture(640, 480, 5);
+  FeatureTrackerOptions o;
+  o.affine_refinement = affine;
+  FeatureTracker tracker(o);
+  const TrackedFrame first = tracker.Process(a, cv::Mat(), 0.0, 0);
+  TrackedFrame last;
+  const int n = 8;
+  double s = 1.0;
+  Eigen::Vector2d t(0, 0);
+  for (int k = 1; k <= n; ++k) {
+    s *= 1.03;
+    t += Eigen::Vector2d(0.7, 1.1);
+    const cv::Mat warp =
+        (cv::Mat_<double>(2, 3) << s, 0, 300 * (1 - s) + t.x(), 0, s, 200 * (1 - s) + t.y());
+    cv::Mat b;
+    cv::warpAffine(a, b, warp, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    last = tracker.Process(b, cv::Mat(), 0.1 * k, k);
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (const FeaturePoint& p : first.points) {
+    for (const FeaturePoint& q : last.points) {
+      if (q.track_id != p.track_id) continue;
+      const Eigen::Vector2d truth =
+          s * (p.pixel - Eigen::Vector2d(300, 200)) + Eigen::Vector2d(300, 200) + t;
+      sum += (q.pixel - truth).norm();
+      ++count;
+    }
+  }
+  EXPECT_GT(count, 50) << (affine ? "affine" : "translation-only");
+  return sum / std::max(count, 1);
+}
+
+TEST(FeatureTrackerTest, AffineRefinementRemovesTheDriftOfAnExpandingPatch) {
+  const double klt = ZoomTrackError(false), affine = ZoomTrackError(true);
+  // The image grows by 27 % over 8 frames, as a ground patch does when driven towards.
+  EXPECT_LT(affine, 0.1);
+  EXPECT_LT(affine, 0.5 * klt) << "affine " << affine << " px, KLT " << klt << " px";
+}
+
 TEST(FeatureTrackerTest, DepthIsNanWhereInvalidOrInconsistent) {
   cv::Mat depth(20, 20, CV_32FC1, cv::Scalar(4.0f));
   depth.at<float>(10, 10) = std::numeric_limits<float>::quiet_NaN();

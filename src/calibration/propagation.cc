@@ -88,6 +88,21 @@ std::optional<RestGyroBias> EstimateRestGyroBias(const std::vector<MotionSample>
   return b;
 }
 
+Eigen::Quaterniond DeadReckoningTable::GyroRotation(double t0_s, double t1_s) const {
+  CHECK_GE(t1_s, t0_s);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const int i0 = IntervalIndex(t0_s), i1 = IntervalIndex(t1_s);
+  for (int i = i0; i <= i1; ++i) {
+    const double a = i == i0 ? t0_s : poses_[i].t_s;
+    const double b = i == i1 ? t1_s : poses_[i + 1].t_s;
+    const MotionSample& m = interval_[i];
+    const Eigen::Vector3d w(m.roll_rate_radps, m.pitch_rate_radps, m.yaw_rate_radps);
+    const double angle = w.norm() * (b - a);
+    if (angle > 0.0) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w.normalized()));
+  }
+  return q.normalized();
+}
+
 std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
                                             const std::vector<SpeedSample>& speed,
                                             const Eigen::Matrix3d& robot_from_imu_rotation) {

@@ -56,4 +56,24 @@ std::optional<WhiteNoiseEstimate> EstimateSpeedNoise(const std::vector<SpeedSamp
   return EstimateWhiteNoise(t, v, 0.0);
 }
 
+std::optional<WhiteNoiseEstimate> EstimateGyroNoise(const std::vector<ImuSample>& imu) {
+  std::vector<double> t;
+  t.reserve(imu.size());
+  for (const ImuSample& s : imu) t.push_back(s.t_s);
+  std::optional<WhiteNoiseEstimate> out;
+  double sum_sq = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> w;
+    w.reserve(imu.size());
+    for (const ImuSample& s : imu) w.push_back(s.gyro_radps[axis]);
+    const auto e = EstimateWhiteNoise(t, w, 0.0);
+    if (!e) return std::nullopt;
+    sum_sq += e->sigma * e->sigma;
+    out = *e;
+  }
+  out->sigma = std::sqrt(sum_sq / 3.0);
+  out->density = out->sigma * std::sqrt(std::max(out->sample_period_s, 0.0));
+  return out;
+}
+
 }  // namespace roughlabel::calibration

@@ -55,6 +55,31 @@ TEST(SensorNoiseTest, RecoversTheNoiseOfASmoothlyAcceleratingSpeed) {
   EXPECT_LT(smooth->sigma, 4e-4);
 }
 
+TEST(SensorNoiseTest, RecoversTheGyroNoiseUnderBodyOscillations) {
+  // 60 s at 200 Hz: the simulator's 1.5° roll and pitch oscillations at 0.7 and 1.1 Hz and a
+  // turning yaw rate, plus white noise of 0.002 rad/s (x, y) and 0.004 rad/s (z).
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<ImuSample> imu;
+  for (int i = 0; i < 12000; ++i) {
+    const double t = i * 0.005;
+    ImuSample s;
+    s.t_s = t;
+    s.gyro_radps = Eigen::Vector3d(0.026 * 4.4 * std::cos(4.4 * t) + 0.002 * n(rng),
+                                   0.026 * 6.9 * std::cos(6.9 * t) + 0.002 * n(rng),
+                                   0.3 * std::sin(0.2 * t) + 0.004 * n(rng));
+    imu.push_back(s);
+  }
+  const auto e = EstimateGyroNoise(imu);
+  ASSERT_TRUE(e.has_value());
+  const double truth = std::sqrt((0.002 * 0.002 * 2 + 0.004 * 0.004) / 3.0);  // 0.002828
+  EXPECT_NEAR(e->sigma, truth, 0.03 * truth);
+  EXPECT_NEAR(e->sample_period_s, 0.005, 1e-12);
+  EXPECT_NEAR(e->density, e->sigma * std::sqrt(0.005), 1e-15);
+  imu.resize(20);
+  EXPECT_FALSE(EstimateGyroNoise(imu).has_value());
+}
+
 TEST(SensorNoiseTest, IntegratedNoiseSigmaAddsWhiteAndSlowErrorsInQuadrature) {
   // 0.05 m/s per sample at 50 Hz: density 0.05 sqrt(0.02) m/s^0.5; over 0.2 s that is
   // 0.05 sqrt(0.02 * 0.2) = 0.0031623 m; slow 0.01 m/s * 0.2 s = 0.002 m; hypot = 0.0037417.

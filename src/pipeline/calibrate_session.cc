@@ -48,11 +48,22 @@ Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
     return bad("--calib_klt_max_iterations must be in 1..100 (OpenCV's range)");
   }
   if (!(o.features.klt_epsilon_px > 0.0)) return bad("--calib_klt_epsilon_px must be > 0");
+  if (o.features.affine.radius_px < 2 || o.features.affine.radius_px > 30) {
+    return bad("--calib_affine_radius_px must be in 2..30 px");
+  }
+  if (!(o.features.affine.min_ncc >= -1.0 && o.features.affine.min_ncc <= 1.0)) {
+    return bad("--calib_affine_min_ncc must be in [-1, 1]");
+  }
+  if (!(o.features.affine.max_scale > 1.0)) return bad("--calib_affine_max_scale must be > 1");
   if (!(o.solver.pixel_sigma_px > 0.0)) return bad("--calib_pixel_sigma_px must be > 0");
   if (!(o.solver.depth_sigma0_m > 0.0)) return bad("--calib_depth_sigma0_m must be > 0");
   if (!(o.solver.dr_min_sigma_m > 0.0)) return bad("--calib_dr_min_sigma_m must be > 0");
   if (!(o.solver.dr_min_sigma_rad > 0.0)) return bad("--calib_dr_min_sigma_rad must be > 0");
-  if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("the tilt sigma floor must be > 0");
+  if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("--calib_tilt_min_sigma_rad must be > 0");
+  if (!(o.solver.gyro_min_sigma_rad > 0.0)) return bad("--calib_gyro_min_sigma_rad must be > 0");
+  if (!(o.solver.gyro_rate_sigma_radps >= 0.0)) {
+    return bad("--calib_gyro_rate_sigma_radps must be >= 0");
+  }
   if (o.solver.dr_speed_sigma_mps < 0.0 || o.solver.dr_yaw_rate_sigma_radps < 0.0 ||
       o.solver.tilt_rate_sigma_radps < 0.0) {
     return bad("noise sigmas (--calib_dr_*_sigma_*, --calib_tilt_rate_sigma_radps) must be >= 0");
@@ -259,6 +270,12 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
     s.speed_noise_used = o.measure_odometry_noise;
     if (s.speed_noise_used) problem.speed_noise_density = noise->density;
   }
+  if (const auto noise = calibration::EstimateGyroNoise(imu)) {
+    s.gyro_noise = *noise;
+    s.gyro_noise_used =
+        o.measure_gyro_noise && o.solver.gyro_rotation_factor && o.solver.estimate_body_tilt;
+    if (s.gyro_noise_used) problem.gyro_noise_density = noise->density;
+  }
   for (int k : kf) problem.keyframe_stamps_s.push_back(stamps[k]);
   problem.tracks = calibration::TracksAtKeyframes(frames, kf, o.keyframes.max_track_keyframes);
   s.tracks_used = static_cast<int>(problem.tracks.size());
@@ -347,6 +364,11 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << " in >= 2 keyframes; rejected: " << s.front_end.rejected_klt << " KLT, "
     << s.front_end.rejected_forward_backward << " forward-backward, " << s.front_end.rejected_ransac
     << " RANSAC; " << s.front_end_time_s << " s\n"
+    << "  affine patches " << s.front_end.affine_refined << " positions refined, "
+    << s.front_end.affine_failed << " failed (KLT kept; " << s.front_end.affine_outside
+    << " outside the image, " << s.front_end.affine_not_converged << " not converged, "
+    << s.front_end.affine_low_ncc << " low correlation), " << s.front_end.affine_retemplated
+    << " templates re-taken\n"
     << "  coarse offset  " << s.coarse_time_offset_s * 1e3 << " ms (correlation "
     << s.coarse_correlation << ", " << s.image_yaw_samples << " image yaw increments)\n"
     << "  problem        " << r.num_landmarks << " landmarks, " << r.num_observations
@@ -368,6 +390,11 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
                                          std::to_string(s.speed_noise.samples) + " samples)")
     << (s.speed_noise_used ? "" : "; dead reckoning weighted by --calib_dr_speed_sigma_mps alone")
     << "\n"
+    << "  gyro noise     "
+    << (s.gyro_noise.samples == 0 ? std::string("not measurable (too few samples)")
+                                  : Num(s.gyro_noise.sigma, 4) + " rad/s per sample at " +
+                                        Num(1.0 / s.gyro_noise.sample_period_s, 4) + " Hz")
+    << (s.gyro_noise_used ? "" : "; not used") << "\n"
     << "  parameter                  value          sigma          prior sigma    verdict\n";
   for (const auto& p : r.parameters) {
     t << "  " << std::left << std::setw(26) << p.name << " " << std::setw(14) << p.value << " "
@@ -397,6 +424,10 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   j["rejected"] = {{"klt", s.front_end.rejected_klt},
                    {"forward_backward", s.front_end.rejected_forward_backward},
                    {"ransac", s.front_end.rejected_ransac}};
+  j["affine_patches"] = {
+      {"refined", s.front_end.affine_refined}, {"failed", s.front_end.affine_failed},
+      {"outside", s.front_end.affine_outside}, {"not_converged", s.front_end.affine_not_converged},
+      {"low_ncc", s.front_end.affine_low_ncc}, {"retemplated", s.front_end.affine_retemplated}};
   j["coarse_time_offset_s"] = s.coarse_time_offset_s;
   j["coarse_correlation"] = s.coarse_correlation;
   j["odometry_speed_noise"] = {{"samples", s.speed_noise.samples}, {"used", s.speed_noise_used}};
@@ -405,6 +436,9 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   j["odometry_speed_noise"]["sample_period_s"] = s.speed_noise.samples > 0
                                                      ? nlohmann::json(s.speed_noise.sample_period_s)
                                                      : nlohmann::json(nullptr);
+  j["gyro_noise"] = {{"samples", s.gyro_noise.samples}, {"used", s.gyro_noise_used}};
+  j["gyro_noise"]["sigma_radps"] =
+      s.gyro_noise.samples > 0 ? nlohmann::json(s.gyro_noise.sigma) : nlohmann::json(nullptr);
   j["landmarks"] = r.num_landmarks;
   j["observations"] = r.num_observations;
   j["ground_planes"] = s.ground_planes;

@@ -50,6 +50,9 @@ struct CalibrationProblem {
   // dead-reckoned distance over dt then errs by density * sqrt(dt). NaN: unknown (only the
   // options' slowly varying part is used).
   double speed_noise_density = std::numeric_limits<double>::quiet_NaN();
+  // White-noise density of the gyro (rad/s * s^0.5, robot axes, EstimateGyroNoise), which
+  // weights the gyro rotation factors. NaN: unknown (only the options' slow part and floor).
+  double gyro_noise_density = std::numeric_limits<double>::quiet_NaN();
 };
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
@@ -90,6 +93,15 @@ struct CalibrationOptions {
   double height_sigma_m = 0.02;         // height increment: heave between keyframes, plus
   double height_sigma_per_m = 0.02;     // the climb model's error per metre driven
   double tilt_bias_sigma_radps = 0.01;  // gyro roll/pitch-rate bias prior
+  // With the body tilt: the keyframes' attitudes Rz(θ) Ry(pitch) Rx(roll) chained by the
+  // gyro's integrated rotation (GyroRotationCost, exact kinematics) in place of the
+  // first-order roll/pitch increments and the dead-reckoning heading. Its sigma over dt is
+  // IntegratedNoiseSigma(gyro_noise_density, gyro_rate_sigma_radps, dt, gyro_min_sigma_rad):
+  // the gyro's white noise plus a slowly varying rate error (the bias drifting from its
+  // session-constant estimate).
+  bool gyro_rotation_factor = true;
+  double gyro_rate_sigma_radps = 0.0003;
+  double gyro_min_sigma_rad = 0.00002;
   // Gyro-bias priors from the samples where the vehicle stands still (speed at most
   // rest_max_speed_mps for rest_margin_s on either side, at least rest_min_samples of them): mean =
   // the rate measured there, sigma = its standard error, at least rest_bias_min_sigma_radps (bias

@@ -160,6 +160,8 @@ class DepthCost {
 struct DeadReckoningIncrement {
   double dx_m = 0, dy_m = 0, dtheta_rad = 0, dt_s = 0;
   double sigma_along_m = 0.01, sigma_across_m = 0.01, sigma_theta_rad = 0.001;
+  // false: the heading residual is 0 (the gyro rotation factor constrains the heading).
+  bool use_heading = true;
 };
 
 class DeadReckoningCost {
@@ -183,7 +185,7 @@ class DeadReckoningCost {
     const T ex = dx - mx, ey = dy - my;
     residual[0] = (ch * ex + sh * ey) / m_.sigma_along_m;
     residual[1] = (-sh * ex + ch * ey) / m_.sigma_across_m;
-    residual[2] = (dth - dth_true) / m_.sigma_theta_rad;
+    residual[2] = m_.use_heading ? (dth - dth_true) / m_.sigma_theta_rad : T(0.0);
     return true;
   }
 
@@ -206,6 +208,8 @@ struct TiltIncrement {
   double dt_s = 0.0;
   double sigma_tilt_rad = 0.001;
   double sigma_height_m = 0.02;
+  // false: the roll and pitch residuals are 0 (the gyro rotation factor constrains them).
+  bool use_tilt = true;
 };
 
 class TiltIncrementCost {
@@ -219,8 +223,8 @@ class TiltIncrementCost {
         m_.gyro_integral_rad.x() - bias[0] * m_.dt_s + pitch_mean * m_.gyro_integral_rad.z();
     const T dpitch =
         m_.gyro_integral_rad.y() - bias[1] * m_.dt_s - roll_mean * m_.gyro_integral_rad.z();
-    residual[0] = (tb[1] - ta[1] - droll) / m_.sigma_tilt_rad;
-    residual[1] = (tb[2] - ta[2] - dpitch) / m_.sigma_tilt_rad;
+    residual[0] = m_.use_tilt ? (tb[1] - ta[1] - droll) / m_.sigma_tilt_rad : T(0.0);
+    residual[1] = m_.use_tilt ? (tb[2] - ta[2] - dpitch) / m_.sigma_tilt_rad : T(0.0);
     residual[2] = (tb[0] - ta[0] + pitch_mean * m_.dx_m) / m_.sigma_height_m;
     return true;
   }
@@ -231,6 +235,67 @@ class TiltIncrementCost {
 
  private:
   TiltIncrement m_;
+};
+
+// The body attitude world_from_body = Rz(θ) Ry(pitch) Rx(roll) (ZYX, as the simulator and
+// ROS) of a keyframe pose (x, y, θ) and tilt (z, roll, pitch).
+template <typename T>
+Eigen::Matrix<T, 3, 3> BodyAttitude(const T* pose, const T* tilt) {
+  using std::cos;
+  using std::sin;
+  const T cz = cos(pose[2]), sz = sin(pose[2]);
+  const T cy = cos(tilt[2]), sy = sin(tilt[2]);
+  const T cx = cos(tilt[1]), sx = sin(tilt[1]);
+  Eigen::Matrix<T, 3, 3> r;
+  r << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
+      sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,   //
+      -sy, cy * sx, cy * cx;
+  return r;
+}
+
+// Gyro rotation factor between consecutive keyframes a and b: the attitude change R_aᵀ R_b
+// against the gyro's integrated rotation ΔR (DeadReckoningTable::GyroRotation) with the rate
+// biases b = (roll, pitch, yaw) removed to first order, r = Log((ΔR Exp(-b dt))ᵀ R_aᵀ R_b) / σ
+// (the rotation part of IMU preintegration: Forster et al., "On-Manifold Preintegration for
+// Real-Time Visual-Inertial Odometry", IEEE T-RO 2017, eq. 26, with the bias correction
+// Exp(-b dt) in place of the bias Jacobian; its error is of order |b| dt |ΔR|, 1e-5 rad at
+// 0.01 rad/s over 0.2 s and a 0.05 rad turn). Exact ZYX kinematics, so the heading change of a
+// tilted body turning and the roll/pitch coupling need no small-angle model. 3 residuals.
+struct GyroRotationIncrement {
+  Eigen::Quaterniond delta = Eigen::Quaterniond::Identity();  // R_a_from_b measured
+  double dt_s = 0.0;
+  double sigma_rad = 1e-4;
+};
+
+class GyroRotationCost {
+ public:
+  explicit GyroRotationCost(const GyroRotationIncrement& m) : m_(m) {}
+
+  // pose (x, y, θ), tilt (z, roll, pitch); tilt_bias (roll, pitch rate), motion (scale, yaw
+  // rate bias).
+  template <typename T>
+  bool operator()(const T* pa, const T* pb, const T* ta, const T* tb, const T* tilt_bias,
+                  const T* motion, T* residual) const {
+    const Eigen::Matrix<T, 3, 3> rel = BodyAttitude(pa, ta).transpose() * BodyAttitude(pb, tb);
+    const T neg_bias_dt[3] = {-tilt_bias[0] * m_.dt_s, -tilt_bias[1] * m_.dt_s,
+                              -motion[1] * m_.dt_s};
+    Eigen::Matrix<T, 3, 3> bias_rot;
+    ceres::AngleAxisToRotationMatrix(neg_bias_dt, ceres::ColumnMajorAdapter3x3(bias_rot.data()));
+    const Eigen::Matrix<T, 3, 3> measured = m_.delta.toRotationMatrix().cast<T>() * bias_rot;
+    const Eigen::Matrix<T, 3, 3> error = measured.transpose() * rel;
+    T aa[3];
+    ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(error.data()), aa);
+    for (int i = 0; i < 3; ++i) residual[i] = aa[i] / m_.sigma_rad;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const GyroRotationIncrement& m) {
+    return new ceres::AutoDiffCostFunction<GyroRotationCost, 3, 3, 3, 3, 3, 2, 2>(
+        new GyroRotationCost(m));
+  }
+
+ private:
+  GyroRotationIncrement m_;
 };
 
 // Prior on robot_from_cam from the rig file's sigmas: rotation error as the angle-axis of

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "roughlabel/calibration/affine_patch.h"
 #include "roughlabel/calibration/cost_functions.h"
 
 namespace roughlabel::calibration {
@@ -26,6 +27,12 @@ struct FeatureTrackerOptions {
   int klt_max_iterations = 50;
   double klt_epsilon_px = 0.001;
   double forward_backward_px = 1.0;
+  // Refine each tracked position by aligning the feature's first-sight patch with an affine
+  // warp (affine_patch.h): no frame-to-frame drift, and the ground patch's expansion and
+  // shear are modelled instead of biasing a translation-only window. A failed alignment
+  // falls back to the KLT position and takes a new template there.
+  bool affine_refinement = true;
+  AffinePatchOptions affine;
   double ransac_threshold_px = 1.0;
   double ransac_confidence = 0.999;
   // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
@@ -52,6 +59,12 @@ struct FeatureTrackerStats {
   int64_t rejected_klt = 0;
   int64_t rejected_forward_backward = 0;
   int64_t rejected_ransac = 0;
+  int64_t affine_refined = 0;        // positions refined by the affine alignment
+  int64_t affine_failed = 0;         // ... where it failed (KLT position and a new template kept):
+  int64_t affine_outside = 0;        //   the warped window left the image,
+  int64_t affine_not_converged = 0;  // no convergence,
+  int64_t affine_low_ncc = 0;        //   or the patches did not correlate
+  int64_t affine_retemplated = 0;    // templates re-taken because the patch scaled too far
 };
 
 class FeatureTracker {
@@ -68,6 +81,7 @@ class FeatureTracker {
   cv::Mat prev_gray_;
   std::vector<cv::Point2f> prev_points_;
   std::vector<int64_t> prev_ids_;
+  std::vector<AffinePatch> prev_patches_;  // parallel to prev_points_ (affine_refinement)
   int64_t next_id_ = 0;
 };
 

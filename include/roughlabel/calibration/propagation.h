@@ -8,6 +8,7 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -90,6 +91,10 @@ class DeadReckoningTable {
   Eigen::Vector3d GyroIntegral(double t0_s, double t1_s) const {
     return GyroIntegralAt(t1_s) - GyroIntegralAt(t0_s);
   }
+  // The body's rotation over [t0, t1] integrated from the gyro (robot axes), R_t0_from_t1 =
+  // Π Exp(ω_i dt_i) over the trapezoid intervals (partial at either end): the rotation the
+  // attitude R = world_from_body undergoes, R(t1) = R(t0) · result. t1 >= t0.
+  Eigen::Quaterniond GyroRotation(double t0_s, double t1_s) const;
 
  private:
   std::vector<MotionSample> motion_;

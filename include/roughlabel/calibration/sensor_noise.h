@@ -36,6 +36,11 @@ std::optional<WhiteNoiseEstimate> EstimateWhiteNoise(const std::vector<double>& 
 // slow_rate_sigma dt)).
 double IntegratedNoiseSigma(double density, double slow_rate_sigma, double dt_s, double floor);
 
+// The gyro's white noise: the root mean square over the three axes of each axis's estimate
+// (samples' rates in any fixed axes; a sample's rate is its stamp's, so the body's motion is
+// a smooth signal). nullopt with too few samples.
+std::optional<WhiteNoiseEstimate> EstimateGyroNoise(const std::vector<ImuSample>& imu);
+
 // The odometry's forward-speed noise.
 std::optional<WhiteNoiseEstimate> EstimateSpeedNoise(const std::vector<SpeedSample>& speed);
 

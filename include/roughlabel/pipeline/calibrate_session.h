@@ -35,6 +35,9 @@ struct CalibrateSessionOptions {
   // Weight the dead reckoning by the odometry's white noise measured from the bag (false:
   // only solver.dr_speed_sigma_mps, the ablation of the fixed guess).
   bool measure_odometry_noise = true;
+  // Weight the gyro rotation factors by the gyro's white noise measured from the bag (false:
+  // solver.gyro_rate_sigma_radps and the floor alone).
+  bool measure_gyro_noise = true;
   calibration::GroundPlaneOptions ground;  // used with solver.use_ground_plane
   int frame_step = 1;                      // use every n-th image
   int max_frames = 0;                      // 0 = all
@@ -65,7 +68,9 @@ struct CalibrateSessionSummary {
   double coarse_correlation = 0.0;
   // The odometry's white speed noise measured from the bag (0 samples: not measurable).
   calibration::WhiteNoiseEstimate speed_noise;
-  bool speed_noise_used = false;  // it weighted the dead reckoning
+  bool speed_noise_used = false;               // it weighted the dead reckoning
+  calibration::WhiteNoiseEstimate gyro_noise;  // the gyro's (rad/s), likewise
+  bool gyro_noise_used = false;                // it weighted the gyro rotation factors
   calibration::CalibrationResult result;
   int trajectory_samples = 0;
   double front_end_time_s = 0.0;
