@@ -5,14 +5,16 @@
 //   2. the joint solve on the real tracks, on "perfect" tracks (the same observations moved to
 //      their truth reprojections, depth to the true z) and on the real tracks cut into
 //      segments of 2-8 keyframes, each against the true rig.
-// Run: build/bench/calibration_tracks_bench S [coarse_offset_s]
+// Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only]]
 //      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
-//      default 0.036 s, about what the coarse search finds on default sessions)
+//      default 0.036 s, about what the coarse search finds on default sessions; `only`: solve
+//      only the runs whose name contains it)
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -30,6 +32,8 @@ using namespace roughlabel::calibration;
 
 // The simulator's odometry reports 1.02 x the true speed (sim::OdometryOptions::scale_error),
 // so a right speed scale is 1 / 1.02.
+std::string g_only;  // argv[3]: solve only the runs whose name contains this
+
 void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const Rig& truth) {
   if (!r.ok()) {
     std::printf("%-34s failed: %s\n", name.c_str(), r.status().message().c_str());
@@ -56,6 +60,12 @@ void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const
                 100 * r->parameters[3].posterior_sigma, 100 * r->parameters[4].posterior_sigma,
                 100 * r->parameters[5].posterior_sigma);
   }
+}
+
+template <typename F>
+void Run(const std::string& name, F solve, const Rig& truth) {
+  if (name.find(g_only) == std::string::npos) return;
+  Report(name, solve(), truth);
 }
 
 // True world_from_cam per frame, keyed by the frame stamp (relative, 10 µs).
@@ -86,6 +96,7 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   const double offset0 = argc > 2 ? std::atof(argv[2]) : 0.036;
+  if (argc > 3) g_only = argv[3];
   auto rig_or = io::LoadRig(dir + "/rig_nominal.yaml");
   auto truth_or = io::LoadRig(dir + "/truth/rig.yaml");
   auto bag_or = io::BagReader::Open(dir + "/session.bag");
@@ -160,7 +171,11 @@ int main(int argc, char** argv) {
 
   // 1. Track error against the truth, and the perfect tracks.
   CalibrationProblem perfect = problem;
-  CalibrationProblem perfect_pixels = problem;  // true pixels, the measured depth
+  CalibrationProblem perfect_pixels = problem;       // true pixels, the measured depth
+  CalibrationProblem perfect_noisy = problem;        // true pixels, true depth + the sim's noise
+  std::map<int, std::array<double, 2>> depth_error;  // by 5 m bins: sum relative error, count
+  std::mt19937 rng(1);
+  std::normal_distribution<double> normal(0.0, 1.0);
   std::array<double, 3> along_flow{};           // sum along, sum across, count
   std::map<int, std::array<double, 3>> by_age;  // sum |e|, count > 2 px, count
   for (size_t t = 0; t < problem.tracks.size(); ++t) {
@@ -177,7 +192,7 @@ int main(int argc, char** argv) {
       b += p * T.translation();
     }
     const Eigen::Vector3d x = a.ldlt().solve(b);
-    std::vector<TrackObservation> kept, kept_measured_depth;
+    std::vector<TrackObservation> kept, kept_measured_depth, kept_noisy;
     for (const auto& o : obs) {
       const Eigen::Vector3d pc = world_from_cam[o.keyframe].inverse() * x;
       if (pc.z() < 0.5) continue;
@@ -194,6 +209,18 @@ int main(int argc, char** argv) {
       kept_measured_depth.push_back(q);
       if (std::isfinite(q.depth_m)) q.depth_m = pc.z();
       kept.push_back(q);
+      // The simulator's stereo noise (sim::DepthNoiseOptions: 0.15 px disparity, 0.21 m
+      // baseline) drawn afresh, unbiased by construction.
+      if (std::isfinite(o.depth_m)) {  // the measured depth against the true z, by range
+        auto& d = depth_error[std::min(static_cast<int>(pc.z() / 5.0), 4)];
+        d[0] += (o.depth_m - pc.z()) / pc.z();
+        d[1] += 1;
+      }
+      TrackObservation n = q;
+      if (std::isfinite(n.depth_m)) {
+        n.depth_m += normal(rng) * n.depth_m * n.depth_m * 0.15 / (cam.fx * 0.21);
+      }
+      kept_noisy.push_back(n);
       // The error's component along the image motion since the previous observation.
       if (!kept.empty() && kept.size() >= 2) {
         const Eigen::Vector2d flow = uv - kept[kept.size() - 2].pixel;
@@ -208,6 +235,7 @@ int main(int argc, char** argv) {
     }
     perfect.tracks[t].observations = kept;
     perfect_pixels.tracks[t].observations = kept_measured_depth;
+    perfect_noisy.tracks[t].observations = kept_noisy;
   }
   std::printf("%zu tracks in >= 2 of %zu keyframes; error against the truth by age:\n",
               problem.tracks.size(), kf.size());
@@ -216,18 +244,28 @@ int main(int argc, char** argv) {
                 age, age == 12 ? "+" : " ", s[0] / s[2], 100.0 * s[1] / s[2], s[2]);
   }
 
+  for (const auto& [bin, d] : depth_error) {
+    std::printf("  measured depth %2d-%2d%s m: mean relative error %+.3f %% (n %.0f)\n", 5 * bin,
+                5 * bin + 5, bin == 4 ? "+" : " ", 100.0 * d[0] / d[1], d[1]);
+  }
   std::printf("  error along the image motion: mean %+.4f px, across it %+.4f px (n %.0f)\n",
               along_flow[0] / along_flow[2], along_flow[1] / along_flow[2], along_flow[2]);
 
   // 2. The joint solve.
   CalibrationOptions co;
   co.num_threads = 2;
-  Report("real tracks, no length limit", Calibrate(problem, co), truth);
-  Report("perfect tracks", Calibrate(perfect, co), truth);
+  Run(
+      "real tracks, no length limit", [&] { return Calibrate(problem, co); }, truth);
+  Run(
+      "perfect tracks", [&] { return Calibrate(perfect, co); }, truth);
   CalibrationProblem perfect4 = perfect;  // cut like the real ones (max_track_keyframes = 4)
   perfect4.tracks = SplitTracks(perfect.tracks, 4);
-  Report("perfect tracks, segments of 4", Calibrate(perfect4, co), truth);
-  Report("perfect pixels, measured depth", Calibrate(perfect_pixels, co), truth);
+  Run(
+      "perfect tracks, segments of 4", [&] { return Calibrate(perfect4, co); }, truth);
+  Run(
+      "perfect pixels, measured depth", [&] { return Calibrate(perfect_pixels, co); }, truth);
+  Run(
+      "perfect pixels, true depth + noise", [&] { return Calibrate(perfect_noisy, co); }, truth);
   // The information bound on the camera's lateral offset y: the camera's forward speed is
   // v - ω y, so with a perfectly known camera motion y is a regression of the odometry's
   // white speed noise (density q) on the yaw rate: sigma_y >= q / sqrt(∫ω² dt).
@@ -249,12 +287,14 @@ int main(int argc, char** argv) {
     tight.depth_sigma0_m = 0.002;
     tight.dr_speed_sigma_mps = 0.0;
     tight.dr_min_sigma_m = 1e-4;
-    Report("perfect tracks, 0.05 px, white DR", Calibrate(perfect, tight), truth);
+    Run(
+        "perfect tracks, 0.05 px, white DR", [&] { return Calibrate(perfect, tight); }, truth);
   }
   for (int len : {2, 4, 8}) {
     CalibrationProblem p = problem;
     p.tracks = TracksAtKeyframes(frames, kf, len);
-    Report("real tracks, segments of " + std::to_string(len), Calibrate(p, co), truth);
+    Run(
+        "real tracks, segments of " + std::to_string(len), [&] { return Calibrate(p, co); }, truth);
   }
   return 0;
 }
