@@ -81,6 +81,9 @@ DEFINE_bool(calib_affine_refinement, true,
 DEFINE_int32(calib_affine_radius_px, 7, "calibrate: affine template half-size (px).");
 DEFINE_double(calib_affine_min_ncc, 0.8,
               "calibrate: an affine alignment counts when the patches correlate this well.");
+DEFINE_double(calib_affine_max_shift_px, 1.0,
+              "calibrate: an affine-refined position further than this from the KLT one is not "
+              "used (px).");
 DEFINE_double(calib_affine_max_scale, 1.4,
               "calibrate: re-take a feature's template when its patch has scaled this far.");
 DEFINE_double(calib_search_range_s, 0.3,
@@ -155,6 +158,7 @@ int RunCalibrate(const Args& args) {
   o.features.affine.radius_px = FLAGS_calib_affine_radius_px;
   o.features.affine.min_ncc = FLAGS_calib_affine_min_ncc;
   o.features.affine.max_scale = FLAGS_calib_affine_max_scale;
+  o.features.affine_max_shift_px = FLAGS_calib_affine_max_shift_px;
   o.search.min_offset_s = -FLAGS_calib_search_range_s;
   o.search.max_offset_s = FLAGS_calib_search_range_s;
   o.max_frames = FLAGS_calib_max_frames;

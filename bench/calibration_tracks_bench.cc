@@ -30,10 +30,10 @@ namespace {
 using namespace roughlabel;
 using namespace roughlabel::calibration;
 
-// The simulator's odometry reports 1.02 x the true speed (sim::OdometryOptions::scale_error),
-// so a right speed scale is 1 / 1.02.
 std::string g_only;  // argv[3]: solve only the runs whose name contains this
 
+// The speed-scale error assumes the simulator's default odometry, which reports 1.02 x the
+// true speed (sim::OdometryOptions::scale_error), so a right speed scale is 1 / 1.02.
 void Report(const std::string& name, const StatusOr<CalibrationResult>& r, const Rig& truth) {
   if (!r.ok()) {
     std::printf("%-34s failed: %s\n", name.c_str(), r.status().message().c_str());

@@ -9,6 +9,8 @@
 namespace roughlabel::calibration {
 
 bool SampleBilinear(const cv::Mat& image, double x, double y, float* value) {
+  DCHECK_EQ(image.type(), CV_32FC1);
+  if (image.cols < 2 || image.rows < 2) return false;
   if (!(x >= 0.0 && y >= 0.0 && x <= image.cols - 1 && y <= image.rows - 1)) return false;
   const int x0 = std::min(static_cast<int>(x), image.cols - 2);
   const int y0 = std::min(static_cast<int>(y), image.rows - 2);

@@ -92,6 +92,13 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   if (problem.motion.size() < 2) {
     return Status::Error("calibration needs IMU and odometry samples; none were given");
   }
+  for (int k = 1; k < num_kf; ++k) {
+    if (!(problem.keyframe_stamps_s[k] > problem.keyframe_stamps_s[k - 1])) {
+      return Status::Error("keyframe stamps must increase: keyframe " + std::to_string(k) +
+                           " is not after keyframe " + std::to_string(k - 1) +
+                           " (duplicate or out-of-order image stamps?)");
+    }
+  }
   if (!(problem.camera.fx > 0 && problem.camera.fy > 0)) {
     return Status::Error("calibration needs camera intrinsics (fx, fy > 0)");
   }
@@ -257,7 +264,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     if (!options.estimate_body_tilt) continue;
     if (gyro_rotation) {
       GyroRotationIncrement rot;
-      rot.delta = dr.GyroRotation(kf_time[k], kf_time[k + 1]);
+      rot.a_from_b = dr.GyroRotation(kf_time[k], kf_time[k + 1]);
       rot.dt_s = inc.dt_s;
       rot.sigma_rad =
           IntegratedNoiseSigma(problem.gyro_noise_density, options.gyro_rate_sigma_radps, inc.dt_s,

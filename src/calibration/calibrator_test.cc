@@ -217,6 +217,16 @@ TEST(CalibratorTest, TooFewKeyframesIsAnError) {
   EXPECT_NE(r.status().message().find("at least 3 keyframes"), std::string::npos);
 }
 
+TEST(CalibratorTest, KeyframeStampsOutOfOrderAreAnErrorNotACrash) {
+  SyntheticSession s = MakeSyntheticSession({});
+  s.problem.keyframe_stamps_s[5] = s.problem.keyframe_stamps_s[4];  // a duplicate stamp
+  const auto r = Calibrate(s.problem, {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("keyframe stamps must increase: keyframe 5"),
+            std::string::npos)
+      << r.status().message();
+}
+
 TEST(CalibratorTest, NoTracksIsAnError) {
   SyntheticSession s = MakeSyntheticSession({});
   s.problem.tracks.clear();

@@ -268,11 +268,12 @@ TEST(CostFunctionJacobianTest, GyroRotation) {
   GyroRotationIncrement inc;
   inc.dt_s = 0.2;
   inc.sigma_rad = 1e-4;
-  // The measurement that makes the residual zero: ΔR Exp(-b dt) = R_aᵀ R_b.
+  // The measurement that makes the residual zero: E ΔR E = R_aᵀ R_b, E = Exp(-b dt / 2).
   const Eigen::Matrix3d rel =
       BodyAttitude(pa.data(), ta.data()).transpose() * BodyAttitude(pb.data(), tb.data());
   const Eigen::Vector3d b_dt = inc.dt_s * Eigen::Vector3d(tilt_bias[0], tilt_bias[1], motion[1]);
-  inc.delta = Eigen::Quaterniond(rel * Eigen::AngleAxisd(b_dt.norm(), b_dt.normalized()));
+  const Eigen::Matrix3d e_inv = Eigen::AngleAxisd(0.5 * b_dt.norm(), b_dt.normalized()).matrix();
+  inc.a_from_b = Eigen::Quaterniond(e_inv * rel * e_inv);  // (E ΔR E = R_aᵀ R_b)
   std::unique_ptr<ceres::CostFunction> cost(GyroRotationCost::Create(inc));
   const double* p[] = {pa.data(), pb.data(), ta.data(), tb.data(), tilt_bias.data(), motion.data()};
   double r[3];
@@ -285,10 +286,43 @@ TEST(CostFunctionJacobianTest, GyroRotation) {
   const Eigen::Vector3d expected =
       BodyAttitude(pb.data(), tb.data()).transpose() * Eigen::Vector3d::UnitZ();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(r[i], expected[i], 1e-4);
-  ta[1] += 0.003;  // away from the zero residual, where the angle-axis map is not smooth
+  ta[1] += 0.003;  // a non-zero residual, so the check covers the Log's full Jacobian
   ExpectJacobiansMatch(
       cost.get(), {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr},
       {pa.data(), pb.data(), ta.data(), tb.data(), tilt_bias.data(), motion.data()});
+}
+
+TEST(CostFunctionJacobianTest, GyroRotationRemovesABiasDuringATurn) {
+  // A body turning at ω = (0.05, -0.04, 0.3) rad/s for 0.5 s (0.15 rad), with a gyro that
+  // reads ω + b, b = (0.01, -0.01, 0.01) rad/s. At the true attitudes and the true bias the
+  // residual is what the bias model leaves: |b| dt |θ|² / 6 ~ 3e-5 rad by the symmetric BCH
+  // formula, where a one-sided Exp(-b dt) would leave |b| dt |θ| / 2 ~ 6e-4 rad.
+  const Eigen::Vector3d w(0.05, -0.04, 0.3), b(0.01, -0.01, 0.01);
+  std::vector<MotionSample> m;
+  for (int i = 0; i <= 200; ++i)
+    m.push_back({i * 0.005, 1.0, w.z() + b.z(), w.x() + b.x(), w.y() + b.y()});
+  const DeadReckoningTable dr(m);
+  GyroRotationIncrement inc;
+  inc.a_from_b = dr.GyroRotation(0.2, 0.7);
+  inc.dt_s = 0.5;
+  inc.sigma_rad = 1.0;  // residuals in radians
+  const Eigen::Matrix3d rb = Eigen::AngleAxisd(0.5 * w.norm(), w.normalized()).matrix();
+  const Eigen::Vector3d ypr = rb.eulerAngles(2, 1, 0);  // R = Rz(yaw) Ry(pitch) Rx(roll)
+  std::array<double, 3> pa = {0, 0, 0}, pb = {0, 0, ypr[0]}, ta = {0, 0, 0},
+                        tb = {0, ypr[2], ypr[1]};
+  ASSERT_LT((BodyAttitude(pb.data(), tb.data()) - rb).cwiseAbs().maxCoeff(), 1e-12);
+  std::array<double, 2> tilt_bias = {b.x(), b.y()}, motion = {1.0, b.z()};
+  std::unique_ptr<ceres::CostFunction> cost(GyroRotationCost::Create(inc));
+  const double* p[] = {pa.data(), pb.data(), ta.data(), tb.data(), tilt_bias.data(), motion.data()};
+  double r[3];
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  const double residual = Eigen::Vector3d(r[0], r[1], r[2]).norm();
+  EXPECT_LT(residual, 5e-5);
+  // Without the bias the residual is the bias's rotation over the interval, |b| dt.
+  tilt_bias = {0, 0};
+  motion[1] = 0;
+  ASSERT_TRUE(cost->Evaluate(p, r, nullptr));
+  EXPECT_NEAR(Eigen::Vector3d(r[0], r[1], r[2]).norm(), 0.5 * b.norm(), 0.1 * 0.5 * b.norm());
 }
 
 TEST(CostFunctionJacobianTest, DeadReckoning) {

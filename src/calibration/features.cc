@@ -94,7 +94,12 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
       if (options_.affine_refinement) {
         AffinePatch patch = prev_patches_[kept_index[i]];
         const Eigen::Vector2d klt(p1[i].x, p1[i].y);
-        if (patch.valid() && patch.Align(gray_f, klt)) {
+        const float b = static_cast<float>(options_.border_px);
+        const bool aligned = patch.valid() && patch.Align(gray_f, klt);
+        const Eigen::Vector2d c = aligned ? patch.center() : klt;
+        const bool near = (c - klt).norm() <= options_.affine_max_shift_px && c.x() >= b &&
+                          c.y() >= b && c.x() <= gray.cols - 1 - b && c.y() <= gray.rows - 1 - b;
+        if (aligned && near) {
           ++stats_.affine_refined;
           points.back() = cv::Point2f(static_cast<float>(patch.center().x()),
                                       static_cast<float>(patch.center().y()));
@@ -104,7 +109,11 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
           }
         } else {
           ++stats_.affine_failed;
-          if (patch.valid()) {
+          if (!patch.valid()) {
+            ++stats_.affine_no_template;
+          } else if (aligned) {
+            ++stats_.affine_far_from_klt;
+          } else {
             switch (patch.last_failure()) {
               case AlignFailure::kOutsideImage:
                 ++stats_.affine_outside;

@@ -55,6 +55,9 @@ Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
     return bad("--calib_affine_min_ncc must be in [-1, 1]");
   }
   if (!(o.features.affine.max_scale > 1.0)) return bad("--calib_affine_max_scale must be > 1");
+  if (!(o.features.affine_max_shift_px > 0.0)) {
+    return bad("--calib_affine_max_shift_px must be > 0");
+  }
   if (!(o.solver.pixel_sigma_px > 0.0)) return bad("--calib_pixel_sigma_px must be > 0");
   if (!(o.solver.depth_sigma0_m > 0.0)) return bad("--calib_depth_sigma0_m must be > 0");
   if (!(o.solver.dr_min_sigma_m > 0.0)) return bad("--calib_dr_min_sigma_m must be > 0");
@@ -367,8 +370,9 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << "  affine patches " << s.front_end.affine_refined << " positions refined, "
     << s.front_end.affine_failed << " failed (KLT kept; " << s.front_end.affine_outside
     << " outside the image, " << s.front_end.affine_not_converged << " not converged, "
-    << s.front_end.affine_low_ncc << " low correlation), " << s.front_end.affine_retemplated
-    << " templates re-taken\n"
+    << s.front_end.affine_low_ncc << " low correlation, " << s.front_end.affine_far_from_klt
+    << " far from the KLT, " << s.front_end.affine_no_template << " without a template), "
+    << s.front_end.affine_retemplated << " templates re-taken\n"
     << "  coarse offset  " << s.coarse_time_offset_s * 1e3 << " ms (correlation "
     << s.coarse_correlation << ", " << s.image_yaw_samples << " image yaw increments)\n"
     << "  problem        " << r.num_landmarks << " landmarks, " << r.num_observations

@@ -67,7 +67,8 @@ class AffinePatch {
   AlignFailure last_failure_ = AlignFailure::kNone;
 };
 
-// Bilinear sample of a CV_32FC1 image; false outside [0, cols - 1] x [0, rows - 1].
+// Bilinear sample of a CV_32FC1 image; false outside [0, cols - 1] x [0, rows - 1] or when
+// the image is narrower or shorter than 2 pixels.
 bool SampleBilinear(const cv::Mat& image, double x, double y, float* value);
 
 }  // namespace roughlabel::calibration

@@ -243,33 +243,37 @@ template <typename T>
 Eigen::Matrix<T, 3, 3> BodyAttitude(const T* pose, const T* tilt) {
   using std::cos;
   using std::sin;
-  const T cz = cos(pose[2]), sz = sin(pose[2]);
-  const T cy = cos(tilt[2]), sy = sin(tilt[2]);
-  const T cx = cos(tilt[1]), sx = sin(tilt[1]);
+  const T c_yaw = cos(pose[2]), s_yaw = sin(pose[2]);
+  const T c_pitch = cos(tilt[2]), s_pitch = sin(tilt[2]);
+  const T c_roll = cos(tilt[1]), s_roll = sin(tilt[1]);
   Eigen::Matrix<T, 3, 3> r;
-  r << cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,  //
-      sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,   //
-      -sy, cy * sx, cy * cx;
+  r << c_yaw * c_pitch, c_yaw * s_pitch * s_roll - s_yaw * c_roll,
+      c_yaw * s_pitch * c_roll + s_yaw * s_roll,  //
+      s_yaw * c_pitch, s_yaw * s_pitch * s_roll + c_yaw * c_roll,
+      s_yaw * s_pitch * c_roll - c_yaw * s_roll,  //
+      -s_pitch, c_pitch * s_roll, c_pitch * c_roll;
   return r;
 }
 
 // Gyro rotation factor between consecutive keyframes a and b: the attitude change R_aᵀ R_b
 // against the gyro's integrated rotation ΔR (DeadReckoningTable::GyroRotation) with the rate
-// biases b = (roll, pitch, yaw) removed to first order, r = Log((ΔR Exp(-b dt))ᵀ R_aᵀ R_b) / σ
+// biases b = (roll, pitch, yaw) removed, r = Log((E ΔR E)ᵀ R_aᵀ R_b) / σ with E = Exp(-b dt/2)
 // (the rotation part of IMU preintegration: Forster et al., "On-Manifold Preintegration for
-// Real-Time Visual-Inertial Odometry", IEEE T-RO 2017, eq. 26, with the bias correction
-// Exp(-b dt) in place of the bias Jacobian; its error is of order |b| dt |ΔR|, 1e-5 rad at
-// 0.01 rad/s over 0.2 s and a 0.05 rad turn). Exact ZYX kinematics, so the heading change of a
-// tilted body turning and the roll/pitch coupling need no small-angle model. 3 residuals.
+// Real-Time Visual-Inertial Odometry", IEEE T-RO 2017, eq. 26). The symmetric split stands in
+// for the bias Jacobian: by the symmetric BCH formula E Exp(θ) E = Exp(θ - b dt) up to
+// |b| dt |θ|² / 6 (2e-5 rad at 0.01 rad/s, 0.5 s and a 0.15 rad turn), where a one-sided
+// ΔR Exp(-b dt) errs by |b| dt |θ| / 2 (4e-4 rad). Exact ZYX kinematics, so the heading change
+// of a tilted body turning and the roll/pitch coupling need no small-angle model. 3 residuals.
 struct GyroRotationIncrement {
-  Eigen::Quaterniond delta = Eigen::Quaterniond::Identity();  // R_a_from_b measured
+  Eigen::Quaterniond a_from_b = Eigen::Quaterniond::Identity();  // measured ΔR = R_a_from_b
   double dt_s = 0.0;
   double sigma_rad = 1e-4;
 };
 
 class GyroRotationCost {
  public:
-  explicit GyroRotationCost(const GyroRotationIncrement& m) : m_(m) {}
+  explicit GyroRotationCost(const GyroRotationIncrement& m)
+      : m_(m), delta_(m.a_from_b.toRotationMatrix()) {}
 
   // pose (x, y, θ), tilt (z, roll, pitch); tilt_bias (roll, pitch rate), motion (scale, yaw
   // rate bias).
@@ -277,11 +281,11 @@ class GyroRotationCost {
   bool operator()(const T* pa, const T* pb, const T* ta, const T* tb, const T* tilt_bias,
                   const T* motion, T* residual) const {
     const Eigen::Matrix<T, 3, 3> rel = BodyAttitude(pa, ta).transpose() * BodyAttitude(pb, tb);
-    const T neg_bias_dt[3] = {-tilt_bias[0] * m_.dt_s, -tilt_bias[1] * m_.dt_s,
-                              -motion[1] * m_.dt_s};
-    Eigen::Matrix<T, 3, 3> bias_rot;
-    ceres::AngleAxisToRotationMatrix(neg_bias_dt, ceres::ColumnMajorAdapter3x3(bias_rot.data()));
-    const Eigen::Matrix<T, 3, 3> measured = m_.delta.toRotationMatrix().cast<T>() * bias_rot;
+    const double h = 0.5 * m_.dt_s;
+    const T neg_half_bias_dt[3] = {-tilt_bias[0] * h, -tilt_bias[1] * h, -motion[1] * h};
+    Eigen::Matrix<T, 3, 3> e;
+    ceres::AngleAxisToRotationMatrix(neg_half_bias_dt, ceres::ColumnMajorAdapter3x3(e.data()));
+    const Eigen::Matrix<T, 3, 3> measured = e * delta_.cast<T>() * e;
     const Eigen::Matrix<T, 3, 3> error = measured.transpose() * rel;
     T aa[3];
     ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(error.data()), aa);
@@ -296,6 +300,7 @@ class GyroRotationCost {
 
  private:
   GyroRotationIncrement m_;
+  Eigen::Matrix3d delta_;
 };
 
 // Prior on robot_from_cam from the rig file's sigmas: rotation error as the angle-axis of

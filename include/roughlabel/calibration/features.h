@@ -33,6 +33,9 @@ struct FeatureTrackerOptions {
   // falls back to the KLT position and takes a new template there.
   bool affine_refinement = true;
   AffinePatchOptions affine;
+  // A refined position further than this from the KLT one (which passed the checks above)
+  // is not used: a correlating neighbour in repetitive texture is a different point (px).
+  double affine_max_shift_px = 1.0;
   double ransac_threshold_px = 1.0;
   double ransac_confidence = 0.999;
   // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
@@ -63,7 +66,9 @@ struct FeatureTrackerStats {
   int64_t affine_failed = 0;         // ... where it failed (KLT position and a new template kept):
   int64_t affine_outside = 0;        //   the warped window left the image,
   int64_t affine_not_converged = 0;  // no convergence,
-  int64_t affine_low_ncc = 0;        //   or the patches did not correlate
+  int64_t affine_low_ncc = 0;        //   the patches did not correlate,
+  int64_t affine_far_from_klt = 0;   //   it moved beyond affine_max_shift_px of the KLT,
+  int64_t affine_no_template = 0;    //   or the feature had no template (border, no texture)
   int64_t affine_retemplated = 0;    // templates re-taken because the patch scaled too far
 };
 
