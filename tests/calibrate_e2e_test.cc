@@ -45,7 +45,7 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   ASSERT_TRUE(report.ok());
   const auto j = nlohmann::json::parse(*report);
   // Issue 7: the offset within a few ms and the rotation within a few tenths of a degree
-  // (measured: -0.07 ms and 0.18 deg from 35 ms and 2 deg; docs/calibration.md).
+  // (measured: -0.05 ms and 0.06 deg from 35 ms and 2 deg; docs/calibration.md).
   const double nominal_offset_error = std::abs(nominal->time_offset_s - truth->time_offset_s);
   const double offset_error = std::abs(c->time_offset_s - truth->time_offset_s);
   std::cout << "time offset error: coarse "
