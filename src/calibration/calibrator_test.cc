@@ -131,8 +131,8 @@ TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
 
 TEST(CalibratorTest, ABodyLeanIsNotFoldedIntoTheCameraRoll) {
   // A vehicle leaning 0.57° to one side (a load) while it turns: yaw about the leaning body's
-  // z couples into pitch (TiltIncrementCost), which is what separates the lean from the
-  // camera's roll. (A constant pitch lean would contradict the climb model: the robot frame's
+  // z couples into pitch (GyroRotationCost's exact kinematics, or TiltIncrementCost's first
+  // order), which is what separates the lean from the camera's roll. (A constant pitch lean would contradict the climb model: the robot frame's
   // x axis is along the ground, SPEC §2.)
   SyntheticOptions so;
   so.duration_s = 8.0;
