@@ -5,10 +5,91 @@
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 namespace roughlabel::calibration {
+
+namespace {
+
+enum class RefineOutcome {
+  kRefined,
+  kRefinedNewTemplate,
+  kNoTemplate,
+  kFarFromKlt,
+  kOutside,
+  kNotConverged,
+  kLowCorrelation
+};
+
+// Aligns `patch` at the KLT position `point` and moves `point` to the refined position when
+// the alignment counts (FeatureTrackerOptions::affine_refinement); otherwise keeps it and
+// takes a new template there.
+RefineOutcome RefinePosition(const cv::Mat& gray_f, const FeatureTrackerOptions& o,
+                             AffinePatch* patch, cv::Point2f* point) {
+  const Eigen::Vector2d klt(point->x, point->y);
+  const double b = o.border_px;
+  const bool aligned = patch->valid() && patch->Align(gray_f, klt);
+  const Eigen::Vector2d c = aligned ? patch->center() : klt;
+  const bool near = (c - klt).norm() <= o.affine_max_shift_px && c.x() >= b && c.y() >= b &&
+                    c.x() <= gray_f.cols - 1 - b && c.y() <= gray_f.rows - 1 - b;
+  if (aligned && near) {
+    *point = cv::Point2f(static_cast<float>(c.x()), static_cast<float>(c.y()));
+    if (!patch->NeedsNewTemplate()) return RefineOutcome::kRefined;
+    patch->Reset(gray_f, c, o.affine);
+    return RefineOutcome::kRefinedNewTemplate;
+  }
+  RefineOutcome why = RefineOutcome::kNoTemplate;
+  if (aligned) {
+    why = RefineOutcome::kFarFromKlt;
+  } else if (patch->valid()) {
+    switch (patch->last_failure()) {
+      case AlignFailure::kOutsideImage:
+        why = RefineOutcome::kOutside;
+        break;
+      case AlignFailure::kNotConverged:
+        why = RefineOutcome::kNotConverged;
+        break;
+      case AlignFailure::kLowCorrelation:
+      case AlignFailure::kNone:
+        why = RefineOutcome::kLowCorrelation;
+        break;
+    }
+  }
+  patch->Reset(gray_f, klt, o.affine);
+  return why;
+}
+
+void Count(RefineOutcome o, FeatureTrackerStats* s) {
+  switch (o) {
+    case RefineOutcome::kRefined:
+      ++s->affine_refined;
+      return;
+    case RefineOutcome::kRefinedNewTemplate:
+      ++s->affine_refined;
+      ++s->affine_retemplated;
+      return;
+    case RefineOutcome::kNoTemplate:
+      ++s->affine_no_template;
+      break;
+    case RefineOutcome::kFarFromKlt:
+      ++s->affine_far_from_klt;
+      break;
+    case RefineOutcome::kOutside:
+      ++s->affine_outside;
+      break;
+    case RefineOutcome::kNotConverged:
+      ++s->affine_not_converged;
+      break;
+    case RefineOutcome::kLowCorrelation:
+      ++s->affine_low_ncc;
+      break;
+  }
+  ++s->affine_failed;
+}
+
+}  // namespace
 
 FeatureTracker::FeatureTracker(const FeatureTrackerOptions& options) : options_(options) {}
 
@@ -91,47 +172,18 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
       }
       points.push_back(p1[i]);
       ids.push_back(kept[i]);
-      if (options_.affine_refinement) {
-        AffinePatch patch = prev_patches_[kept_index[i]];
-        const Eigen::Vector2d klt(p1[i].x, p1[i].y);
-        const float b = static_cast<float>(options_.border_px);
-        const bool aligned = patch.valid() && patch.Align(gray_f, klt);
-        const Eigen::Vector2d c = aligned ? patch.center() : klt;
-        const bool near = (c - klt).norm() <= options_.affine_max_shift_px && c.x() >= b &&
-                          c.y() >= b && c.x() <= gray.cols - 1 - b && c.y() <= gray.rows - 1 - b;
-        if (aligned && near) {
-          ++stats_.affine_refined;
-          points.back() = cv::Point2f(static_cast<float>(patch.center().x()),
-                                      static_cast<float>(patch.center().y()));
-          if (patch.NeedsNewTemplate()) {
-            ++stats_.affine_retemplated;
-            patch.Reset(gray_f, patch.center(), options_.affine);
-          }
-        } else {
-          ++stats_.affine_failed;
-          if (!patch.valid()) {
-            ++stats_.affine_no_template;
-          } else if (aligned) {
-            ++stats_.affine_far_from_klt;
-          } else {
-            switch (patch.last_failure()) {
-              case AlignFailure::kOutsideImage:
-                ++stats_.affine_outside;
-                break;
-              case AlignFailure::kNotConverged:
-                ++stats_.affine_not_converged;
-                break;
-              case AlignFailure::kLowCorrelation:
-                ++stats_.affine_low_ncc;
-                break;
-              case AlignFailure::kNone:
-                break;
-            }
-          }
-          patch.Reset(gray_f, klt, options_.affine);
+      if (options_.affine_refinement) patches.push_back(std::move(prev_patches_[kept_index[i]]));
+    }
+    if (options_.affine_refinement) {
+      // Each feature's alignment is independent of the others: in parallel, then counted in
+      // order (the same result for any thread count).
+      std::vector<RefineOutcome> outcome(points.size());
+      cv::parallel_for_(cv::Range(0, static_cast<int>(points.size())), [&](const cv::Range& r) {
+        for (int j = r.start; j < r.end; ++j) {
+          outcome[j] = RefinePosition(gray_f, options_, &patches[j], &points[j]);
         }
-        patches.push_back(std::move(patch));
-      }
+      });
+      for (RefineOutcome o : outcome) Count(o, &stats_);
     }
     stats_.tracked += static_cast<int64_t>(points.size());
   }
