@@ -5,7 +5,7 @@
 //   2. the joint solve on the real tracks, on "perfect" tracks (the same observations moved to
 //      their truth reprojections, depth to the true z) and on the real tracks cut into
 //      segments of 2-8 keyframes, each against the true rig.
-// Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only]]
+// Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only [translation_klt]]]
 //      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
 //      default 0.036 s, about what the coarse search finds on default sessions; `only`: solve
 //      only the runs whose name contains it)
@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   // Front end and keyframes as in `roughlabel calibrate` (its default options).
   FeatureTrackerOptions fo;
   fo.max_features = 250;
+  if (argc > 4 && std::string(argv[4]) == "translation_klt") fo.affine_refinement = false;
   FeatureTracker tracker(fo);
   std::vector<TrackedFrame> frames;
   const Status visit = bag->ForEachFrame(
