@@ -85,6 +85,16 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   // The odometry noise the dead-reckoning factors are weighted with, measured from the bag
   // (the simulator's default: 0.05 m/s per sample at 50 Hz).
   EXPECT_NEAR(j["odometry_speed_noise"]["sigma_mps"].get<double>(), 0.05, 0.01);
+  // ... and the gyro's (0.002 rad/s per sample; the bumps read a little high).
+  EXPECT_NEAR(j["gyro_noise"]["sigma_radps"].get<double>(), 0.002, 0.001);
+  EXPECT_TRUE(j["gyro_noise"]["used"].get<bool>());
+  // Every failed affine alignment has one reason.
+  const auto& a = j["affine_patches"];
+  EXPECT_GT(a["refined"].get<int64_t>(), 0);
+  EXPECT_EQ(a["failed"].get<int64_t>(),
+            a["outside"].get<int64_t>() + a["not_converged"].get<int64_t>() +
+                a["low_ncc"].get<int64_t>() + a["far_from_klt"].get<int64_t>() +
+                a["no_template"].get<int64_t>());
   const auto keyframes = io::ReadFile(dir + "/cal/calibration_report_keyframes.csv");
   ASSERT_TRUE(keyframes.ok()) << keyframes.status().message();
   EXPECT_EQ(keyframes->rfind("t_s,x_m,y_m,theta_rad,z_m,roll_rad,pitch_rad\n", 0), 0u);

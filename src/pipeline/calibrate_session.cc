@@ -428,10 +428,14 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   j["rejected"] = {{"klt", s.front_end.rejected_klt},
                    {"forward_backward", s.front_end.rejected_forward_backward},
                    {"ransac", s.front_end.rejected_ransac}};
-  j["affine_patches"] = {
-      {"refined", s.front_end.affine_refined}, {"failed", s.front_end.affine_failed},
-      {"outside", s.front_end.affine_outside}, {"not_converged", s.front_end.affine_not_converged},
-      {"low_ncc", s.front_end.affine_low_ncc}, {"retemplated", s.front_end.affine_retemplated}};
+  j["affine_patches"] = {{"refined", s.front_end.affine_refined},
+                         {"failed", s.front_end.affine_failed},
+                         {"outside", s.front_end.affine_outside},
+                         {"not_converged", s.front_end.affine_not_converged},
+                         {"low_ncc", s.front_end.affine_low_ncc},
+                         {"far_from_klt", s.front_end.affine_far_from_klt},
+                         {"no_template", s.front_end.affine_no_template},
+                         {"retemplated", s.front_end.affine_retemplated}};
   j["coarse_time_offset_s"] = s.coarse_time_offset_s;
   j["coarse_correlation"] = s.coarse_correlation;
   j["odometry_speed_noise"] = {{"samples", s.speed_noise.samples}, {"used", s.speed_noise_used}};
