@@ -83,11 +83,9 @@ bool AffinePatch::Align(const cv::Mat& image, const Eigen::Vector2d& initial_cen
   w.translation = initial_center_px;
   double bias = 0.0, step = 0.0;
   std::vector<float> sampled(n * n);
-  last_iterations_ = 0;
   last_failure_ = AlignFailure::kOutsideImage;
   bool converged = false;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    ++last_iterations_;
     Eigen::Matrix<double, 7, 1> b = Eigen::Matrix<double, 7, 1>::Zero();
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {

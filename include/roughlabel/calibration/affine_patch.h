@@ -51,7 +51,6 @@ class AffinePatch {
   bool valid() const { return !template_.empty(); }
   // Whether the warp's scale has left [1 / max_scale, max_scale].
   bool NeedsNewTemplate() const;
-  int last_iterations() const { return last_iterations_; }
   AlignFailure last_failure() const { return last_failure_; }
   double last_ncc() const { return last_ncc_; }
 
@@ -62,7 +61,6 @@ class AffinePatch {
   std::vector<Eigen::Matrix<float, 7, 1>> sd_;   // steepest-descent rows [∇T ∂W/∂p, 1]
   Eigen::Matrix<double, 7, 7> hessian_inverse_;  // (Σ sd sdᵀ)⁻¹
   double template_norm_ = 0.0;                   // sqrt(Σ T²)
-  int last_iterations_ = 0;
   double last_ncc_ = 0.0;
   AlignFailure last_failure_ = AlignFailure::kNone;
 };
