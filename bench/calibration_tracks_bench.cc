@@ -1,18 +1,23 @@
-// Accuracy bench of the calibration's front end on a simulated session (needs its truth/):
-//   1. KLT track error against the truth: each track is triangulated with the true camera
-//      poses (truth/frames.csv) and its observations compared with the reprojections, by the
-//      observation's age in keyframes (drift);
+// Accuracy bench of the calibration's front end on a simulated session (needs its truth/ and
+// default world options: the world is rebuilt from the seed and duration in truth/rig.yaml):
+//   1. KLT track error against the truth: each track's reference point is where the ray of
+//      its first observation meets the true surface (seen from the true camera pose of
+//      truth/frames.csv); its later observations are compared with the reference's
+//      reprojections, by the observation's age in keyframes (drift). The measured depth is
+//      compared with the true surface along each observation's own ray;
 //   2. the joint solve on the real tracks, on "perfect" tracks (the same observations moved to
-//      their truth reprojections, depth to the true z) and on the real tracks cut into
+//      the reference's reprojections, depth to its true z) and on the real tracks cut into
 //      segments of 2-8 keyframes, each against the true rig.
 // Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only [translation_klt]]]
 //      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
 //      default 0.036 s, about what the coarse search finds on default sessions; `only`: solve
 //      only the runs whose name contains it)
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -24,6 +29,7 @@
 #include "roughlabel/calibration/sensor_noise.h"
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/rig_io.h"
+#include "roughlabel/sim/simulator.h"
 
 namespace {
 
@@ -87,6 +93,51 @@ std::map<long long, Eigen::Isometry3d> ReadTruthFrames(const std::string& path, 
   return out;
 }
 
+// The seed and duration from the comment `roughlabel simulate` writes into truth/rig.yaml:
+// "... (seed N, duration D s)".
+bool ReadSimulationSeed(const std::string& rig_path, uint64_t* seed, double* duration_s) {
+  std::ifstream f(rig_path);
+  for (std::string line; std::getline(f, line);) {
+    const size_t at = line.find("(seed ");
+    unsigned long long n = 0;
+    double d = 0.0;
+    if (at != std::string::npos &&
+        std::sscanf(line.c_str() + at, "(seed %llu, duration %lf s)", &n, &d) == 2) {
+      *seed = n;
+      *duration_s = d;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Camera z where the ray through `pixel` from `world_from_cam` first meets the true surface
+// (1 cm steps from 0.3 m, then bisection to 0.01 mm); NaN if it does not within 60 m.
+double SurfaceDepth(const sim::World& world, const PinholeCamera& cam,
+                    const Eigen::Isometry3d& world_from_cam, const Eigen::Vector2d& pixel) {
+  const Eigen::Vector3d d =
+      world_from_cam.linear() *
+      Eigen::Vector3d((pixel.x() - cam.cx) / cam.fx, (pixel.y() - cam.cy) / cam.fy, 1.0);
+  const Eigen::Vector3d o = world_from_cam.translation();
+  auto gap = [&](double t) {
+    const Eigen::Vector3d p = o + t * d;
+    return p.z() - world.Height(p.x(), p.y());
+  };
+  const double step = 0.01 / d.norm();
+  double t = 0.3;
+  if (gap(t) < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  for (; t < 60.0; t += step) {
+    if (gap(t + step) >= 0.0) continue;
+    double a = t, b = t + step;
+    while (b - a > 1e-5) {
+      const double m = 0.5 * (a + b);
+      (gap(m) >= 0.0 ? a : b) = m;
+    }
+    return 0.5 * (a + b);  // t is the camera z: the ray's z component is 1
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,6 +178,18 @@ int main(int argc, char** argv) {
   for (auto& m : motion) m.t_s -= t_base;
   const DeadReckoningTable dr(motion);
   const auto truth_frames = ReadTruthFrames(dir + "/truth/frames.csv", t_base);
+  sim::SimulatorOptions sim_options;
+  if (!ReadSimulationSeed(dir + "/truth/rig.yaml", &sim_options.seed,
+                          &sim_options.drive.duration_s)) {
+    std::fprintf(stderr, "%s/truth/rig.yaml: no \"(seed N, duration D s)\" comment\n", dir.c_str());
+    return 1;
+  }
+  const auto scenario = sim::BuildScenario(sim_options);
+  if (!scenario.ok()) {
+    std::fprintf(stderr, "%s\n", scenario.status().message().c_str());
+    return 1;
+  }
+  const sim::World& world = scenario->world;
 
   // Front end and keyframes as in `roughlabel calibrate` (its default options).
   FeatureTrackerOptions fo;
@@ -181,18 +244,18 @@ int main(int argc, char** argv) {
   std::map<int, std::array<double, 3>> by_age;  // sum |e|, count > 2 px, count
   for (size_t t = 0; t < problem.tracks.size(); ++t) {
     const auto& obs = problem.tracks[t].observations;
-    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    for (const auto& o : obs) {  // least-squares intersection of the viewing rays
-      const Eigen::Isometry3d& T = world_from_cam[o.keyframe];
-      const Eigen::Vector3d d = (T.linear() * Eigen::Vector3d((o.pixel.x() - cam.cx) / cam.fx,
-                                                              (o.pixel.y() - cam.cy) / cam.fy, 1.0))
-                                    .normalized();
-      const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - d * d.transpose();
-      a += p;
-      b += p * T.translation();
+    // The reference point: the first observation's ray on the true surface.
+    const Eigen::Isometry3d& T0 = world_from_cam[obs.front().keyframe];
+    const double z0 = SurfaceDepth(world, cam, T0, obs.front().pixel);
+    if (!std::isfinite(z0)) {
+      perfect.tracks[t].observations.clear();
+      perfect_pixels.tracks[t].observations.clear();
+      perfect_noisy.tracks[t].observations.clear();
+      continue;
     }
-    const Eigen::Vector3d x = a.ldlt().solve(b);
+    const Eigen::Vector3d x =
+        T0 * (z0 * Eigen::Vector3d((obs.front().pixel.x() - cam.cx) / cam.fx,
+                                   (obs.front().pixel.y() - cam.cy) / cam.fy, 1.0));
     std::vector<TrackObservation> kept, kept_measured_depth, kept_noisy;
     for (const auto& o : obs) {
       const Eigen::Vector3d pc = world_from_cam[o.keyframe].inverse() * x;
@@ -213,9 +276,12 @@ int main(int argc, char** argv) {
       // The simulator's stereo noise (sim::DepthNoiseOptions: 0.15 px disparity, 0.21 m
       // baseline) drawn afresh, unbiased by construction.
       if (std::isfinite(o.depth_m)) {  // the measured depth against the true z, by range
-        auto& d = depth_error[std::min(static_cast<int>(pc.z() / 5.0), 4)];
-        d[0] += (o.depth_m - pc.z()) / pc.z();
-        d[1] += 1;
+        const double z = SurfaceDepth(world, cam, world_from_cam[o.keyframe], o.pixel);
+        if (std::isfinite(z)) {
+          auto& d = depth_error[std::min(static_cast<int>(z / 5.0), 4)];
+          d[0] += (o.depth_m - z) / z;
+          d[1] += 1;
+        }
       }
       TrackObservation n = q;
       if (std::isfinite(n.depth_m)) {
@@ -237,6 +303,12 @@ int main(int argc, char** argv) {
     perfect.tracks[t].observations = kept;
     perfect_pixels.tracks[t].observations = kept_measured_depth;
     perfect_noisy.tracks[t].observations = kept_noisy;
+  }
+  for (CalibrationProblem* p : {&perfect, &perfect_pixels, &perfect_noisy}) {
+    auto& tracks = p->tracks;  // drop the tracks whose reference missed or lost its rays
+    tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
+                                [](const auto& tr) { return tr.observations.size() < 2; }),
+                 tracks.end());
   }
   std::printf("%zu tracks in >= 2 of %zu keyframes; error against the truth by age:\n",
               problem.tracks.size(), kf.size());
