@@ -49,6 +49,18 @@ DEFINE_double(calib_gyro_rate_sigma_radps, 0.0003,
               "(rad/s).");
 DEFINE_double(calib_gyro_min_sigma_rad, 0.00002,
               "calibrate: floor of the gyro rotation factors' sigma (rad).");
+DEFINE_bool(calib_accelerometer, false,
+            "calibrate: add the accelerometer factor (IMU preintegration between keyframes, "
+            "per-keyframe IMU velocities, a constant accelerometer bias; needs "
+            "--calib_body_tilt).");
+DEFINE_double(calib_accel_noise_density, 0.002,
+              "calibrate: accelerometer white noise (m/s^2 per sqrt(Hz)).");
+DEFINE_double(calib_accel_bias_rate_sigma_mps2, 0.002,
+              "calibrate: slowly varying accelerometer error (bias drift) in the accelerometer "
+              "factors (m/s^2).");
+DEFINE_double(calib_accel_bias_sigma_mps2, 0.1,
+              "calibrate: zero-mean prior on each axis of the accelerometer bias (m/s^2).");
+DEFINE_double(calib_gravity_mps2, 9.81, "calibrate: local gravity (m/s^2).");
 DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
               "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
               "noise measured from the bag (m/s).");
@@ -140,6 +152,11 @@ int RunCalibrate(const Args& args) {
   o.solver.gyro_rotation_factor = FLAGS_calib_gyro_rotation;
   o.solver.gyro_rate_sigma_radps = FLAGS_calib_gyro_rate_sigma_radps;
   o.solver.gyro_min_sigma_rad = FLAGS_calib_gyro_min_sigma_rad;
+  o.solver.accelerometer_factor = FLAGS_calib_accelerometer;
+  o.solver.accel_noise_density = FLAGS_calib_accel_noise_density;
+  o.solver.accel_bias_rate_sigma_mps2 = FLAGS_calib_accel_bias_rate_sigma_mps2;
+  o.solver.accel_bias_sigma_mps2 = FLAGS_calib_accel_bias_sigma_mps2;
+  o.solver.gravity_mps2 = FLAGS_calib_gravity_mps2;
   o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
   o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;

@@ -8,10 +8,12 @@
 //   2. the joint solve on the real tracks, on "perfect" tracks (the same observations moved to
 //      the reference's reprojections, depth to its true z) and on the real tracks cut into
 //      segments of 2-8 keyframes, each against the true rig.
-// Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only [translation_klt]]]
+// Run: build/bench/calibration_tracks_bench S [coarse_offset_s [only [modes]]]
 //      (S from `roughlabel simulate --out S`; the offset where the keyframe poses live,
 //      default 0.036 s, about what the coarse search finds on default sessions; `only`: solve
-//      only the runs whose name contains it)
+//      only the runs whose name contains it; modes: comma-separated, "translation_klt" for
+//      the front end without the affine refinement, "accelerometer" for the solve with the
+//      accelerometer factor)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -194,7 +196,8 @@ int main(int argc, char** argv) {
   // Front end and keyframes as in `roughlabel calibrate` (its default options).
   FeatureTrackerOptions fo;
   fo.max_features = 250;
-  if (argc > 4 && std::string(argv[4]) == "translation_klt") fo.affine_refinement = false;
+  const std::string modes = argc > 4 ? argv[4] : "";
+  if (modes.find("translation_klt") != std::string::npos) fo.affine_refinement = false;
   FeatureTracker tracker(fo);
   std::vector<TrackedFrame> frames;
   const Status visit = bag->ForEachFrame(
@@ -327,6 +330,7 @@ int main(int argc, char** argv) {
   // 2. The joint solve.
   CalibrationOptions co;
   co.num_threads = 2;
+  co.accelerometer_factor = modes.find("accelerometer") != std::string::npos;
   Run(
       "real tracks, no length limit", [&] { return Calibrate(problem, co); }, truth);
   Run(

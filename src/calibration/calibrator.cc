@@ -11,6 +11,8 @@
 #include <memory>
 #include <sstream>
 
+#include "roughlabel/calibration/inertial_cost.h"
+#include "roughlabel/calibration/preintegration.h"
 #include "roughlabel/calibration/sensor_noise.h"
 
 namespace roughlabel::calibration {
@@ -80,10 +82,18 @@ double Seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
-}  // namespace
+// Initial values for a second pass (Calibrate's re-anchoring): the first pass's estimates,
+// carried to the keyframe variables' new times.
+struct WarmStart {
+  Eigen::Isometry3d robot_from_cam = Eigen::Isometry3d::Identity();
+  std::vector<std::array<double, 3>> poses, tilts, velocities;
+  std::array<double, 2> motion = {1.0, 0.0}, tilt_bias = {0.0, 0.0};
+  std::array<double, 3> accel_bias = {0.0, 0.0, 0.0};
+};
 
-StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
-                                      const CalibrationOptions& options) {
+StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
+                                          const CalibrationOptions& options,
+                                          const WarmStart* warm) {
   const int num_kf = static_cast<int>(problem.keyframe_stamps_s.size());
   if (num_kf < 3) {
     return Status::Error("calibration needs at least 3 keyframes, got " + std::to_string(num_kf) +
@@ -98,6 +108,11 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                            " is not after keyframe " + std::to_string(k - 1) +
                            " (duplicate or out-of-order image stamps?)");
     }
+  }
+  if (options.accelerometer_factor && !options.estimate_body_tilt) {
+    return Status::Error(
+        "the accelerometer factor needs the body-tilt model (--calib_body_tilt): the "
+        "accelerometer measures gravity in the tilted body frame");
   }
   if (!(problem.camera.fx > 0 && problem.camera.fy > 0)) {
     return Status::Error("calibration needs camera intrinsics (fx, fy > 0)");
@@ -116,19 +131,38 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     const PathSample p = dr.PoseAt(kf_time[k]);
     poses[k] = {p.x_m, p.y_m, p.theta_rad};
   }
+  // The rig prior's mean (the rig file's) and the initial value (the same, or a first pass's).
   const Eigen::Isometry3d robot_from_cam0 = rig0.cam_from_robot.inverse();
   const Eigen::Quaterniond q0(robot_from_cam0.rotation());
-  std::array<double, 7> rig = {q0.x(),
-                               q0.y(),
-                               q0.z(),
-                               q0.w(),
-                               robot_from_cam0.translation().x(),
-                               robot_from_cam0.translation().y(),
-                               robot_from_cam0.translation().z()};
+  const Eigen::Isometry3d robot_from_cam_init = warm ? warm->robot_from_cam : robot_from_cam0;
+  const Eigen::Quaterniond q_init(robot_from_cam_init.rotation());
+  std::array<double, 7> rig = {q_init.x(),
+                               q_init.y(),
+                               q_init.z(),
+                               q_init.w(),
+                               robot_from_cam_init.translation().x(),
+                               robot_from_cam_init.translation().y(),
+                               robot_from_cam_init.translation().z()};
   double offset = offset0;
   std::array<double, 2> motion = {1.0, 0.0};
   std::vector<std::array<double, 3>> tilts(num_kf, {0.0, 0.0, 0.0});  // z, roll, pitch
   std::array<double, 2> tilt_bias = {0.0, 0.0};
+  // IMU velocities (accelerometer factor), initialised along the dead-reckoned heading.
+  std::vector<std::array<double, 3>> velocities(num_kf);
+  for (int k = 0; k < num_kf; ++k) {
+    const double v = dr.MotionAt(kf_time[k]).speed_mps;
+    velocities[k] = {v * std::cos(poses[k][2]), v * std::sin(poses[k][2]), 0.0};
+  }
+  std::array<double, 3> accel_bias = {0.0, 0.0, 0.0};
+  if (warm != nullptr) {
+    CHECK_EQ(warm->poses.size(), poses.size());
+    poses = warm->poses;
+    tilts = warm->tilts;
+    if (!warm->velocities.empty()) velocities = warm->velocities;
+    motion = warm->motion;
+    tilt_bias = warm->tilt_bias;
+    accel_bias = warm->accel_bias;
+  }
 
   const PinholeCamera& cam = problem.camera;
   std::vector<std::array<double, 3>> landmarks;
@@ -152,11 +186,12 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     const double z = first->depth_m;
     const Eigen::Vector3d pc((first->pixel.x() - cam.cx - cam.tx) / cam.fx * z,
                              (first->pixel.y() - cam.cy - cam.ty) / cam.fy * z, z);
-    const Eigen::Vector3d pr = robot_from_cam0 * pc;
+    const Eigen::Vector3d pr = robot_from_cam_init * pc;
     const auto& pose = poses[first->keyframe];
-    const double c = std::cos(pose[2]), s = std::sin(pose[2]);
-    landmarks.push_back(
-        {pose[0] + c * pr.x() - s * pr.y(), pose[1] + s * pr.x() + c * pr.y(), pr.z()});
+    const auto& tilt = tilts[first->keyframe];
+    const Eigen::Vector3d pw =
+        BodyAttitude(pose.data(), tilt.data()) * pr + Eigen::Vector3d(pose[0], pose[1], tilt[0]);
+    landmarks.push_back({pw.x(), pw.y(), pw.z()});
     landmark_track.push_back(static_cast<int>(t));
   }
   if (landmarks.empty()) {
@@ -283,6 +318,29 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     tilt.sigma_height_m = options.height_sigma_m + options.height_sigma_per_m * std::abs(inc.dx_m);
     pb.AddResidualBlock(TiltIncrementCost::Create(tilt), nullptr, tilts[k].data(),
                         tilts[k + 1].data(), tilt_bias.data());
+    if (options.accelerometer_factor) {
+      InertialIncrement in;
+      in.preintegration = PreintegrateImu(dr, kf_time[k], kf_time[k + 1]);
+      in.imu_position_robot = rig0.imu_from_robot.inverse().translation();
+      in.gravity_mps2 = options.gravity_mps2;
+      const double dt = inc.dt_s, q = options.accel_noise_density;
+      const double drift = options.accel_bias_rate_sigma_mps2;
+      in.sigma_velocity_mps =
+          IntegratedNoiseSigma(q, drift, dt, options.accel_min_sigma_velocity_mps);
+      in.sigma_position_m =
+          std::max(options.accel_min_sigma_position_m,
+                   std::hypot(q * std::pow(dt, 1.5) / std::sqrt(3.0), 0.5 * drift * dt * dt));
+      pb.AddResidualBlock(InertialCost::Create(in), nullptr, poses[k].data(), tilts[k].data(),
+                          velocities[k].data(), poses[k + 1].data(), tilts[k + 1].data(),
+                          velocities[k + 1].data(), accel_bias.data(), tilt_bias.data(),
+                          motion.data());
+    }
+  }
+  if (options.accelerometer_factor) {
+    pb.AddResidualBlock(
+        VectorPriorCost<3>::Create(Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d::Constant(options.accel_bias_sigma_mps2)),
+        nullptr, accel_bias.data());
   }
   // Gyro-bias priors: at rest, or the options' zero-mean ones.
   Eigen::Vector3d bias_mean = Eigen::Vector3d::Zero();
@@ -300,13 +358,14 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   // Body tilt: a weak level prior on each keyframe (the tilt gauge, see CalibrationOptions),
   // the height gauge at the first keyframe.
   if (options.estimate_body_tilt) {
+    const double level_sigma = options.accelerometer_factor ? options.inertial_tilt_prior_sigma_rad
+                                                            : options.tilt_prior_sigma_rad;
     for (int k = 0; k < num_kf; ++k) {
       // Only the first keyframe's height is held (1e-4 m); the others are left to the data.
       const double sigma_z = k == 0 ? 1e-4 : 1e6;
       pb.AddResidualBlock(
-          VectorPriorCost<3>::Create(
-              Eigen::Vector3d::Zero(),
-              Eigen::Vector3d(sigma_z, options.tilt_prior_sigma_rad, options.tilt_prior_sigma_rad)),
+          VectorPriorCost<3>::Create(Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(sigma_z, level_sigma, level_sigma)),
           nullptr, tilts[k].data());
     }
     pb.AddResidualBlock(VectorPriorCost<2>::Create(bias_mean.head<2>(), bias_sigma.head<2>()),
@@ -366,6 +425,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   for (auto& p : poses) ordering->AddElementToGroup(p.data(), 1);
   for (auto& z : tilts) ordering->AddElementToGroup(z.data(), 1);
   ordering->AddElementToGroup(tilt_bias.data(), 1);
+  if (options.accelerometer_factor) {
+    for (auto& v : velocities) ordering->AddElementToGroup(v.data(), 1);
+    ordering->AddElementToGroup(accel_bias.data(), 1);
+  }
   ordering->AddElementToGroup(rig.data(), 1);
   ordering->AddElementToGroup(&offset, 1);
   ordering->AddElementToGroup(motion.data(), 1);
@@ -451,6 +514,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     result.keyframe_tilts.emplace_back(tilts[k][0], tilts[k][1], tilts[k][2]);
   }
   result.tilt_bias_radps = Eigen::Vector2d(tilt_bias[0], tilt_bias[1]);
+  if (options.accelerometer_factor) {
+    result.accel_bias_mps2 = Eigen::Vector3d(accel_bias[0], accel_bias[1], accel_bias[2]);
+    for (const auto& v : velocities) result.keyframe_velocities_mps.emplace_back(v[0], v[1], v[2]);
+  }
 
   // --- Uncertainty and observability. ---
   const Eigen::AngleAxisd change(q.normalized() * q0.conjugate());
@@ -526,6 +593,64 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     }
   }
   return result;
+}
+
+}  // namespace
+
+StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
+                                      const CalibrationOptions& options) {
+  auto first = CalibrateOnce(problem, options, nullptr);
+  if (!first.ok()) return first;
+  const double offset0 = problem.initial_rig.time_offset_s;
+  const double shift = first->time_offset_s - offset0;
+  if (!(options.reanchor_threshold_s > 0.0) || std::abs(shift) <= options.reanchor_threshold_s) {
+    return first;
+  }
+  // Re-anchor: the keyframe variables move to stamp + the estimated offset, so that a frame's
+  // pose is no longer carried over the coarse search's error by the within-interval model
+  // (planar dead reckoning, first-order tilt, a climb along the pitch). The first pass's
+  // estimates, carried to the new times the same way, start the second; the priors stay.
+  const CalibrationResult& r = *first;
+  const DeadReckoningTable dr(problem.motion);
+  WarmStart warm;
+  warm.robot_from_cam = r.cam_from_robot.inverse();
+  warm.motion = {r.speed_scale, r.gyro_bias_radps};
+  warm.tilt_bias = {r.tilt_bias_radps.x(), r.tilt_bias_radps.y()};
+  warm.accel_bias = {r.accel_bias_mps2.x(), r.accel_bias_mps2.y(), r.accel_bias_mps2.z()};
+  for (size_t k = 0; k < r.keyframe_poses.size(); ++k) {
+    const PathSample& p = r.keyframe_poses[k];
+    const double t1 = problem.keyframe_stamps_s[k] + first->time_offset_s;
+    const PathSample a = dr.PoseAt(p.t_s), b = dr.PoseAt(t1);
+    double dx, dy, dth;
+    RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &dx, &dy, &dth);
+    std::array<double, 3> pose;
+    ComposePose(p.x_m, p.y_m, p.theta_rad, r.speed_scale * dx, r.speed_scale * dy,
+                dth - r.gyro_bias_radps * (t1 - p.t_s), &pose[0], &pose[1], &pose[2]);
+    warm.poses.push_back(pose);
+    const Eigen::Vector3d& tilt = r.keyframe_tilts[k];
+    const Eigen::Vector3d w =
+        dr.GyroIntegral(std::min(p.t_s, t1), std::max(p.t_s, t1)) * (t1 >= p.t_s ? 1.0 : -1.0);
+    double z = tilt.x() - tilt.z() * r.speed_scale * dx;
+    if (!r.keyframe_velocities_mps.empty()) {
+      z = tilt.x() + r.keyframe_velocities_mps[k].z() * (t1 - p.t_s);
+      warm.velocities.push_back({r.keyframe_velocities_mps[k].x(), r.keyframe_velocities_mps[k].y(),
+                                 r.keyframe_velocities_mps[k].z()});
+    }
+    warm.tilts.push_back(
+        {z, tilt.y() + w.x() + tilt.z() * w.z(), tilt.z() + w.y() - tilt.y() * w.z()});
+  }
+  CalibrationProblem second = problem;
+  second.initial_rig.time_offset_s = first->time_offset_s;
+  if (std::isnan(second.prior_time_offset_s)) second.prior_time_offset_s = offset0;
+  auto out = CalibrateOnce(second, options, &warm);
+  if (!out.ok()) return out;
+  out->reanchored = true;
+  out->first_pass_time_offset_s = first->time_offset_s;
+  out->initial_reprojection_rms_px = r.initial_reprojection_rms_px;
+  out->initial_depth_rms_m = r.initial_depth_rms_m;
+  out->iterations += r.iterations;
+  out->solve_time_s += r.solve_time_s;
+  return out;
 }
 
 Path CorrectedTrajectory(const std::vector<MotionSample>& motion, const Path& keyframe_poses,

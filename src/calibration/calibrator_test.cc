@@ -39,6 +39,7 @@ CalibrationOptions NoiseFreeOptions() {
   o.max_iterations = 40;
   o.speed_scale_sigma = 1e3;
   o.gyro_bias_sigma_radps = 1e3;
+  o.reanchor_threshold_s = 0.0;  // one pass: the synthetic truth is exact from any offset
   return o;
 }
 void WidenPriors(SyntheticSession* s) { s->problem.initial_rig.sigmas = {1e3, 1e3, 1e3}; }
@@ -132,8 +133,8 @@ TEST(CalibratorTest, BodyRollAndPitchAreModelledNotFoldedIntoTheOffset) {
 TEST(CalibratorTest, ABodyLeanIsNotFoldedIntoTheCameraRoll) {
   // A vehicle leaning 0.57° to one side (a load) while it turns: yaw about the leaning body's
   // z couples into pitch (GyroRotationCost's exact kinematics, or TiltIncrementCost's first
-  // order), which is what separates the lean from the camera's roll. (A constant pitch lean would contradict the climb model: the robot frame's
-  // x axis is along the ground, SPEC §2.)
+  // order), which is what separates the lean from the camera's roll. (A constant pitch lean would
+  // contradict the climb model: the robot frame's x axis is along the ground, SPEC §2.)
   SyntheticOptions so;
   so.duration_s = 8.0;
   so.num_landmarks = 300;
@@ -154,6 +155,81 @@ TEST(CalibratorTest, ABodyLeanIsNotFoldedIntoTheCameraRoll) {
   std::cout << "lean 0.57 deg: rotation error " << rot_deg << " deg; held level: " << level_deg
             << " deg\n";
   EXPECT_GT(level_deg, 0.3);
+}
+
+TEST(CalibratorTest, AccelerometerFactorKeepsTheNoiseFreeTruthOnceReanchored) {
+  // The synthetic specific force is exact; the dead-reckoned truth it is compared with is the
+  // trapezoid integral of the speed at 200 Hz (at the truth the factor's residuals are below
+  // 0.003 sigma). A frame's pose is carried from its keyframe variable's time (stamp + the
+  // initial offset, here 10 ms early) to its own by a climb along the pitch, which the
+  // synthetic body, pitching on flat ground, does not do; the accelerometer pins the heights,
+  // so one pass puts that into the rig, and the re-anchored second pass removes it.
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.body_tilt_amplitude_rad = 0.026;
+  so.speed_scale = 1.03;
+  so.initial_time_offset_s = 0.020;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  o.accelerometer_factor = true;
+  const auto one_pass = Calibrate(s.problem, o);
+  o.reanchor_threshold_s = 0.0005;
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok() && one_pass.ok());
+  const auto position_error = [&](const CalibrationResult& x) {
+    return (CameraPosition(x.cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm();
+  };
+  std::cout << "camera position error: one pass " << position_error(*one_pass) << " m, re-anchored "
+            << position_error(*r) << " m\n";
+  EXPECT_FALSE(one_pass->reanchored);
+  EXPECT_GT(position_error(*one_pass), 3e-3);
+  EXPECT_TRUE(r->reanchored);
+  EXPECT_NEAR(r->first_pass_time_offset_s, one_pass->time_offset_s, 1e-9);
+  EXPECT_LT(RotationErrorDeg(r->cam_from_robot, s.truth.cam_from_robot), 0.005);
+  EXPECT_LT(position_error(*r), 1e-3);
+  EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-4);
+  EXPECT_NEAR(r->speed_scale, 1.03, 1e-4);
+  EXPECT_LT(r->accel_bias_mps2.norm(), 1e-3);
+  ASSERT_EQ(r->keyframe_velocities_mps.size(), s.truth_poses_at_keyframes.size());
+  EXPECT_LT(r->final_reprojection_rms_px, 0.01);
+  // Without the body-tilt model there is no attitude for the accelerometer: a clear error.
+  o.estimate_body_tilt = false;
+  EXPECT_FALSE(Calibrate(s.problem, o).ok());
+}
+
+TEST(CalibratorTest, AccelerometerFactorTightensTheLeverArm) {
+  // With noisy pixels and only the dead reckoning's slow 0.01 m/s term the camera's lateral
+  // offset y is seen through the forward speed in turns; the accelerometer adds the camera's
+  // acceleration (ω̇ × r, ω² r) and tightens it.
+  SyntheticOptions so;
+  so.duration_s = 8.0;
+  so.num_landmarks = 300;
+  so.body_tilt_amplitude_rad = 0.026;
+  so.pixel_noise_px = 0.5;
+  so.initial_time_offset_s = 0.0295;  // as the coarse search would start it
+  SyntheticSession s = MakeSyntheticSession(so);
+  CalibrationOptions o;
+  o.num_threads = 2;
+  o.reanchor_threshold_s = 0.0;
+  const auto without = Calibrate(s.problem, o);
+  o.accelerometer_factor = true;
+  const auto with = Calibrate(s.problem, o);
+  ASSERT_TRUE(without.ok() && with.ok());
+  const double sigma_without = Param(*without, "camera_y_m").posterior_sigma;
+  const double sigma_with = Param(*with, "camera_y_m").posterior_sigma;
+  std::cout << "camera y sigma without the accelerometer " << sigma_without << " m, with it "
+            << sigma_with << " m; errors "
+            << CameraPosition(without->cam_from_robot).y() -
+                   CameraPosition(s.truth.cam_from_robot).y()
+            << " / "
+            << CameraPosition(with->cam_from_robot).y() - CameraPosition(s.truth.cam_from_robot).y()
+            << " m\n";
+  EXPECT_LT(sigma_with, 0.7 * sigma_without);
+  EXPECT_LT(std::abs(CameraPosition(with->cam_from_robot).y() -
+                     CameraPosition(s.truth.cam_from_robot).y()),
+            3.0 * sigma_with);
 }
 
 TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedWithIt) {

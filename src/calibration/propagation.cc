@@ -15,6 +15,7 @@ DeadReckoningTable::DeadReckoningTable(const std::vector<MotionSample>& motion) 
     m.yaw_rate_radps = 0.5 * (a.yaw_rate_radps + b.yaw_rate_radps);
     m.roll_rate_radps = 0.5 * (a.roll_rate_radps + b.roll_rate_radps);
     m.pitch_rate_radps = 0.5 * (a.pitch_rate_radps + b.pitch_rate_radps);
+    m.specific_force_mps2 = 0.5 * (a.specific_force_mps2 + b.specific_force_mps2);
   }
   poses_.reserve(motion.size());
   gyro_integral_.reserve(motion.size());
@@ -116,6 +117,7 @@ std::vector<MotionSample> MotionFromSensors(const std::vector<ImuSample>& imu,
     m.roll_rate_radps = w.x();
     m.pitch_rate_radps = w.y();
     m.yaw_rate_radps = w.z();
+    m.specific_force_mps2 = robot_from_imu_rotation * s.accel_mps2;
     if (!speed.empty()) {
       while (j + 1 < speed.size() && speed[j + 1].t_s <= s.t_s) ++j;
       if (s.t_s <= speed.front().t_s) {

@@ -6,6 +6,8 @@
 namespace roughlabel::calibration {
 namespace {
 
+constexpr double kGravity = 9.81;  // m/s², as CalibrationOptions::gravity_mps2
+
 // Deterministic uniform / normal from mt19937_64 (no std::*_distribution: byte-stable).
 class Rng {
  public:
@@ -93,6 +95,23 @@ SyntheticSession MakeSyntheticSession(const SyntheticOptions& o) {
   }
   s.true_motion = truth_motion;
   const DeadReckoningTable truth_dr(truth_motion);
+  // The accelerometer's specific force R^T (a - g) of the planar drive (z = 0): the
+  // acceleration along the heading and the centripetal v θ̇ across it.
+  for (size_t i = 0; i < measured.size(); ++i) {
+    const double t = i / o.imu_rate_hz;
+    const double v = truth_motion[i].speed_mps, w = truth_motion[i].yaw_rate_radps;
+    const double v_dot = o.constant_motion ? 0.0 : 2.0 * 0.7 * std::cos(0.7 * t + ph1);
+    const double theta = truth_dr.PoseAt(truth_motion[i].t_s).theta_rad;
+    const Eigen::Vector3d a(v_dot * std::cos(theta) - v * w * std::sin(theta),
+                            v_dot * std::sin(theta) + v * w * std::cos(theta), 0.0);
+    double roll, pitch, unused_rate;
+    tilt_at(truth_motion[i].t_s, &roll, &pitch, &unused_rate, &unused_rate);
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    measured[i].specific_force_mps2 = r.transpose() * (a - Eigen::Vector3d(0, 0, -kGravity));
+  }
 
   // Landmarks ahead of the path: on the ground (z = -h, bumps) and some above it.
   const double h = s.truth.path_height_m;

@@ -64,6 +64,25 @@ Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
   if (!(o.solver.dr_min_sigma_rad > 0.0)) return bad("--calib_dr_min_sigma_rad must be > 0");
   if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("--calib_tilt_min_sigma_rad must be > 0");
   if (!(o.solver.gyro_min_sigma_rad > 0.0)) return bad("--calib_gyro_min_sigma_rad must be > 0");
+  if (o.solver.accelerometer_factor) {
+    if (!o.solver.estimate_body_tilt) {
+      return bad(
+          "--calib_accelerometer needs --calib_body_tilt (gravity is measured in the "
+          "tilted body frame)");
+    }
+    if (!(o.solver.accel_noise_density > 0.0)) {
+      return bad("--calib_accel_noise_density must be > 0");
+    }
+    if (!(o.solver.accel_bias_rate_sigma_mps2 >= 0.0)) {
+      return bad("--calib_accel_bias_rate_sigma_mps2 must be >= 0");
+    }
+    if (!(o.solver.accel_bias_sigma_mps2 > 0.0)) {
+      return bad("--calib_accel_bias_sigma_mps2 must be > 0");
+    }
+    if (!(o.solver.gravity_mps2 > 9.7 && o.solver.gravity_mps2 < 9.9)) {
+      return bad("--calib_gravity_mps2 must be Earth's (9.7-9.9 m/s^2)");
+    }
+  }
   if (!(o.solver.gyro_rate_sigma_radps >= 0.0)) {
     return bad("--calib_gyro_rate_sigma_radps must be >= 0");
   }
@@ -383,10 +402,19 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << r.final_depth_rms_m << " m\n"
     << "  solver         " << r.iterations << " iterations, " << r.solve_time_s << " s; "
     << r.termination << "\n"
+    << (r.reanchored ? "  re-anchored    keyframe variables moved from the coarse offset to " +
+                           Num(r.first_pass_time_offset_s * 1e3, 6) +
+                           " ms and solved again (iterations and time: both passes)\n"
+                     : std::string())
     << "  covariance     " << r.covariance_message << " (" << r.covariance_time_s << " s)\n"
     << "  time offset    " << r.time_offset_s * 1e3 << " ms (nominal "
     << s.initial_rig.time_offset_s * 1e3 << " ms)\n"
     << "  speed scale    " << r.speed_scale << ", gyro bias " << r.gyro_bias_radps << " rad/s\n"
+    << (r.keyframe_velocities_mps.empty()
+            ? std::string()
+            : "  accel bias     " + Num(r.accel_bias_mps2.x(), 4) + " " +
+                  Num(r.accel_bias_mps2.y(), 4) + " " + Num(r.accel_bias_mps2.z(), 4) +
+                  " m/s^2 (robot axes; accelerometer factor on)\n")
     << "  odometry noise "
     << (s.speed_noise.samples == 0 ? std::string("not measurable (too few moving samples)")
                                    : Num(s.speed_noise.sigma, 4) + " m/s per sample at " +
@@ -464,6 +492,12 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   j["time_offset_s"] = r.time_offset_s;
   j["speed_scale"] = r.speed_scale;
   j["gyro_bias_radps"] = r.gyro_bias_radps;
+  j["accelerometer_factor"] = !r.keyframe_velocities_mps.empty();
+  j["reanchored"] = r.reanchored;
+  if (r.reanchored) j["first_pass_time_offset_s"] = r.first_pass_time_offset_s;
+  if (!r.keyframe_velocities_mps.empty()) {
+    j["accel_bias_mps2"] = {r.accel_bias_mps2.x(), r.accel_bias_mps2.y(), r.accel_bias_mps2.z()};
+  }
   std::vector<double> cfr;
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) cfr.push_back(r.cam_from_robot.matrix()(i, k));

@@ -114,6 +114,29 @@ struct CalibrationOptions {
   double rest_margin_s = 0.3;  // ... for this long before and after the sample
   int rest_min_samples = 100;
   double rest_bias_min_sigma_radps = 0.0003;
+  // Accelerometer factor (inertial_cost.h; needs estimate_body_tilt): per-keyframe IMU
+  // velocities and a session-constant accelerometer bias, with the IMU's velocity and
+  // position increments between keyframes from preintegration. Over dt the velocity sigma is
+  // IntegratedNoiseSigma(accel_noise_density, accel_bias_rate_sigma_mps2, dt, min) and the
+  // position sigma hypot(q dt^1.5 / √3, σ_b dt² / 2) (white noise integrated twice, a bias
+  // drift over the interval). With it, gravity levels the dead-reckoning frame and the level
+  // prior on each keyframe's roll and pitch is loosened to inertial_tilt_prior_sigma_rad.
+  bool accelerometer_factor = false;
+  double accel_noise_density = 0.002;         // m/s² per √Hz (m/s^1.5), white noise
+  double accel_bias_rate_sigma_mps2 = 0.002;  // the bias drifting from its constant estimate
+  double accel_min_sigma_velocity_mps = 1e-4;
+  double accel_min_sigma_position_m = 1e-5;
+  double accel_bias_sigma_mps2 = 0.1;  // zero-mean prior on each axis
+  double gravity_mps2 = 9.81;
+  double inertial_tilt_prior_sigma_rad = 1.0;
+  // Re-anchoring: when the solved offset differs from the initial one (the coarse search's)
+  // by more than this, the problem is solved again with the keyframe variables at stamp + the
+  // solved offset, started from the first pass's estimates (0: one pass). A frame's pose is
+  // carried from its keyframe variable's time to its own by a within-interval model (planar
+  // dead reckoning, first-order tilt, a climb along the pitch), which errs with the distance
+  // driven in between; with the accelerometer's tight increments a coarse offset 8 ms off
+  // put 2 cm into camera x (seed 5, docs/calibration.md).
+  double reanchor_threshold_s = 0.0005;
   bool use_ground_plane = false;
   double ground_normal_sigma = 0.01;
   double ground_distance_sigma_m = 0.02;
@@ -148,8 +171,15 @@ struct CalibrationResult {
   Path keyframe_poses;
   std::vector<Eigen::Vector3d> keyframe_tilts;  // (z m, roll rad, pitch rad) per keyframe
   Eigen::Vector2d tilt_bias_radps = Eigen::Vector2d::Zero();
+  // With the accelerometer factor: its bias (robot axes) and the IMU velocity per keyframe.
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> keyframe_velocities_mps;
   int rest_samples = 0;  // IMU samples at rest behind the gyro-bias priors (0: none used)
   std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...
+  // Whether the result is a re-anchored second pass (CalibrationOptions::reanchor_threshold_s)
+  // and the first pass's offset. Iterations and solve time are the two passes' sums.
+  bool reanchored = false;
+  double first_pass_time_offset_s = std::numeric_limits<double>::quiet_NaN();
   bool covariance_ok = false;
   std::string covariance_message;
   // Summary, Ceres-style.

@@ -27,6 +27,9 @@ struct MotionSample {
   double yaw_rate_radps = 0.0;
   double roll_rate_radps = 0.0;
   double pitch_rate_radps = 0.0;
+  // Specific force at the IMU in robot axes (R_robot_from_imu * accel, gravity included):
+  // the accelerometer factor's preintegration (calibration/preintegration.h) reads it.
+  Eigen::Vector3d specific_force_mps2 = Eigen::Vector3d::Zero();
 };
 
 // The value of a double or a Ceres Jet (its scalar part).
@@ -76,6 +79,10 @@ class DeadReckoningTable {
   }
   // The speed and rates that drive the interval containing t (mean of its two samples).
   const MotionSample& MotionAt(double t_s) const { return interval_[IntervalIndex(t_s)]; }
+  // Interval i = [t_i, t_{i+1}] (0 <= i < number of samples - 1) and its driving means.
+  const MotionSample& Interval(int i) const { return interval_[i]; }
+  double IntervalStart(int i) const { return poses_[i].t_s; }
+  double IntervalEnd(int i) const { return poses_[i + 1].t_s; }
 
   // ∫ω dt (robot-frame roll, pitch, yaw rate) from the first sample to time t, piecewise
   // linear like PoseAt, so a Jet time carries d/dt = ω into the Jacobians.

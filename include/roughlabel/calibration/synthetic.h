@@ -1,5 +1,6 @@
 // A synthetic calibration problem with a known answer, for tests and benchmarks: a planar
-// drive with turns and speed changes, landmarks on and above the ground, observations
+// drive with turns and speed changes (and the accelerometer's exact specific force, g = 9.81
+// m/s²), landmarks on and above the ground, observations
 // projected with the true rig and time offset (optionally with noise), and an initial rig
 // perturbed from the truth. Deterministic for a given seed.
 #pragma once
