@@ -49,7 +49,7 @@ DEFINE_double(calib_gyro_rate_sigma_radps, 0.0003,
               "(rad/s).");
 DEFINE_double(calib_gyro_min_sigma_rad, 0.00002,
               "calibrate: floor of the gyro rotation factors' sigma (rad).");
-DEFINE_bool(calib_accelerometer, false,
+DEFINE_bool(calib_accelerometer, true,
             "calibrate: add the accelerometer factor (IMU preintegration between keyframes, "
             "per-keyframe IMU velocities, a constant accelerometer bias; needs "
             "--calib_body_tilt).");
@@ -61,6 +61,10 @@ DEFINE_double(calib_accel_bias_rate_sigma_mps2, 0.002,
 DEFINE_double(calib_accel_bias_sigma_mps2, 0.1,
               "calibrate: zero-mean prior on each axis of the accelerometer bias (m/s^2).");
 DEFINE_double(calib_gravity_mps2, 9.81, "calibrate: local gravity (m/s^2).");
+DEFINE_double(calib_reanchor_threshold_s, 0.0005,
+              "calibrate: solve a second time, with the keyframe variables at stamp + the solved "
+              "offset, when it differs from the coarse search's by more than this (s; 0: one "
+              "pass).");
 DEFINE_double(calib_dr_speed_sigma_mps, 0.01,
               "calibrate: slowly varying odometry speed error (wheel slip), added to the white "
               "noise measured from the bag (m/s).");
@@ -157,6 +161,7 @@ int RunCalibrate(const Args& args) {
   o.solver.accel_bias_rate_sigma_mps2 = FLAGS_calib_accel_bias_rate_sigma_mps2;
   o.solver.accel_bias_sigma_mps2 = FLAGS_calib_accel_bias_sigma_mps2;
   o.solver.gravity_mps2 = FLAGS_calib_gravity_mps2;
+  o.solver.reanchor_threshold_s = FLAGS_calib_reanchor_threshold_s;
   o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
   o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;

@@ -89,11 +89,15 @@ struct WarmStart {
   std::vector<std::array<double, 3>> poses, tilts, velocities;
   std::array<double, 2> motion = {1.0, 0.0}, tilt_bias = {0.0, 0.0};
   std::array<double, 3> accel_bias = {0.0, 0.0, 0.0};
+  // Per track (CalibrationProblem::tracks), the solved landmark; NaN where there was none.
+  std::vector<std::array<double, 3>> landmarks;
 };
 
+// One solve. `warm`: initial values instead of dead reckoning and depth; `solved_landmarks`:
+// if not null, receives the landmarks per track (NaN where none).
 StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
-                                          const CalibrationOptions& options,
-                                          const WarmStart* warm) {
+                                          const CalibrationOptions& options, const WarmStart* warm,
+                                          std::vector<std::array<double, 3>>* solved_landmarks) {
   const int num_kf = static_cast<int>(problem.keyframe_stamps_s.size());
   if (num_kf < 3) {
     return Status::Error("calibration needs at least 3 keyframes, got " + std::to_string(num_kf) +
@@ -113,6 +117,19 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
     return Status::Error(
         "the accelerometer factor needs the body-tilt model (--calib_body_tilt): the "
         "accelerometer measures gravity in the tilted body frame");
+  }
+  if (options.accelerometer_factor) {
+    // The accelerometer measures gravity: a mean specific force far from g is no data (an
+    // IMU message without linear_acceleration) or the wrong unit.
+    double sum = 0.0;
+    for (const MotionSample& m : problem.motion) sum += m.specific_force_mps2.norm();
+    const double mean = sum / problem.motion.size();
+    if (!(std::abs(mean - options.gravity_mps2) < 0.2 * options.gravity_mps2)) {
+      return Status::Error("the accelerometer's mean specific force is " + std::to_string(mean) +
+                           " m/s^2, not gravity (" + std::to_string(options.gravity_mps2) +
+                           "): the IMU messages carry no linear_acceleration or use another "
+                           "unit; calibrate with --calib_accelerometer=false");
+    }
   }
   if (!(problem.camera.fx > 0 && problem.camera.fy > 0)) {
     return Status::Error("calibration needs camera intrinsics (fx, fy > 0)");
@@ -192,6 +209,9 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
     const Eigen::Vector3d pw =
         BodyAttitude(pose.data(), tilt.data()) * pr + Eigen::Vector3d(pose[0], pose[1], tilt[0]);
     landmarks.push_back({pw.x(), pw.y(), pw.z()});
+    if (warm != nullptr && t < warm->landmarks.size() && std::isfinite(warm->landmarks[t][0])) {
+      landmarks.back() = warm->landmarks[t];
+    }
     landmark_track.push_back(static_cast<int>(t));
   }
   if (landmarks.empty()) {
@@ -592,6 +612,13 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
       }
     }
   }
+  if (solved_landmarks != nullptr) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    solved_landmarks->assign(problem.tracks.size(), {nan, nan, nan});
+    for (size_t l = 0; l < landmarks.size(); ++l) {
+      if (landmark_used[l]) (*solved_landmarks)[landmark_track[l]] = landmarks[l];
+    }
+  }
   return result;
 }
 
@@ -599,7 +626,8 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
 
 StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                                       const CalibrationOptions& options) {
-  auto first = CalibrateOnce(problem, options, nullptr);
+  std::vector<std::array<double, 3>> landmarks;
+  auto first = CalibrateOnce(problem, options, nullptr, &landmarks);
   if (!first.ok()) return first;
   const double offset0 = problem.initial_rig.time_offset_s;
   const double shift = first->time_offset_s - offset0;
@@ -632,9 +660,21 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
         dr.GyroIntegral(std::min(p.t_s, t1), std::max(p.t_s, t1)) * (t1 >= p.t_s ? 1.0 : -1.0);
     double z = tilt.x() - tilt.z() * r.speed_scale * dx;
     if (!r.keyframe_velocities_mps.empty()) {
-      z = tilt.x() + r.keyframe_velocities_mps[k].z() * (t1 - p.t_s);
-      warm.velocities.push_back({r.keyframe_velocities_mps[k].x(), r.keyframe_velocities_mps[k].y(),
-                                 r.keyframe_velocities_mps[k].z()});
+      // Velocity and height carried by the accelerometer (the attitude held over the few
+      // milliseconds when going back in time).
+      const double dt = t1 - p.t_s;
+      const ImuPreintegration q =
+          PreintegrateImu(dr, std::min(p.t_s, t1), std::max(p.t_s, t1), Eigen::Vector3d::Zero(),
+                          r.accel_bias_mps2);
+      const std::array<double, 3> pose_a = {p.x_m, p.y_m, p.theta_rad};
+      const std::array<double, 3> tilt_a = {tilt.x(), tilt.y(), tilt.z()};
+      const Eigen::Matrix3d attitude = BodyAttitude(pose_a.data(), tilt_a.data());
+      const Eigen::Vector3d g(0.0, 0.0, -options.gravity_mps2);
+      const Eigen::Vector3d& v0 = r.keyframe_velocities_mps[k];
+      const double sign = dt >= 0.0 ? 1.0 : -1.0;
+      const Eigen::Vector3d v1 = v0 + g * dt + sign * (attitude * q.delta_v);
+      z = tilt.x() + v0.z() * dt + 0.5 * g.z() * dt * dt + sign * (attitude * q.delta_p).z();
+      warm.velocities.push_back({v1.x(), v1.y(), v1.z()});
     }
     warm.tilts.push_back(
         {z, tilt.y() + w.x() + tilt.z() * w.z(), tilt.z() + w.y() - tilt.y() * w.z()});
@@ -642,7 +682,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   CalibrationProblem second = problem;
   second.initial_rig.time_offset_s = first->time_offset_s;
   if (std::isnan(second.prior_time_offset_s)) second.prior_time_offset_s = offset0;
-  auto out = CalibrateOnce(second, options, &warm);
+  warm.landmarks = std::move(landmarks);
+  auto out = CalibrateOnce(second, options, &warm, nullptr);
   if (!out.ok()) return out;
   out->reanchored = true;
   out->first_pass_time_offset_s = first->time_offset_s;

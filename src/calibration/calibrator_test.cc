@@ -40,6 +40,10 @@ CalibrationOptions NoiseFreeOptions() {
   o.speed_scale_sigma = 1e3;
   o.gyro_bias_sigma_radps = 1e3;
   o.reanchor_threshold_s = 0.0;  // one pass: the synthetic truth is exact from any offset
+  // The synthetic body pitches on flat ground, which the within-interval climb model does not
+  // know; the accelerometer would pin that mismatch on the rig from a 30 ms initial offset
+  // (AccelerometerFactorKeepsTheNoiseFreeTruthOnceReanchored).
+  o.accelerometer_factor = false;
   return o;
 }
 void WidenPriors(SyntheticSession* s) { s->problem.initial_rig.sigmas = {1e3, 1e3, 1e3}; }
@@ -199,6 +203,18 @@ TEST(CalibratorTest, AccelerometerFactorKeepsTheNoiseFreeTruthOnceReanchored) {
   EXPECT_FALSE(Calibrate(s.problem, o).ok());
 }
 
+TEST(CalibratorTest, AnImuWithoutAccelerationIsAnErrorWithTheFlagToUse) {
+  SyntheticOptions so;
+  so.duration_s = 4.0;
+  so.num_landmarks = 100;
+  SyntheticSession s = MakeSyntheticSession(so);
+  for (MotionSample& m : s.problem.motion) m.specific_force_mps2.setZero();
+  const auto r = Calibrate(s.problem, CalibrationOptions());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("--calib_accelerometer=false"), std::string::npos)
+      << r.status().message();
+}
+
 TEST(CalibratorTest, AccelerometerFactorTightensTheLeverArm) {
   // With noisy pixels and only the dead reckoning's slow 0.01 m/s term the camera's lateral
   // offset y is seen through the forward speed in turns; the accelerometer adds the camera's
@@ -213,6 +229,7 @@ TEST(CalibratorTest, AccelerometerFactorTightensTheLeverArm) {
   CalibrationOptions o;
   o.num_threads = 2;
   o.reanchor_threshold_s = 0.0;
+  o.accelerometer_factor = false;
   const auto without = Calibrate(s.problem, o);
   o.accelerometer_factor = true;
   const auto with = Calibrate(s.problem, o);

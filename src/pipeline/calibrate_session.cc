@@ -64,6 +64,9 @@ Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
   if (!(o.solver.dr_min_sigma_rad > 0.0)) return bad("--calib_dr_min_sigma_rad must be > 0");
   if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("--calib_tilt_min_sigma_rad must be > 0");
   if (!(o.solver.gyro_min_sigma_rad > 0.0)) return bad("--calib_gyro_min_sigma_rad must be > 0");
+  if (!(o.solver.reanchor_threshold_s >= 0.0)) {
+    return bad("--calib_reanchor_threshold_s must be >= 0");
+  }
   if (o.solver.accelerometer_factor) {
     if (!o.solver.estimate_body_tilt) {
       return bad(

@@ -121,7 +121,7 @@ struct CalibrationOptions {
   // position sigma hypot(q dt^1.5 / √3, σ_b dt² / 2) (white noise integrated twice, a bias
   // drift over the interval). With it, gravity levels the dead-reckoning frame and the level
   // prior on each keyframe's roll and pitch is loosened to inertial_tilt_prior_sigma_rad.
-  bool accelerometer_factor = false;
+  bool accelerometer_factor = true;
   double accel_noise_density = 0.002;         // m/s² per √Hz (m/s^1.5), white noise
   double accel_bias_rate_sigma_mps2 = 0.002;  // the bias drifting from its constant estimate
   double accel_min_sigma_velocity_mps = 1e-4;
