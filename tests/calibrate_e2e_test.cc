@@ -88,6 +88,12 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   // ... and the gyro's (0.002 rad/s per sample; the bumps read a little high).
   EXPECT_NEAR(j["gyro_noise"]["sigma_radps"].get<double>(), 0.002, 0.001);
   EXPECT_TRUE(j["gyro_noise"]["used"].get<bool>());
+  // The accelerometer factor is on by default; the coarse offset is ~20 ms off here, so the
+  // keyframe variables were re-anchored at the solved offset and solved again.
+  EXPECT_TRUE(j["accelerometer_factor"].get<bool>());
+  ASSERT_EQ(j["accel_bias_mps2"].size(), 3u);
+  EXPECT_TRUE(j["reanchored"].get<bool>());
+  EXPECT_NEAR(j["first_pass_time_offset_s"].get<double>(), 0.035, 0.003);
   // Every failed affine alignment has one reason.
   const auto& a = j["affine_patches"];
   EXPECT_GT(a["refined"].get<int64_t>(), 0);
