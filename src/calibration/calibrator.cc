@@ -336,8 +336,11 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
     tilt.sigma_tilt_rad =
         std::max(options.tilt_min_sigma_rad, options.tilt_rate_sigma_radps * inc.dt_s);
     tilt.sigma_height_m = options.height_sigma_m + options.height_sigma_per_m * std::abs(inc.dx_m);
-    pb.AddResidualBlock(TiltIncrementCost::Create(tilt), nullptr, tilts[k].data(),
-                        tilts[k + 1].data(), tilt_bias.data());
+    tilt.use_height = !options.accelerometer_factor;
+    if (tilt.use_tilt || tilt.use_height) {
+      pb.AddResidualBlock(TiltIncrementCost::Create(tilt), nullptr, tilts[k].data(),
+                          tilts[k + 1].data(), tilt_bias.data());
+    }
     if (options.accelerometer_factor) {
       InertialIncrement in;
       in.preintegration = PreintegrateImu(dr, kf_time[k], kf_time[k + 1]);
@@ -658,33 +661,52 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     const Eigen::Vector3d& tilt = r.keyframe_tilts[k];
     const Eigen::Vector3d w =
         dr.GyroIntegral(std::min(p.t_s, t1), std::max(p.t_s, t1)) * (t1 >= p.t_s ? 1.0 : -1.0);
+    const double roll1 = tilt.y() + w.x() + tilt.z() * w.z();
+    const double pitch1 = tilt.z() + w.y() - tilt.y() * w.z();
     double z = tilt.x() - tilt.z() * r.speed_scale * dx;
     if (!r.keyframe_velocities_mps.empty()) {
-      // Velocity and height carried by the accelerometer (the attitude held over the few
-      // milliseconds when going back in time).
+      // Velocity and height carried by the accelerometer, integrated from the earlier of the
+      // two times (Forster's increments are in the body frame there).
       const double dt = t1 - p.t_s;
-      const ImuPreintegration q =
-          PreintegrateImu(dr, std::min(p.t_s, t1), std::max(p.t_s, t1), Eigen::Vector3d::Zero(),
-                          r.accel_bias_mps2);
-      const std::array<double, 3> pose_a = {p.x_m, p.y_m, p.theta_rad};
-      const std::array<double, 3> tilt_a = {tilt.x(), tilt.y(), tilt.z()};
-      const Eigen::Matrix3d attitude = BodyAttitude(pose_a.data(), tilt_a.data());
+      const ImuPreintegration q = PreintegrateImu(
+          dr, std::min(p.t_s, t1), std::max(p.t_s, t1),
+          Eigen::Vector3d(r.tilt_bias_radps.x(), r.tilt_bias_radps.y(), r.gyro_bias_radps),
+          r.accel_bias_mps2);
+      const std::array<double, 3> pose0 = {p.x_m, p.y_m, p.theta_rad};
+      const std::array<double, 3> tilt0 = {tilt.x(), tilt.y(), tilt.z()};
+      const std::array<double, 3> tilt1 = {0.0, roll1, pitch1};
+      const Eigen::Matrix3d r0 = BodyAttitude(pose0.data(), tilt0.data());
+      const Eigen::Matrix3d r1 = BodyAttitude(pose.data(), tilt1.data());
+      const Eigen::Vector3d lever = problem.initial_rig.imu_from_robot.inverse().translation();
       const Eigen::Vector3d g(0.0, 0.0, -options.gravity_mps2);
       const Eigen::Vector3d& v0 = r.keyframe_velocities_mps[k];
-      const double sign = dt >= 0.0 ? 1.0 : -1.0;
-      const Eigen::Vector3d v1 = v0 + g * dt + sign * (attitude * q.delta_v);
-      z = tilt.x() + v0.z() * dt + 0.5 * g.z() * dt * dt + sign * (attitude * q.delta_p).z();
+      const double imu_z0 = tilt.x() + (r0 * lever).z();
+      Eigen::Vector3d v1;
+      double imu_z1;
+      if (dt >= 0.0) {
+        v1 = v0 + g * dt + r0 * q.delta_v;
+        imu_z1 = imu_z0 + v0.z() * dt + 0.5 * g.z() * dt * dt + (r0 * q.delta_p).z();
+      } else {  // v0 = v1 + g |dt| + R1 Δv, z0 = z1 + v1 |dt| + ½ g dt² + R1 Δp
+        const double h = -dt;
+        v1 = v0 - g * h - r1 * q.delta_v;
+        imu_z1 = imu_z0 - v1.z() * h - 0.5 * g.z() * h * h - (r1 * q.delta_p).z();
+      }
+      z = imu_z1 - (r1 * lever).z();
       warm.velocities.push_back({v1.x(), v1.y(), v1.z()});
     }
-    warm.tilts.push_back(
-        {z, tilt.y() + w.x() + tilt.z() * w.z(), tilt.z() + w.y() - tilt.y() * w.z()});
+    warm.tilts.push_back({z, roll1, pitch1});
   }
   CalibrationProblem second = problem;
   second.initial_rig.time_offset_s = first->time_offset_s;
   if (std::isnan(second.prior_time_offset_s)) second.prior_time_offset_s = offset0;
   warm.landmarks = std::move(landmarks);
   auto out = CalibrateOnce(second, options, &warm, nullptr);
-  if (!out.ok()) return out;
+  if (!out.ok()) {
+    // Keep the first pass's answer rather than none, and say so.
+    CalibrationResult kept = *first;
+    kept.termination += " (the re-anchored second pass failed: " + out.status().message() + ")";
+    return kept;
+  }
   out->reanchored = true;
   out->first_pass_time_offset_s = first->time_offset_s;
   out->initial_reprojection_rms_px = r.initial_reprojection_rms_px;

@@ -203,6 +203,46 @@ TEST(CalibratorTest, AccelerometerFactorKeepsTheNoiseFreeTruthOnceReanchored) {
   EXPECT_FALSE(Calibrate(s.problem, o).ok());
 }
 
+// The true IMU velocity of a synthetic session at IMU time t: the speed (linear between the
+// samples) along the dead-reckoned heading; the synthetic drive is planar.
+Eigen::Vector3d TruthVelocity(const SyntheticSession& s, double t) {
+  const DeadReckoningTable truth(s.true_motion);
+  const int i = truth.IntervalIndex(t);
+  const double a = (t - truth.IntervalStart(i)) / (truth.IntervalEnd(i) - truth.IntervalStart(i));
+  const double v = (1 - a) * s.true_motion[i].speed_mps + a * s.true_motion[i + 1].speed_mps;
+  const double theta = truth.PoseAt(t).theta_rad;
+  return Eigen::Vector3d(v * std::cos(theta), v * std::sin(theta), 0.0);
+}
+
+TEST(CalibratorTest, ReanchoringBackInTimeKeepsTheTruthAndTheVelocities) {
+  // The coarse offset 10 ms late: the second pass's variables move back in time, and its
+  // warm start carries velocities and heights backwards through the preintegration.
+  SyntheticOptions so;
+  so.duration_s = 6.0;
+  so.num_landmarks = 250;
+  so.body_tilt_amplitude_rad = 0.026;
+  so.initial_time_offset_s = 0.040;
+  SyntheticSession s = MakeSyntheticSession(so);
+  WidenPriors(&s);
+  CalibrationOptions o = NoiseFreeOptions();
+  o.accelerometer_factor = true;
+  o.reanchor_threshold_s = 0.0005;
+  const auto r = Calibrate(s.problem, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->reanchored);
+  EXPECT_LT((CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm(),
+            1e-3);
+  EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-4);
+  ASSERT_EQ(r->keyframe_velocities_mps.size(), r->keyframe_poses.size());
+  double worst = 0.0;
+  for (size_t k = 0; k < r->keyframe_poses.size(); ++k) {
+    const Eigen::Vector3d e =
+        r->keyframe_velocities_mps[k] - TruthVelocity(s, r->keyframe_poses[k].t_s);
+    worst = std::max(worst, e.norm());
+  }
+  EXPECT_LT(worst, 0.01);  // m/s, against 5 +- 2 m/s of speed
+}
+
 TEST(CalibratorTest, AnImuWithoutAccelerationIsAnErrorWithTheFlagToUse) {
   SyntheticOptions so;
   so.duration_s = 4.0;
@@ -215,7 +255,7 @@ TEST(CalibratorTest, AnImuWithoutAccelerationIsAnErrorWithTheFlagToUse) {
       << r.status().message();
 }
 
-TEST(CalibratorTest, AccelerometerFactorTightensTheLeverArm) {
+TEST(CalibratorTest, AccelerometerFactorTightensTheCameraLateralOffset) {
   // With noisy pixels and only the dead reckoning's slow 0.01 m/s term the camera's lateral
   // offset y is seen through the forward speed in turns; the accelerometer adds the camera's
   // acceleration (ω̇ × r, ω² r) and tightens it.

@@ -177,7 +177,9 @@ struct CalibrationResult {
   int rest_samples = 0;  // IMU samples at rest behind the gyro-bias priors (0: none used)
   std::vector<ParameterEstimate> parameters;  // rotation (robot axes), position, offset, ...
   // Whether the result is a re-anchored second pass (CalibrationOptions::reanchor_threshold_s)
-  // and the first pass's offset. Iterations and solve time are the two passes' sums.
+  // and the first pass's offset. Iterations and solve time are the two passes' sums, the
+  // initial RMS the first pass's, everything else the second pass's. If the second pass
+  // fails, the first pass's result is returned with the failure in `termination`.
   bool reanchored = false;
   double first_pass_time_offset_s = std::numeric_limits<double>::quiet_NaN();
   bool covariance_ok = false;

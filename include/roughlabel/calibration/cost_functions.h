@@ -210,6 +210,9 @@ struct TiltIncrement {
   double sigma_height_m = 0.02;
   // false: the roll and pitch residuals are 0 (the gyro rotation factor constrains them).
   bool use_tilt = true;
+  // false: the height residual is 0 (the accelerometer factor constrains the height, and a
+  // body pitching on its suspension does not climb).
+  bool use_height = true;
 };
 
 class TiltIncrementCost {
@@ -225,7 +228,8 @@ class TiltIncrementCost {
         m_.gyro_integral_rad.y() - bias[1] * m_.dt_s - roll_mean * m_.gyro_integral_rad.z();
     residual[0] = m_.use_tilt ? (tb[1] - ta[1] - droll) / m_.sigma_tilt_rad : T(0.0);
     residual[1] = m_.use_tilt ? (tb[2] - ta[2] - dpitch) / m_.sigma_tilt_rad : T(0.0);
-    residual[2] = (tb[0] - ta[0] + pitch_mean * m_.dx_m) / m_.sigma_height_m;
+    residual[2] =
+        m_.use_height ? (tb[0] - ta[0] + pitch_mean * m_.dx_m) / m_.sigma_height_m : T(0.0);
     return true;
   }
 
