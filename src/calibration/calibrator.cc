@@ -82,6 +82,23 @@ double Seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
+// The pose at time t carried from `from` along the dead-reckoned increments with the speed
+// scale and the yaw-rate bias applied (a bias b turns the increment by -b dt, the chord by
+// half of it), as DeadReckoningCost models them.
+PathSample CarryPose(const DeadReckoningTable& dr, const PathSample& from, double t,
+                     double speed_scale, double gyro_bias_radps) {
+  const PathSample a = dr.PoseAt(from.t_s), b = dr.PoseAt(t);
+  double dx, dy, dth;
+  RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &dx, &dy, &dth);
+  const double db = gyro_bias_radps * (t - from.t_s);
+  const double c = std::cos(-0.5 * db), s = std::sin(-0.5 * db);
+  PathSample p;
+  p.t_s = t;
+  ComposePose(from.x_m, from.y_m, from.theta_rad, speed_scale * (c * dx - s * dy),
+              speed_scale * (s * dx + c * dy), dth - db, &p.x_m, &p.y_m, &p.theta_rad);
+  return p;
+}
+
 // Initial values for a second pass (Calibrate's re-anchoring): the first pass's estimates,
 // carried to the keyframe variables' new times.
 struct WarmStart {
@@ -651,19 +668,18 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   for (size_t k = 0; k < r.keyframe_poses.size(); ++k) {
     const PathSample& p = r.keyframe_poses[k];
     const double t1 = problem.keyframe_stamps_s[k] + first->time_offset_s;
-    const PathSample a = dr.PoseAt(p.t_s), b = dr.PoseAt(t1);
-    double dx, dy, dth;
-    RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &dx, &dy, &dth);
-    std::array<double, 3> pose;
-    ComposePose(p.x_m, p.y_m, p.theta_rad, r.speed_scale * dx, r.speed_scale * dy,
-                dth - r.gyro_bias_radps * (t1 - p.t_s), &pose[0], &pose[1], &pose[2]);
+    const PathSample carried = CarryPose(dr, p, t1, r.speed_scale, r.gyro_bias_radps);
+    const std::array<double, 3> pose = {carried.x_m, carried.y_m, carried.theta_rad};
     warm.poses.push_back(pose);
+    double dx, dy, dth;  // the carried increment in the keyframe's frame (dx: forward)
+    RelativePose(p.x_m, p.y_m, p.theta_rad, carried.x_m, carried.y_m, carried.theta_rad, &dx, &dy,
+                 &dth);
     const Eigen::Vector3d& tilt = r.keyframe_tilts[k];
     const Eigen::Vector3d w =
         dr.GyroIntegral(std::min(p.t_s, t1), std::max(p.t_s, t1)) * (t1 >= p.t_s ? 1.0 : -1.0);
     const double roll1 = tilt.y() + w.x() + tilt.z() * w.z();
     const double pitch1 = tilt.z() + w.y() - tilt.y() * w.z();
-    double z = tilt.x() - tilt.z() * r.speed_scale * dx;
+    double z = tilt.x() - tilt.z() * dx;
     if (!r.keyframe_velocities_mps.empty()) {
       // Velocity and height carried by the accelerometer, integrated from the earlier of the
       // two times (Forster's increments are in the body frame there).
@@ -721,20 +737,8 @@ Path CorrectedTrajectory(const std::vector<MotionSample>& motion, const Path& ke
   Path out;
   if (motion.size() < 2 || keyframe_poses.empty()) return out;
   const DeadReckoningTable dr(motion);
-  // pose at t propagated from keyframe k with the corrected increments.
   auto from_keyframe = [&](int k, double t) {
-    const PathSample& kf = keyframe_poses[k];
-    const PathSample a = dr.PoseAt(kf.t_s);
-    const PathSample b = dr.PoseAt(t);
-    double dx, dy, dth;
-    RelativePose(a.x_m, a.y_m, a.theta_rad, b.x_m, b.y_m, b.theta_rad, &dx, &dy, &dth);
-    const double db = gyro_bias_radps * (t - kf.t_s);
-    const double c = std::cos(-0.5 * db), s = std::sin(-0.5 * db);
-    PathSample p;
-    p.t_s = t;
-    ComposePose(kf.x_m, kf.y_m, kf.theta_rad, speed_scale * (c * dx - s * dy),
-                speed_scale * (s * dx + c * dy), dth - db, &p.x_m, &p.y_m, &p.theta_rad);
-    return p;
+    return CarryPose(dr, keyframe_poses[k], t, speed_scale, gyro_bias_radps);
   };
   const int n = static_cast<int>(keyframe_poses.size());
   int k = 0;
