@@ -158,7 +158,9 @@ TEST(Calibrate, MissingInputsAreErrors) {
   EXPECT_NE(bad.stderr_text.find("nonexistent.bag"), std::string::npos) << bad.stderr_text;
   // Settings that OpenCV or the whitening would reject are named before any work is done.
   for (const std::string flag :
-       {"--calib_klt_window_px 1", "--calib_klt_max_iterations 0", "--calib_dr_min_sigma_m 0"}) {
+       {"--calib_klt_window_px 1", "--calib_klt_max_iterations 0", "--calib_dr_min_sigma_m 0",
+        "--calib_accel_noise_density 0", "--calib_accel_bias_sigma_mps2 0",
+        "--calib_gravity_mps2 1", "--calib_reanchor_threshold_s -1"}) {
     const auto setting = RunRoughlabel(
         "calibrate --bag /nonexistent.bag --rig x.yaml --out "
         "/tmp/x.yaml " +
@@ -167,6 +169,12 @@ TEST(Calibrate, MissingInputsAreErrors) {
     EXPECT_NE(setting.stderr_text.find(flag.substr(0, flag.find(' '))), std::string::npos)
         << flag << ": " << setting.stderr_text;
   }
+  // The planar model without the accelerometer's attitude: the message says what to add.
+  const auto planar = RunRoughlabel(
+      "calibrate --bag /nonexistent.bag --rig x.yaml --out /tmp/x.yaml --calib_body_tilt=false");
+  EXPECT_EQ(planar.exit_code, 1);
+  EXPECT_NE(planar.stderr_text.find("--calib_accelerometer=false"), std::string::npos)
+      << planar.stderr_text;
 }
 
 }  // namespace

@@ -111,10 +111,13 @@ struct WarmStart {
 };
 
 // One solve. `warm`: initial values instead of dead reckoning and depth; `solved_landmarks`:
-// if not null, receives the landmarks per track (NaN where none).
+// if not null, receives the landmarks per track (NaN where none); the covariance is skipped
+// when the offset moved by more than `skip_covariance_beyond_s` (> 0), a re-anchored pass
+// then replacing this one.
 StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
                                           const CalibrationOptions& options, const WarmStart* warm,
-                                          std::vector<std::array<double, 3>>* solved_landmarks) {
+                                          std::vector<std::array<double, 3>>* solved_landmarks,
+                                          double skip_covariance_beyond_s) {
   const int num_kf = static_cast<int>(problem.keyframe_stamps_s.size());
   if (num_kf < 3) {
     return Status::Error("calibration needs at least 3 keyframes, got " + std::to_string(num_kf) +
@@ -316,6 +319,7 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
         "the rig's cam_from_robot (is the camera looking forward?)");
   }
   // Dead-reckoning and body-tilt factors between consecutive keyframes, from one increment.
+  const Eigen::Vector3d imu_position_robot = rig0.imu_from_robot.inverse().translation();
   for (int k = 0; k + 1 < num_kf; ++k) {
     const PathSample a = dr.PoseAt(kf_time[k]);
     const PathSample b = dr.PoseAt(kf_time[k + 1]);
@@ -361,7 +365,7 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
     if (options.accelerometer_factor) {
       InertialIncrement in;
       in.preintegration = PreintegrateImu(dr, kf_time[k], kf_time[k + 1]);
-      in.imu_position_robot = rig0.imu_from_robot.inverse().translation();
+      in.imu_position_robot = imu_position_robot;
       in.gravity_mps2 = options.gravity_mps2;
       const double dt = inc.dt_s, q = options.accel_noise_density;
       const double drift = options.accel_bias_rate_sigma_mps2;
@@ -577,7 +581,11 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
   if (options.estimate_gyro_bias) {
     result.parameters.push_back({"gyro_bias_radps", motion[1], bias_sigma.z()});
   }
-  if (options.compute_covariance) {
+  const bool replaced =
+      skip_covariance_beyond_s > 0.0 && std::abs(offset - offset0) > skip_covariance_beyond_s;
+  if (options.compute_covariance && replaced) {
+    result.covariance_message = "skipped: the offset moved, a re-anchored pass follows";
+  } else if (options.compute_covariance) {
     const auto t_cov = std::chrono::steady_clock::now();
     std::vector<std::pair<const double*, const double*>> blocks = {{rig.data(), rig.data()},
                                                                    {&offset, &offset}};
@@ -642,32 +650,23 @@ StatusOr<CalibrationResult> CalibrateOnce(const CalibrationProblem& problem,
   return result;
 }
 
-}  // namespace
-
-StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
-                                      const CalibrationOptions& options) {
-  std::vector<std::array<double, 3>> landmarks;
-  auto first = CalibrateOnce(problem, options, nullptr, &landmarks);
-  if (!first.ok()) return first;
-  const double offset0 = problem.initial_rig.time_offset_s;
-  const double shift = first->time_offset_s - offset0;
-  if (!(options.reanchor_threshold_s > 0.0) || std::abs(shift) <= options.reanchor_threshold_s) {
-    return first;
-  }
-  // Re-anchor: the keyframe variables move to stamp + the estimated offset, so that a frame's
-  // pose is no longer carried over the coarse search's error by the within-interval model
-  // (planar dead reckoning, first-order tilt, a climb along the pitch). The first pass's
-  // estimates, carried to the new times the same way, start the second; the priors stay.
-  const CalibrationResult& r = *first;
+// The first pass's estimates carried to the keyframe variables' new times, stamp + the solved
+// offset: poses by the dead reckoning (CarryPose), roll and pitch by the gyro to first order,
+// velocities and heights by the accelerometer, landmarks kept.
+WarmStart CarryToSolvedOffset(const CalibrationProblem& problem, const CalibrationOptions& options,
+                              const CalibrationResult& r,
+                              std::vector<std::array<double, 3>> landmarks) {
   const DeadReckoningTable dr(problem.motion);
   WarmStart warm;
   warm.robot_from_cam = r.cam_from_robot.inverse();
   warm.motion = {r.speed_scale, r.gyro_bias_radps};
   warm.tilt_bias = {r.tilt_bias_radps.x(), r.tilt_bias_radps.y()};
   warm.accel_bias = {r.accel_bias_mps2.x(), r.accel_bias_mps2.y(), r.accel_bias_mps2.z()};
+  const Eigen::Vector3d lever = problem.initial_rig.imu_from_robot.inverse().translation();
+  const Eigen::Vector3d g(0.0, 0.0, -options.gravity_mps2);
   for (size_t k = 0; k < r.keyframe_poses.size(); ++k) {
     const PathSample& p = r.keyframe_poses[k];
-    const double t1 = problem.keyframe_stamps_s[k] + first->time_offset_s;
+    const double t1 = problem.keyframe_stamps_s[k] + r.time_offset_s;
     const PathSample carried = CarryPose(dr, p, t1, r.speed_scale, r.gyro_bias_radps);
     const std::array<double, 3> pose = {carried.x_m, carried.y_m, carried.theta_rad};
     warm.poses.push_back(pose);
@@ -693,8 +692,6 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
       const std::array<double, 3> tilt1 = {0.0, roll1, pitch1};
       const Eigen::Matrix3d r0 = BodyAttitude(pose0.data(), tilt0.data());
       const Eigen::Matrix3d r1 = BodyAttitude(pose.data(), tilt1.data());
-      const Eigen::Vector3d lever = problem.initial_rig.imu_from_robot.inverse().translation();
-      const Eigen::Vector3d g(0.0, 0.0, -options.gravity_mps2);
       const Eigen::Vector3d& v0 = r.keyframe_velocities_mps[k];
       const double imu_z0 = tilt.x() + (r0 * lever).z();
       Eigen::Vector3d v1;
@@ -712,11 +709,32 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     }
     warm.tilts.push_back({z, roll1, pitch1});
   }
+  warm.landmarks = std::move(landmarks);
+  return warm;
+}
+
+}  // namespace
+
+StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
+                                      const CalibrationOptions& options) {
+  std::vector<std::array<double, 3>> landmarks;
+  auto first = CalibrateOnce(problem, options, nullptr, &landmarks, options.reanchor_threshold_s);
+  if (!first.ok()) return first;
+  const double offset0 = problem.initial_rig.time_offset_s;
+  const double shift = first->time_offset_s - offset0;
+  if (!(options.reanchor_threshold_s > 0.0) || std::abs(shift) <= options.reanchor_threshold_s) {
+    return first;
+  }
+  // Re-anchor: the keyframe variables move to stamp + the estimated offset, so that a frame's
+  // pose is no longer carried over the coarse search's error by the within-interval model
+  // (planar dead reckoning, first-order tilt, a climb along the pitch). The first pass's
+  // estimates, carried to the new times, start the second; the priors stay.
+  const CalibrationResult& r = *first;
+  const WarmStart warm = CarryToSolvedOffset(problem, options, r, std::move(landmarks));
   CalibrationProblem second = problem;
   second.initial_rig.time_offset_s = first->time_offset_s;
   if (std::isnan(second.prior_time_offset_s)) second.prior_time_offset_s = offset0;
-  warm.landmarks = std::move(landmarks);
-  auto out = CalibrateOnce(second, options, &warm, nullptr);
+  auto out = CalibrateOnce(second, options, &warm, nullptr, 0.0);
   if (!out.ok()) {
     // Keep the first pass's answer rather than none, and say so.
     CalibrationResult kept = *first;

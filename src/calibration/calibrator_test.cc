@@ -20,6 +20,11 @@ double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) 
 Eigen::Vector3d CameraPosition(const Eigen::Isometry3d& cam_from_robot) {
   return cam_from_robot.inverse().translation();
 }
+// The camera position error in the robot frame (m).
+Eigen::Vector3d CameraPositionError(const Eigen::Isometry3d& cam_from_robot,
+                                    const Eigen::Isometry3d& truth) {
+  return CameraPosition(cam_from_robot) - CameraPosition(truth);
+}
 const ParameterEstimate& Param(const CalibrationResult& r, const std::string& name) {
   for (const auto& p : r.parameters)
     if (p.name == name) return p;
@@ -59,8 +64,7 @@ TEST(CalibratorTest, NoiseFreeProblemRecoversTheTruthTo1e6) {
   const auto r = Calibrate(s.problem, o);
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 1e-6);
-  EXPECT_LT((CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm(),
-            1e-6);
+  EXPECT_LT(CameraPositionError(r->cam_from_robot, s.truth.cam_from_robot).norm(), 1e-6);
   EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-6);
   EXPECT_NEAR(r->speed_scale, 1.0, 1e-6);
   EXPECT_NEAR(r->gyro_bias_radps, 0.0, 1e-6);
@@ -183,7 +187,7 @@ TEST(CalibratorTest, AccelerometerFactorKeepsTheNoiseFreeTruthOnceReanchored) {
   const auto r = Calibrate(s.problem, o);
   ASSERT_TRUE(r.ok() && one_pass.ok());
   const auto position_error = [&](const CalibrationResult& x) {
-    return (CameraPosition(x.cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm();
+    return CameraPositionError(x.cam_from_robot, s.truth.cam_from_robot).norm();
   };
   std::cout << "camera position error: one pass " << position_error(*one_pass) << " m, re-anchored "
             << position_error(*r) << " m\n";
@@ -230,8 +234,7 @@ TEST(CalibratorTest, ReanchoringBackInTimeKeepsTheTruthAndTheVelocities) {
   const auto r = Calibrate(s.problem, o);
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->reanchored);
-  EXPECT_LT((CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot)).norm(),
-            1e-3);
+  EXPECT_LT(CameraPositionError(r->cam_from_robot, s.truth.cam_from_robot).norm(), 1e-3);
   EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-4);
   ASSERT_EQ(r->keyframe_velocities_mps.size(), r->keyframe_poses.size());
   double worst = 0.0;
@@ -276,17 +279,12 @@ TEST(CalibratorTest, AccelerometerFactorTightensTheCameraLateralOffset) {
   ASSERT_TRUE(without.ok() && with.ok());
   const double sigma_without = Param(*without, "camera_y_m").posterior_sigma;
   const double sigma_with = Param(*with, "camera_y_m").posterior_sigma;
+  const double y_without = CameraPositionError(without->cam_from_robot, s.truth.cam_from_robot).y();
+  const double y_with = CameraPositionError(with->cam_from_robot, s.truth.cam_from_robot).y();
   std::cout << "camera y sigma without the accelerometer " << sigma_without << " m, with it "
-            << sigma_with << " m; errors "
-            << CameraPosition(without->cam_from_robot).y() -
-                   CameraPosition(s.truth.cam_from_robot).y()
-            << " / "
-            << CameraPosition(with->cam_from_robot).y() - CameraPosition(s.truth.cam_from_robot).y()
-            << " m\n";
+            << sigma_with << " m; errors " << y_without << " / " << y_with << " m\n";
   EXPECT_LT(sigma_with, 0.7 * sigma_without);
-  EXPECT_LT(std::abs(CameraPosition(with->cam_from_robot).y() -
-                     CameraPosition(s.truth.cam_from_robot).y()),
-            3.0 * sigma_with);
+  EXPECT_LT(std::abs(y_with), 3.0 * sigma_with);
 }
 
 TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedWithIt) {
@@ -309,8 +307,7 @@ TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedW
   EXPECT_TRUE(Param(*r, "rotation_pitch_rad").data_determined);
   EXPECT_NEAR(r->time_offset_s, so.time_offset_s, 1e-3);
   EXPECT_LT(RotationErrorRad(r->cam_from_robot, s.truth.cam_from_robot), 0.1 * M_PI / 180);
-  const Eigen::Vector3d e =
-      CameraPosition(r->cam_from_robot) - CameraPosition(s.truth.cam_from_robot);
+  const Eigen::Vector3d e = CameraPositionError(r->cam_from_robot, s.truth.cam_from_robot);
   // The lever arm in the plane is only weakly observable in 12 s (through the turns).
   EXPECT_LT(e.head<2>().norm(), 0.05);
 
@@ -320,8 +317,7 @@ TEST(CalibratorTest, HeightIsPriorDeterminedWithoutGroundPlaneAndDataDeterminedW
   const auto rg = Calibrate(g.problem, o);
   ASSERT_TRUE(rg.ok()) << rg.status().message();
   EXPECT_TRUE(Param(*rg, "camera_z_m").data_determined);
-  const Eigen::Vector3d eg =
-      CameraPosition(rg->cam_from_robot) - CameraPosition(g.truth.cam_from_robot);
+  const Eigen::Vector3d eg = CameraPositionError(rg->cam_from_robot, g.truth.cam_from_robot);
   EXPECT_LT(std::abs(eg.z()), 0.01);
 }
 

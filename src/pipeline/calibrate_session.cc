@@ -71,7 +71,7 @@ Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
     if (!o.solver.estimate_body_tilt) {
       return bad(
           "--calib_accelerometer needs --calib_body_tilt (gravity is measured in the "
-          "tilted body frame)");
+          "tilted body frame): for the planar model add --calib_accelerometer=false");
     }
     if (!(o.solver.accel_noise_density > 0.0)) {
       return bad("--calib_accel_noise_density must be > 0");

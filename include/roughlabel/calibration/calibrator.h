@@ -179,7 +179,8 @@ struct CalibrationResult {
   // Whether the result is a re-anchored second pass (CalibrationOptions::reanchor_threshold_s)
   // and the first pass's offset. Iterations and solve time are the two passes' sums, the
   // initial RMS the first pass's, everything else the second pass's. If the second pass
-  // fails, the first pass's result is returned with the failure in `termination`.
+  // fails, the first pass's result is returned with the failure in `termination` (and without
+  // standard deviations: the first pass skips the covariance when a second one follows).
   bool reanchored = false;
   double first_pass_time_offset_s = std::numeric_limits<double>::quiet_NaN();
   bool covariance_ok = false;
