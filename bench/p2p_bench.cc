@@ -31,9 +31,9 @@
 
 namespace {
 
+using roughlabel::PinholeCamera;
 using roughlabel::pointcloud::ComputeOrganizedRoughness;
 using roughlabel::pointcloud::ComputeRoughness;
-using roughlabel::pointcloud::PinholeIntrinsics;
 using roughlabel::pointcloud::RoughnessOptions;
 
 constexpr double kRadius = 0.2;
@@ -58,7 +58,7 @@ double Noise(double x, double y, double cell) {
 
 struct Frame {
   cv::Mat depth, mask;
-  PinholeIntrinsics K{600.0, 600.0, 512.0, 272.0};
+  PinholeCamera K{1024, 544, 600.0, 600.0, 512.0, 272.0};
   std::vector<Eigen::Vector3d> points;  // labeled pixels, row-major
 };
 

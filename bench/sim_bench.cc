@@ -33,7 +33,7 @@ Eigen::Isometry3d WorldFromCam() {
 // Baseline: per pixel, the ray direction and one height look-up at a point 10 m along it.
 double Baseline() {
   const Scenario& sc = TheScenario();
-  const CameraIntrinsics& K = Options().camera;
+  const PinholeCamera& K = Options().camera;
   const Eigen::Isometry3d T = WorldFromCam();
   double sum = 0.0;
   for (int v = 0; v < K.height; ++v) {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "roughlabel/calibration/cost_functions.h"
 #include "roughlabel/calibration/inertial_cost.h"
 #include "roughlabel/calibration/preintegration.h"
 #include "roughlabel/calibration/sensor_noise.h"

@@ -1,7 +1,5 @@
 #include "roughlabel/geometry/camera_projection.h"
 
-#include "roughlabel/core/rig.h"
-
 namespace roughlabel::geometry {
 
 Eigen::Isometry3d CamFromImu(const Eigen::Isometry3d& cam_from_robot,
@@ -20,30 +18,22 @@ Eigen::Vector4d ThesisEq44Transpose(const Eigen::Isometry3d& cam_from_robot,
   return cam_from_robot.matrix() * robot_from_imu.transpose() * x_h;
 }
 
-std::optional<PixelPoint> ProjectCameraPoint(const Matrix34d& P, const Eigen::Vector3d& x_cam) {
+std::optional<PixelPoint> ProjectCameraPoint(const PinholeCamera& camera,
+                                             const Eigen::Vector3d& x_cam) {
   if (!(x_cam.z() > 0.0)) return std::nullopt;
-  const Eigen::Vector3d p = P * x_cam.homogeneous();
+  const Eigen::Vector3d p = camera.Projection() * x_cam.homogeneous();
   if (!(p.z() > 0.0)) return std::nullopt;
   return PixelPoint{p.x() / p.z(), p.y() / p.z(), x_cam.z()};
 }
 
-std::optional<PixelPoint> ProjectRobotPoint(const Matrix34d& P,
+std::optional<PixelPoint> ProjectRobotPoint(const PinholeCamera& camera,
                                             const Eigen::Isometry3d& cam_from_robot,
                                             const Eigen::Vector3d& x_robot) {
-  return ProjectCameraPoint(P, cam_from_robot * x_robot);
+  return ProjectCameraPoint(camera, cam_from_robot * x_robot);
 }
 
 bool InImage(double u, double v, int width, int height) {
   return u >= -0.5 && u < width - 0.5 && v >= -0.5 && v < height - 0.5;
-}
-
-Matrix34d ProjectionFromIntrinsics(double fx, double fy, double cx, double cy) {
-  CameraIntrinsics intrinsics;
-  intrinsics.fx = fx;
-  intrinsics.fy = fy;
-  intrinsics.cx = cx;
-  intrinsics.cy = cy;
-  return intrinsics.Projection();  // [K | 0], one definition for the whole tool
 }
 
 }  // namespace roughlabel::geometry

@@ -17,7 +17,7 @@ Eigen::Isometry3d CameraAtOriginLookingForward() {
 
 TEST(CameraProjection, GroundPointAheadByHand) {
   // x_cam = (-y, -z, x) = (0, 2, 10); u = 512 + 500*0/10, v = 272 + 500*2/10 = 372.
-  const Matrix34d P = ProjectionFromIntrinsics(500, 500, 512, 272);
+  const PinholeCamera P{1024, 544, 500, 500, 512, 272};
   const auto px = ProjectRobotPoint(P, CameraAtOriginLookingForward(), {10, 0, -2});
   ASSERT_TRUE(px.has_value());
   EXPECT_DOUBLE_EQ(px->u, 512.0);
@@ -30,14 +30,14 @@ TEST(CameraProjection, GroundPointAheadByHand) {
 }
 
 TEST(CameraProjection, BehindCameraIsRejected) {
-  const Matrix34d P = ProjectionFromIntrinsics(500, 500, 512, 272);
+  const PinholeCamera P{1024, 544, 500, 500, 512, 272};
   EXPECT_FALSE(ProjectRobotPoint(P, CameraAtOriginLookingForward(), {-1, 0, -2}).has_value());
   EXPECT_FALSE(ProjectRobotPoint(P, CameraAtOriginLookingForward(), {0, 0, -2}).has_value());
 }
 
 TEST(CameraProjection, ProjectionMatrixWithBaselineUsesAllColumns) {
   // A right stereo camera: P(0,3) = -fx * baseline.
-  Matrix34d P = ProjectionFromIntrinsics(500, 500, 512, 272);
+  PinholeCamera P{1024, 544, 500, 500, 512, 272};
   P(0, 3) = -500 * 0.2;
   const auto px = ProjectCameraPoint(P, {0, 0, 10});
   ASSERT_TRUE(px.has_value());

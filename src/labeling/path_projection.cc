@@ -24,7 +24,7 @@ Eigen::Vector3d GroundPointInRobotFrame(const Path& path, int start, int j, doub
 
 std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
                                             const Eigen::Isometry3d& cam_from_robot,
-                                            const geometry::Matrix34d& P, int width, int height,
+                                            const PinholeCamera& camera,
                                             const ProjectionOptions& options) {
   std::vector<ProjectedPathPoint> out;
   if (start_index < 0 || start_index >= static_cast<int>(path.size())) return out;
@@ -35,8 +35,9 @@ std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
   for (int j = start_index; j < static_cast<int>(path.size()); ++j) {
     if (path[j].t_s > t_end) break;
     const Eigen::Vector3d x = GroundPointInRobotFrame(path, start_index, j, options.path_height_m);
-    const auto px = geometry::ProjectRobotPoint(P, cam_from_robot, x);
-    const bool inside = px.has_value() && geometry::InImage(px->u, px->v, width, height);
+    const auto px = geometry::ProjectRobotPoint(camera, cam_from_robot, x);
+    const bool inside =
+        px.has_value() && geometry::InImage(px->u, px->v, camera.width, camera.height);
     if (inside) {
       entered = true;
       out.push_back({j, px->u, px->v, px->z_cam});

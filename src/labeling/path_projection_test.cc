@@ -15,7 +15,7 @@ Eigen::Isometry3d ForwardCamera() {
   return cam_from_robot;
 }
 
-const geometry::Matrix34d kP = geometry::ProjectionFromIntrinsics(500, 500, 512, 272);
+const PinholeCamera kCamera{1024, 544, 500, 500, 512, 272};
 
 TEST(PathProjection, GroundPointInTheStartPosesFrame) {
   // Start pose at (1, 1) facing +y; a point at (1, 11) is 10 m straight ahead.
@@ -33,7 +33,7 @@ TEST(PathProjection, StraightPathEntersAtTheBottomAndRisesToTheHorizon) {
   Path path;
   for (int j = 0; j <= 100; ++j) path.push_back({j * 0.1, j * 0.5, 0.0, 0.0});
   ProjectionOptions o;
-  const auto pts = ProjectPath(path, 0, ForwardCamera(), kP, 1024, 544, o);
+  const auto pts = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
   // v = 272 + 1000 / x < 543.5 for x > 3.683: the first kept point is x = 4.0 (j = 8).
   ASSERT_FALSE(pts.empty());
   EXPECT_EQ(pts.front().path_index, 8);
@@ -42,7 +42,7 @@ TEST(PathProjection, StraightPathEntersAtTheBottomAndRisesToTheHorizon) {
   EXPECT_EQ(pts.back().path_index, 100);
   EXPECT_EQ(pts.size(), 93u);
   // From a later start the same ground points are nearer.
-  const auto later = ProjectPath(path, 10, ForwardCamera(), kP, 1024, 544, o);
+  const auto later = ProjectPath(path, 10, ForwardCamera(), kCamera, o);
   ASSERT_FALSE(later.empty());
   EXPECT_EQ(later.front().path_index, 18);
 }
@@ -54,11 +54,11 @@ TEST(PathProjection, FirstExitStopsWhereTheThesisKeepsGoing) {
     path.push_back({j * 0.1, j * 0.5, y, 0.0});
   }
   ProjectionOptions o;
-  const auto first_exit = ProjectPath(path, 0, ForwardCamera(), kP, 1024, 544, o);
+  const auto first_exit = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
   ASSERT_FALSE(first_exit.empty());
   EXPECT_EQ(first_exit.back().path_index, 20);
   o.clip = PathClip::kThesis;
-  const auto thesis = ProjectPath(path, 0, ForwardCamera(), kP, 1024, 544, o);
+  const auto thesis = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
   EXPECT_EQ(thesis.back().path_index, 40);
   EXPECT_EQ(thesis.size(), first_exit.size() + 11);  // j = 30..40
 }
@@ -68,11 +68,11 @@ TEST(PathProjection, LookaheadAndBadStart) {
   for (int j = 0; j <= 100; ++j) path.push_back({j * 0.1, j * 0.5, 0.0, 0.0});
   ProjectionOptions o;
   o.max_lookahead_s = 2.0;  // j <= 20
-  const auto pts = ProjectPath(path, 0, ForwardCamera(), kP, 1024, 544, o);
+  const auto pts = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
   ASSERT_FALSE(pts.empty());
   EXPECT_EQ(pts.back().path_index, 20);
-  EXPECT_TRUE(ProjectPath(path, -1, ForwardCamera(), kP, 1024, 544, o).empty());
-  EXPECT_TRUE(ProjectPath(path, 101, ForwardCamera(), kP, 1024, 544, o).empty());
+  EXPECT_TRUE(ProjectPath(path, -1, ForwardCamera(), kCamera, o).empty());
+  EXPECT_TRUE(ProjectPath(path, 101, ForwardCamera(), kCamera, o).empty());
   EXPECT_FALSE(ParsePathClip("last").ok());
 }
 

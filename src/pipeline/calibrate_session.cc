@@ -16,7 +16,6 @@
 namespace roughlabel::pipeline {
 namespace {
 
-using calibration::PinholeCamera;
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

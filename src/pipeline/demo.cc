@@ -70,7 +70,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   sim.sim.drive.duration_s = options.duration_s;
   sim.overwrite = true;
   if (options.quick) {
-    sim.sim.camera = CameraIntrinsics{256, 136, 150.0, 150.0, 127.5, 67.5};
+    sim.sim.camera = PinholeCamera{256, 136, 150.0, 150.0, 127.5, 67.5};
     sim.sim.label_rows = 75;
   }
   ROUGHLABEL_ASSIGN_OR_RETURN(const SimulationSummary simulated, SimulateSession(sim));

@@ -24,18 +24,17 @@ Status ValidateP2POptions(const LabelOptions& options) {
   return r.ok() ? Status::Ok() : r.status().WithContext("--p2p");
 }
 
-StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const geometry::Matrix34d& P,
+StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,
                                      const cv::Mat& labeled, int no_information,
                                      const LabelOptions& options) {
   ROUGHLABEL_ASSIGN_OR_RETURN(const pointcloud::RoughnessOptions r, RoughnessOptionsFrom(options));
-  const pointcloud::PinholeIntrinsics K{P(0, 0), P(1, 1), P(0, 2), P(1, 2)};
   cv::Mat neighbours = labeled;
   if (options.p2p_neighbors == P2PNeighbors::kAllValid) {
     neighbours = cv::Mat(labeled.size(), CV_8UC1, cv::Scalar(255));
   }
   P2PLabels out;
-  ROUGHLABEL_ASSIGN_OR_RETURN(
-      out.distance_m, pointcloud::ComputeOrganizedRoughness(depth_m, K, labeled, neighbours, r));
+  ROUGHLABEL_ASSIGN_OR_RETURN(out.distance_m, pointcloud::ComputeOrganizedRoughness(
+                                                  depth_m, camera, labeled, neighbours, r));
   out.classes = cv::Mat(labeled.size(), CV_8UC1, cv::Scalar(no_information));
   for (int row = 0; row < labeled.rows; ++row) {
     const float* d = out.distance_m.ptr<float>(row);

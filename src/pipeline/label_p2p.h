@@ -21,7 +21,7 @@ Status ValidateP2POptions(const LabelOptions& options);
 
 // Query pixels: `labeled` (CV_8UC1, nonzero = IMU-labeled). Neighbours: the labeled pixels
 // or, with P2PNeighbors::kAllValid, every valid depth pixel. Intrinsics from P.
-StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const geometry::Matrix34d& P,
+StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,
                                      const cv::Mat& labeled, int no_information,
                                      const LabelOptions& options);
 

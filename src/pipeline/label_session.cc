@@ -161,20 +161,24 @@ Status WriteSignalOutputs(const LabelOptions& o, const Session& s) {
 // The camera model: P from CameraInfo when the bag has one, else from the rig's camera:.
 // `expected` receives the image size the camera model is for (CameraInfo's, else the rig's).
 Status ResolveCamera(const LabelOptions& o, const io::BagReader& bag, const Rig& rig,
-                     geometry::Matrix34d* P, cv::Size* expected, std::string* source,
+                     PinholeCamera* camera, cv::Size* expected, std::string* source,
                      LabelSummary* summary) {
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(rig.topics.camera_info));
   *expected =
       info ? cv::Size(info->width, info->height) : cv::Size(rig.camera.width, rig.camera.height);
   *source = info ? "CameraInfo on " + rig.topics.camera_info : "the rig's camera: block";
   if (info && info->P.norm() > 0.0 && info->P(2, 2) != 0.0) {
-    *P = info->P;
+    *camera = PinholeCamera::FromProjection(info->P, info->width, info->height);
     summary->used_camera_info = true;
     return Status::Ok();
   }
   if (info && info->K.norm() > 0.0) {
-    *P = geometry::ProjectionFromIntrinsics(info->K(0, 0), info->K(1, 1), info->K(0, 2),
-                                            info->K(1, 2));
+    *camera = PinholeCamera{static_cast<int>(info->width),
+                            static_cast<int>(info->height),
+                            info->K(0, 0),
+                            info->K(1, 1),
+                            info->K(0, 2),
+                            info->K(1, 2)};
     summary->used_camera_info = true;
     return Status::Ok();
   }
@@ -184,7 +188,9 @@ Status ResolveCamera(const LabelOptions& o, const io::BagReader& bag, const Rig&
                          " and the rig's camera: fx, fy are 0 (set "
                          "them in the rig, or --topic_camera_info)");
   }
-  *P = rig.camera.Projection();
+  *camera = rig.camera;
+  camera->width = expected->width;  // the frames are checked against this size
+  camera->height = expected->height;
   return Status::Ok();
 }
 
@@ -257,11 +263,11 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
 
   std::deque<FrameRow> rows;
   if (!o.no_images) {
-    geometry::Matrix34d P;
+    PinholeCamera camera;
     cv::Size camera_size;
     std::string camera_source;
     ROUGHLABEL_RETURN_IF_ERROR(
-        ResolveCamera(o, *bag, s.rig, &P, &camera_size, &camera_source, &summary));
+        ResolveCamera(o, *bag, s.rig, &camera, &camera_size, &camera_source, &summary));
     const bool categorical = o.classes != imu::ImuClasses::kContinuous;
     std::vector<std::string> dirs = {"images", "labels_imu_value", "velocity_mask"};
     if (categorical) dirs.push_back("labels_imu");
@@ -320,7 +326,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
       if (start < 0) {
         row.reason = "no_imu";
       } else {
-        projected = labeling::ProjectPath(s.path, start, s.rig.cam_from_robot, P, W, H, projection);
+        projected = labeling::ProjectPath(s.path, start, s.rig.cam_from_robot, camera, projection);
         if (projected.empty()) {
           row.reason = s.speed[start] < o.min_speed_mps ? "robot_stopped" : "path_not_in_view";
         }
@@ -397,7 +403,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
                      !io::FileExists(target("p2p_distance", ".tiff"))) {
             const cv::Mat mask = shared->metric == shared->metric;  // not NaN -> 255
             auto p2p =
-                ComputeP2PLabels(depth_image, P, mask, categorical ? no_info : 4, p2p_options);
+                ComputeP2PLabels(depth_image, camera, mask, categorical ? no_info : 4, p2p_options);
             if (!p2p.ok()) {
               return p2p.status().WithContext("frame " + std::to_string(index) +
                                               " (point-to-plane)");

@@ -42,9 +42,9 @@ StatusOr<cv::Mat> DepthTruthClass(const cv::Mat& true_depth, const sim::Simulato
   pointcloud::RoughnessOptions options;
   options.radius_m = o.truth_radius_m;
   options.num_threads = std::max(1, o.render.threads);
-  const pointcloud::PinholeIntrinsics K{o.camera.fx, o.camera.fy, o.camera.cx, o.camera.cy};
-  ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat distance, pointcloud::ComputeOrganizedRoughness(
-                                                          true_depth, K, mask, mask, options));
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      const cv::Mat distance,
+      pointcloud::ComputeOrganizedRoughness(true_depth, o.camera, mask, mask, options));
   cv::Mat classes(true_depth.size(), CV_8UC1, cv::Scalar(sim::kNoInformationClass));
   for (int v = first_row; v < true_depth.rows; ++v) {
     const float* d = distance.ptr<float>(v);
@@ -107,7 +107,7 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
 
   ROUGHLABEL_ASSIGN_OR_RETURN(auto bag, io::BagWriter::Create(bag_path));
   const RigTopics& topics = o.topics;
-  const CameraIntrinsics& K = o.sim.camera;
+  const PinholeCamera& K = o.sim.camera;
   Eigen::Matrix3d K_matrix;
   K_matrix << K.fx, 0.0, K.cx, 0.0, K.fy, K.cy, 0.0, 0.0, 1.0;
   const Eigen::Matrix<double, 3, 4> P = K.Projection();

@@ -78,7 +78,7 @@ Status ValidateRoughnessOptions(const RoughnessOptions& options) {
   return Status::Ok();
 }
 
-StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeIntrinsics& K,
+StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeCamera& K,
                                             const cv::Mat& query_mask, const cv::Mat& neighbor_mask,
                                             const RoughnessOptions& options) {
   ROUGHLABEL_RETURN_IF_ERROR(ValidateRoughnessOptions(options));

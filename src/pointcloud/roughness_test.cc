@@ -306,7 +306,7 @@ TEST(RoughnessReferenceTest, WithoutAvx2) {  // the SSE2 / scalar loops of other
 
 struct Frame {
   cv::Mat depth, query, neighbor;
-  PinholeIntrinsics K;
+  PinholeCamera K;
 };
 
 // A tilted, bumpy ground with a box on it (depth steps), holes (NaN and 0) and a trapezoid
@@ -314,7 +314,7 @@ struct Frame {
 Frame MakeFrame(int W, int H, double f, uint64_t seed) {
   Rng rng(seed);
   Frame fr;
-  fr.K = {f, f, W / 2.0 - 0.5, H / 2.0 - 0.3};
+  fr.K = {W, H, f, f, W / 2.0 - 0.5, H / 2.0 - 0.3};
   fr.depth.create(H, W, CV_32FC1);
   fr.query = cv::Mat::zeros(H, W, CV_8UC1);
   fr.neighbor = cv::Mat::zeros(H, W, CV_8UC1);
@@ -435,7 +435,7 @@ TEST(OrganizedRoughnessTest, RejectsBadInputs) {
   EXPECT_FALSE(
       ComputeOrganizedRoughness(fr.depth, fr.K, fr.query(cv::Rect(0, 0, 8, 8)), fr.neighbor, o)
           .ok());
-  PinholeIntrinsics bad = fr.K;
+  PinholeCamera bad = fr.K;
   bad.fx = 0;
   EXPECT_FALSE(ComputeOrganizedRoughness(fr.depth, bad, fr.query, fr.neighbor, o).ok());
   o.radius_m = -1;

@@ -10,7 +10,7 @@
 
 namespace roughlabel::sim {
 
-Renderer::Renderer(const World& world, const CameraIntrinsics& intrinsics,
+Renderer::Renderer(const World& world, const PinholeCamera& intrinsics,
                    const RenderOptions& options)
     : world_(world), intrinsics_(intrinsics), options_(options) {
   CHECK(intrinsics_.valid());
@@ -37,7 +37,7 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& world_from_cam) const {
 
 void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begin, int u_end,
                              RenderedFrame* frame) const {
-  const CameraIntrinsics& K = intrinsics_;
+  const PinholeCamera& K = intrinsics_;
   const RenderOptions& o = options_;
   const Eigen::Matrix3d R = world_from_cam.linear();
   const Eigen::Vector3d origin = world_from_cam.translation();

@@ -185,7 +185,7 @@ SimulatorOptions SmallSession() {
   SimulatorOptions o;
   o.drive.duration_s = 4.0;
   o.drive.rest_s = 0.5;
-  o.camera = CameraIntrinsics{256, 136, 150.0, 150.0, 127.5, 67.5};
+  o.camera = PinholeCamera{256, 136, 150.0, 150.0, 127.5, 67.5};
   o.label_rows = 75;
   o.world.margin_m = 20.0;
   o.world.far_margin_m = 60.0;

@@ -76,7 +76,7 @@ float TerrainRoughness::Compute(int ix, int iy) const {
   return static_cast<float>(std::abs(normal.dot(q - centroid)));
 }
 
-cv::Mat TruthClassImage(const cv::Mat& true_depth, const CameraIntrinsics& K,
+cv::Mat TruthClassImage(const cv::Mat& true_depth, const PinholeCamera& K,
                         const Eigen::Isometry3d& world_from_cam, int label_rows,
                         TerrainRoughness* roughness) {
   cv::Mat out(true_depth.size(), CV_8UC1, cv::Scalar(kNoInformationClass));

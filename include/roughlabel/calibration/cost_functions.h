@@ -24,14 +24,9 @@
 #include <cmath>
 
 #include "roughlabel/calibration/propagation.h"
+#include "roughlabel/core/camera.h"
 
 namespace roughlabel::calibration {
-
-// Pinhole camera from P = [fx 0 cx tx; 0 fy cy ty; 0 0 1 0] (CameraInfo's P).
-struct PinholeCamera {
-  double fx = 0, fy = 0, cx = 0, cy = 0, tx = 0, ty = 0;
-  int width = 0, height = 0;
-};
 
 // Where the camera of frame k was when it took its image: the frame's camera stamp t_k plus
 // the time offset gives its IMU time; the pose there is the keyframe pose (at the fixed IMU

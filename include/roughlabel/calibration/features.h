@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "roughlabel/calibration/affine_patch.h"
-#include "roughlabel/calibration/cost_functions.h"
+#include "roughlabel/core/camera.h"
 
 namespace roughlabel::calibration {
 

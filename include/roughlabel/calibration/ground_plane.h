@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 
-#include "roughlabel/calibration/calibrator.h"
+#include "roughlabel/calibration/problem.h"
 
 namespace roughlabel::calibration {
 

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "roughlabel/calibration/calibrator.h"
 #include "roughlabel/calibration/features.h"
+#include "roughlabel/calibration/problem.h"
 #include "roughlabel/calibration/propagation.h"
 
 namespace roughlabel::calibration {

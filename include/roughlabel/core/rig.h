@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "roughlabel/core/camera.h"
+
 namespace roughlabel {
 
 struct RigTopics {
@@ -14,28 +16,6 @@ struct RigTopics {
   std::string image = "/camera/left/image_rect_color";
   std::string depth = "/camera/depth";
   std::string camera_info = "/camera/left/camera_info";
-};
-
-// Pinhole intrinsics, used when the bag has no CameraInfo. fx = 0 means "unknown".
-struct CameraIntrinsics {
-  int width = 1024;
-  int height = 544;
-  double fx = 0.0;
-  double fy = 0.0;
-  double cx = 0.0;
-  double cy = 0.0;
-
-  bool valid() const { return width > 0 && height > 0 && fx > 0.0 && fy > 0.0; }
-  // P = [K | 0] for a rectified monocular camera.
-  Eigen::Matrix<double, 3, 4> Projection() const {
-    Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
-    P(0, 0) = fx;
-    P(1, 1) = fy;
-    P(0, 2) = cx;
-    P(1, 2) = cy;
-    P(2, 2) = 1.0;
-    return P;
-  }
 };
 
 // Standard deviations of the rig's prior, used by calibration.
@@ -47,7 +27,8 @@ struct RigSigmas {
 
 struct Rig {
   RigTopics topics;
-  CameraIntrinsics camera;
+  // Used when the bag has no CameraInfo; a Kalibr file without `resolution` keeps 1024 x 544.
+  PinholeCamera camera{1024, 544};
   // x_imu = imu_from_robot * x_robot; x_cam = cam_from_robot * x_robot (SPEC §1).
   Eigen::Isometry3d imu_from_robot = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();

@@ -6,9 +6,9 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-namespace roughlabel::geometry {
+#include "roughlabel/core/camera.h"
 
-using Matrix34d = Eigen::Matrix<double, 3, 4>;
+namespace roughlabel::geometry {
 
 // A pixel with the camera-frame depth of the point it came from.
 struct PixelPoint {
@@ -31,20 +31,19 @@ Eigen::Vector4d ThesisEq44Transpose(const Eigen::Isometry3d& cam_from_robot,
                                     const Eigen::Isometry3d& imu_from_robot,
                                     const Eigen::Vector3d& x_imu);
 
-// Projects a camera-frame point with the 3x4 projection matrix P (eq. 4.5): p = P [x; 1],
-// pixel = (p0 / p2, p1 / p2). nullopt when z_cam <= 0 (behind the camera) or p2 <= 0.
-std::optional<PixelPoint> ProjectCameraPoint(const Matrix34d& P, const Eigen::Vector3d& x_cam);
+// Projects a camera-frame point with the camera's 3x4 projection matrix P (eq. 4.5):
+// p = P [x; 1], pixel = (p0 / p2, p1 / p2). nullopt when z_cam <= 0 (behind the camera) or
+// p2 <= 0.
+std::optional<PixelPoint> ProjectCameraPoint(const PinholeCamera& camera,
+                                             const Eigen::Vector3d& x_cam);
 
 // x_cam = cam_from_robot * x_robot, then ProjectCameraPoint.
-std::optional<PixelPoint> ProjectRobotPoint(const Matrix34d& P,
+std::optional<PixelPoint> ProjectRobotPoint(const PinholeCamera& camera,
                                             const Eigen::Isometry3d& cam_from_robot,
                                             const Eigen::Vector3d& x_robot);
 
 // True when the pixel's nearest pixel centre lies in a width x height image, i.e.
 // -0.5 <= u < width - 0.5 and -0.5 <= v < height - 0.5 (0-based pixel centres, SPEC §5).
 bool InImage(double u, double v, int width, int height);
-
-// P = [K | 0] from a pinhole's fx, fy, cx, cy.
-Matrix34d ProjectionFromIntrinsics(double fx, double fy, double cx, double cy);
 
 }  // namespace roughlabel::geometry

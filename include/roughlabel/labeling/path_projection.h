@@ -39,10 +39,10 @@ Eigen::Vector3d GroundPointInRobotFrame(const Path& path, int start, int j, doub
 
 // Path samples j >= start_index as pixels, in path order: x_cam = cam_from_robot * ground
 // point, pixel = P x_cam / third row. A point is kept while z_cam > 0 and its pixel lies in
-// the width x height image (geometry::InImage); clipping per options.clip.
+// the camera's width x height image (geometry::InImage); clipping per options.clip.
 std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
                                             const Eigen::Isometry3d& cam_from_robot,
-                                            const geometry::Matrix34d& P, int width, int height,
+                                            const PinholeCamera& camera,
                                             const ProjectionOptions& options);
 
 }  // namespace roughlabel::labeling

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "roughlabel/core/camera.h"
 #include "roughlabel/core/status.h"
 
 namespace roughlabel::pointcloud {
@@ -32,13 +33,9 @@ struct RoughnessOptions {
   int num_threads = 1;           // worker threads; 0 = all cores
 };
 
-struct PinholeIntrinsics {
-  double fx, fy, cx, cy;  // pixels; 0-based pixel centres
-};
-
 // Back-projection of pixel (u, v) with depth z (eq. 3.1-3.2): x = (u - cx) z / fx,
 // y = (v - cy) z / fy.
-inline Eigen::Vector3d BackProject(int u, int v, double z, const PinholeIntrinsics& K) {
+inline Eigen::Vector3d BackProject(int u, int v, double z, const PinholeCamera& K) {
   return Eigen::Vector3d((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
 }
 
@@ -47,7 +44,7 @@ inline Eigen::Vector3d BackProject(int u, int v, double z, const PinholeIntrinsi
 // nonzero pixels of `query_mask` (CV_8UC1) with valid depth; the neighbour cloud is the valid
 // depth pixels nonzero in `neighbor_mask` (CV_8UC1). Errors: empty/mistyped/mis-sized images,
 // non-positive focal lengths, radius <= 0.
-StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeIntrinsics& K,
+StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeCamera& K,
                                             const cv::Mat& query_mask, const cv::Mat& neighbor_mask,
                                             const RoughnessOptions& options);
 

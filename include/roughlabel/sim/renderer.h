@@ -36,7 +36,7 @@ struct RenderedFrame {
 
 class Renderer {
  public:
-  Renderer(const World& world, const CameraIntrinsics& intrinsics, const RenderOptions& options);
+  Renderer(const World& world, const PinholeCamera& intrinsics, const RenderOptions& options);
   // `world_from_cam`: the optical frame (x right, y down, z forward) in the world.
   RenderedFrame Render(const Eigen::Isometry3d& world_from_cam) const;
 
@@ -44,7 +44,7 @@ class Renderer {
   void RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begin, int u_end,
                      RenderedFrame* frame) const;
   const World& world_;
-  CameraIntrinsics intrinsics_;
+  PinholeCamera intrinsics_;
   RenderOptions options_;
 };
 

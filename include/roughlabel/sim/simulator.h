@@ -36,7 +36,7 @@ struct SimulatorOptions {
   CameraTimingOptions camera_timing;
   DepthNoiseOptions depth;
   RenderOptions render;
-  CameraIntrinsics camera{1024, 544, 600.0, 600.0, 511.5, 271.5};
+  PinholeCamera camera{1024, 544, 600.0, 600.0, 511.5, 271.5};
   Eigen::Isometry3d cam_from_robot = DefaultCamFromRobot();
   Eigen::Isometry3d imu_from_robot = Eigen::Isometry3d::Identity();
   // rig_nominal.yaml = the true rig with cam_from_robot perturbed by a rotation of this angle

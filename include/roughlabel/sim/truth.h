@@ -37,7 +37,7 @@ class TerrainRoughness {
 
 // uint8 class image: the class of the true roughness at the ground point each pixel of the
 // bottom `label_rows` rows sees (from the noise-free depth), kNoInformationClass elsewhere.
-cv::Mat TruthClassImage(const cv::Mat& true_depth, const CameraIntrinsics& intrinsics,
+cv::Mat TruthClassImage(const cv::Mat& true_depth, const PinholeCamera& intrinsics,
                         const Eigen::Isometry3d& world_from_cam, int label_rows,
                         TerrainRoughness* roughness);
 
