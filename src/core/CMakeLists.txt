@@ -1,3 +1,4 @@
-roughlabel_library(NAME core SRCS status.cc
+roughlabel_library(NAME core SRCS status.cc options_check.cc
   DEPS Eigen3::Eigen glog::glog)
 roughlabel_test(NAME core_status_test SRCS status_test.cc DEPS roughlabel::core)
+roughlabel_test(NAME core_options_check_test SRCS options_check_test.cc DEPS roughlabel::core)

@@ -1,0 +1,49 @@
+// Validation of Options structs: every `XOptions` has `Status Check() const` whose message
+// names the offending field in backquotes (`radius_m must be > 0`, with the value); a struct
+// that holds another prefixes the inner field's path (`solver.pixel_sigma_px`). Apps
+// translate field paths into their flag names (apps/flags.h), so the library never knows a
+// flag and the user still reads the flag to fix.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "roughlabel/core/status.h"
+
+namespace roughlabel {
+
+// "`field` must be <requirement> (got <value>)".
+template <typename T>
+Status FieldError(const std::string& field, const std::string& requirement, const T& value) {
+  std::ostringstream s;
+  s << '`' << field << "` must be " << requirement << " (got " << value << ")";
+  return Status::Error(s.str());
+}
+
+// Field-path prefix for a nested struct's Check(): "`x` ..." becomes "`prefix.x` ...".
+inline Status InField(const std::string& prefix, const Status& inner) {
+  if (inner.ok()) return inner;
+  const std::string& m = inner.message();
+  if (!m.empty() && m[0] == '`') return Status::Error("`" + prefix + "." + m.substr(1));
+  return inner.WithContext(prefix);
+}
+
+// Range checks that also refuse NaN (every comparison with NaN is false).
+inline bool Positive(double x) { return x > 0.0 && std::isfinite(x); }
+inline bool NonNegative(double x) { return x >= 0.0 && std::isfinite(x); }
+inline bool InRange(double x, double lo, double hi) { return x >= lo && x <= hi; }
+
+// Returns the first error of a chain: ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m",
+// "> 0", radius_m).
+#define ROUGHLABEL_CHECK_FIELD(condition, field, requirement, value)              \
+  do {                                                                            \
+    if (!(condition)) return ::roughlabel::FieldError(field, requirement, value); \
+  } while (0)
+
+// Worker threads: `requested` > 0 as given (capped at kMaxThreads), 0 = every core the
+// machine reports (at least 1). The one meaning of --threads for every command.
+constexpr int kMaxThreads = 256;
+int ResolveThreads(int requested);
+
+}  // namespace roughlabel

@@ -1,0 +1,40 @@
+#include "roughlabel/core/options_check.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <thread>
+
+namespace roughlabel {
+namespace {
+
+Status CheckRadius(double radius_m) {
+  ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m", "> 0", radius_m);
+  return Status::Ok();
+}
+
+TEST(OptionsCheck, FieldErrorNamesTheFieldAndTheValue) {
+  EXPECT_TRUE(CheckRadius(0.2).ok());
+  EXPECT_EQ(CheckRadius(-1).message(), "`radius_m` must be > 0 (got -1)");
+  EXPECT_FALSE(CheckRadius(std::numeric_limits<double>::quiet_NaN()).ok());
+  EXPECT_FALSE(CheckRadius(std::numeric_limits<double>::infinity()).ok());
+}
+
+TEST(OptionsCheck, InFieldPrefixesTheFieldPath) {
+  EXPECT_EQ(InField("solver", CheckRadius(-1)).message(), "`solver.radius_m` must be > 0 (got -1)");
+  EXPECT_EQ(InField("a", InField("b", CheckRadius(0))).message(),
+            "`a.b.radius_m` must be > 0 (got 0)");
+  EXPECT_EQ(InField("a", Status::Error("plain")).message(), "a: plain");
+  EXPECT_TRUE(InField("a", Status::Ok()).ok());
+}
+
+TEST(OptionsCheck, ResolveThreads) {
+  EXPECT_EQ(ResolveThreads(3), 3);
+  EXPECT_EQ(ResolveThreads(100000), kMaxThreads);
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  EXPECT_EQ(ResolveThreads(0), std::min(cores, kMaxThreads));
+  EXPECT_EQ(ResolveThreads(-2), std::min(cores, kMaxThreads));
+}
+
+}  // namespace
+}  // namespace roughlabel
