@@ -1,14 +1,19 @@
 #include "flags.h"
 
 #include <iostream>
+#include <utility>
 
 #include "commands.h"
+#include "option_flags.h"
+#include "roughlabel/core/options_check.h"
 
 DEFINE_string(bag, "", "Input ROS1 bag.");
 DEFINE_string(rig, "", "Rig YAML (SPEC §2) or Kalibr camchain-imucam.yaml.");
 DEFINE_string(out, "", "Output directory (or file, for calibrate).");
 DEFINE_bool(json, false, "Print machine-readable JSON instead of a table.");
-DEFINE_int32(threads, 1, "Worker threads (0 = all cores).");
+DEFINE_int32(threads, 1,
+             "Worker threads (0 = all cores); without the flag, each command's own default.");
+DEFINE_validator(threads, [](const char*, int32_t value) { return value >= 0; });
 DEFINE_int32(seed, 1, "Seed for every random choice.");
 DEFINE_string(topic_imu, "", "Override the rig's IMU topic.");
 DEFINE_string(topic_odom, "", "Override the rig's odometry (or TwistStamped) topic.");
@@ -21,6 +26,57 @@ namespace roughlabel::apps {
 int Fail(const std::string& command, const std::string& message) {
   std::cerr << "roughlabel " << command << ": " << message << "\n";
   return 1;
+}
+
+}  // namespace roughlabel::apps
+
+namespace roughlabel::apps {
+
+std::string WithFlagNames(const std::string& message, const FieldFlags& fields) {
+  std::string out = message;
+  for (const auto& [field, flag] : fields) {
+    const std::string quoted = "`" + field + "`";
+    for (size_t at = out.find(quoted); at != std::string::npos; at = out.find(quoted, at)) {
+      out.replace(at, quoted.size(), "--" + flag);
+      at += flag.size() + 2;
+    }
+  }
+  return out;
+}
+
+bool FlagGiven(const char* name) {
+  gflags::CommandLineFlagInfo info;
+  return gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default;
+}
+
+}  // namespace roughlabel::apps
+
+namespace roughlabel::apps {
+
+RigTopics TopicOverrideFlags() {
+  return {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
+          FLAGS_topic_camera_info};
+}
+
+void ApplyTopicFlags(RigTopics* topics) {
+  const RigTopics o = TopicOverrideFlags();
+  const std::pair<std::string*, const std::string*> topic_flags[] = {
+      {&topics->imu, &o.imu},
+      {&topics->odom, &o.odom},
+      {&topics->image, &o.image},
+      {&topics->depth, &o.depth},
+      {&topics->camera_info, &o.camera_info}};
+  for (auto [value, given] : topic_flags) {
+    if (!given->empty()) *value = *given;
+  }
+}
+
+}  // namespace roughlabel::apps
+
+namespace roughlabel::apps {
+
+int ThreadsFlag(int struct_default) {
+  return FlagGiven("threads") ? ResolveThreads(FLAGS_threads) : struct_default;
 }
 
 }  // namespace roughlabel::apps

@@ -3,6 +3,8 @@
 
 #include <gflags/gflags.h>
 
+#include "roughlabel/core/rig.h"
+
 DECLARE_string(bag);
 DECLARE_string(rig);
 DECLARE_string(out);
@@ -14,3 +16,15 @@ DECLARE_string(topic_odom);
 DECLARE_string(topic_image);
 DECLARE_string(topic_depth);
 DECLARE_string(topic_camera_info);
+
+namespace roughlabel::apps {
+
+// The --topic_* flags as overrides of a rig's topics ("" = keep the rig's).
+RigTopics TopicOverrideFlags();
+// --threads for an Options field whose default is `struct_default`: the struct's value unless
+// the flag is given; 0 = every core (ResolveThreads). Refused below 0 by the flag validator.
+int ThreadsFlag(int struct_default);
+// Replaces each topic whose --topic_* flag is set.
+void ApplyTopicFlags(RigTopics* topics);
+
+}  // namespace roughlabel::apps

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
@@ -58,17 +59,23 @@ StatusOr<cv::Mat> DepthTruthClass(const cv::Mat& true_depth, const sim::Simulato
 
 }  // namespace
 
+Status SimulationOptions::Check() const {
+  if (out_dir.empty()) return Status::Error("`out_dir` is required: the session's directory");
+  ROUGHLABEL_CHECK_FIELD(image_encoding == "rgb8" || image_encoding == "jpeg" ||
+                             image_encoding == "png",
+                         "image_encoding", "rgb8, jpeg or png", "'" + image_encoding + "'");
+  ROUGHLABEL_CHECK_FIELD(truth_p2p_source == "heightmap" || truth_p2p_source == "depth",
+                         "truth_p2p_source", "heightmap or depth", "'" + truth_p2p_source + "'");
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(start_time_s) && start_time_s >= 0.0 && start_time_s < 4e9,
+                         "start_time_s", "in [0, 4e9) s (a ROS time)", start_time_s);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(camera_latency_s) && camera_latency_s < 10.0,
+                         "camera_latency_s", "in [0, 10) s", camera_latency_s);
+  return InField("sim", sim.Check());
+}
+
 StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (o.out_dir.empty()) return Status::Error("--out is required: the session's directory");
-  if (o.image_encoding != "rgb8" && o.image_encoding != "jpeg" && o.image_encoding != "png") {
-    return Status::Error("--image_encoding must be rgb8, jpeg or png (got '" + o.image_encoding +
-                         "')");
-  }
-  if (o.truth_p2p_source != "heightmap" && o.truth_p2p_source != "depth") {
-    return Status::Error("--truth_p2p_source must be heightmap or depth (got '" +
-                         o.truth_p2p_source + "')");
-  }
+  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   const std::string bag_path = o.out_dir + "/session.bag";
   if (!o.overwrite && io::FileExists(bag_path)) {
     return Status::Error(bag_path + " exists; choose another --out or pass --overwrite");

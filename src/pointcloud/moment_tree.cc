@@ -1,6 +1,8 @@
 #include "moment_tree.h"
 
 #include <Eigen/Eigenvalues>
+
+#include "roughlabel/core/parallel.h"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -671,28 +673,13 @@ std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, 
 
 void ParallelChunks(size_t n, int num_threads, size_t chunk,
                     const std::function<void(size_t, size_t, BlockScratch*)>& fn) {
-  int threads = num_threads > 0
-                    ? num_threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const size_t chunks = (n + chunk - 1) / chunk;
-  threads = static_cast<int>(std::min<size_t>(threads, std::max<size_t>(1, chunks)));
-  std::atomic<size_t> next{0};
-  auto worker = [&]() {
-    BlockScratch scratch;
-    scratch.stack.reserve(1024);
-    scratch.candidates.reserve(1024);
-    for (size_t k = next.fetch_add(1); k < chunks; k = next.fetch_add(1)) {
-      fn(k * chunk, std::min(n, (k + 1) * chunk), &scratch);
-    }
-  };
-  if (threads <= 1) {
-    worker();
-    return;
+  std::vector<BlockScratch> scratch(ParallelWorkers(n, num_threads, chunk));
+  for (BlockScratch& s : scratch) {
+    s.stack.reserve(1024);
+    s.candidates.reserve(1024);
   }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  ParallelFor(n, num_threads, chunk,
+              [&](int worker, size_t begin, size_t end) { fn(begin, end, &scratch[worker]); });
 }
 
 }  // namespace roughlabel::pointcloud::internal

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
 
+#include "roughlabel/core/parallel.h"
 #include "roughlabel/sim/random.h"
 
 namespace roughlabel::sim {
@@ -20,18 +20,11 @@ RenderedFrame Renderer::Render(const Eigen::Isometry3d& world_from_cam) const {
   RenderedFrame frame;
   frame.rgb.create(intrinsics_.height, intrinsics_.width, CV_8UC3);
   frame.depth.create(intrinsics_.height, intrinsics_.width, CV_32FC1);
-  const int threads = std::max(1, std::min(options_.threads, intrinsics_.width));
-  if (threads == 1) {
-    RenderColumns(world_from_cam, 0, intrinsics_.width, &frame);
-    return frame;
-  }
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) {
-    const int begin = intrinsics_.width * i / threads;
-    const int end = intrinsics_.width * (i + 1) / threads;
-    pool.emplace_back([&, begin, end] { RenderColumns(world_from_cam, begin, end, &frame); });
-  }
-  for (std::thread& t : pool) t.join();
+  // Columns are independent: the split does not change a pixel.
+  ParallelFor(
+      intrinsics_.width, std::max(1, options_.threads), 16, [&](int, size_t begin, size_t end) {
+        RenderColumns(world_from_cam, static_cast<int>(begin), static_cast<int>(end), &frame);
+      });
   return frame;
 }
 

@@ -329,11 +329,11 @@ TEST(ScenarioTest, NominalRigIsPerturbedAndTimingFollowsTheOffset) {
   ASSERT_EQ(sc->truth_path.size(), sc->imu.size());
   EXPECT_EQ(sc->truth_path[0].x_m, 0.0);
   EXPECT_EQ(sc->truth_path[0].theta_rad, 0.0);
-  // Bad options are errors naming the flag.
+  // Bad options are errors naming the field.
   o.drive.duration_s = -1.0;
   auto bad = BuildScenario(o);
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("--duration_s"), std::string::npos);
+  EXPECT_NE(bad.status().message().find("`drive.duration_s`"), std::string::npos);
 }
 
 TEST(ScenarioTest, SameSeedSameScenarioDifferentSeedDifferentWorld) {

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "roughlabel/core/options_check.h"
 
 namespace roughlabel::sim {
 
@@ -16,51 +20,109 @@ Eigen::Isometry3d CamFromRobotMount(const Eigen::Vector3d& position_robot, doubl
   return robot_from_cam.inverse();
 }
 
-Eigen::Isometry3d DefaultCamFromRobot() {
-  return CamFromRobotMount(Eigen::Vector3d(0.3, 0.0, -0.1), 0.0, 12.0 * M_PI / 180.0, 0.0);
+namespace {
+constexpr double kRadPerDeg = M_PI / 180.0;
+}  // namespace
+
+Eigen::Isometry3d CameraMount::CamFromRobot() const {
+  return CamFromRobotMount(Eigen::Vector3d(x_m, y_m, z_m), roll_deg * kRadPerDeg,
+                           pitch_down_deg * kRadPerDeg, yaw_deg * kRadPerDeg);
+}
+
+Eigen::Isometry3d ImuMount::ImuFromRobot() const {
+  Eigen::Isometry3d robot_from_imu = Eigen::Isometry3d::Identity();
+  robot_from_imu.linear() =
+      RotationFromEuler(yaw_deg * kRadPerDeg, pitch_deg * kRadPerDeg, roll_deg * kRadPerDeg);
+  robot_from_imu.translation() = Eigen::Vector3d(x_m, y_m, z_m);
+  return robot_from_imu.inverse();
+}
+
+Status SimulatorOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(Positive(drive.duration_s) && drive.duration_s <= 3600.0,
+                         "drive.duration_s", "in (0, 3600] s (split longer drives)",
+                         drive.duration_s);
+  ROUGHLABEL_CHECK_FIELD(InRange(drive.rest_s, 0.0, 600.0), "drive.rest_s", "in [0, 600] s",
+                         drive.rest_s);
+  ROUGHLABEL_CHECK_FIELD(Positive(drive.min_speed_mps), "drive.min_speed_mps", "> 0",
+                         drive.min_speed_mps);
+  ROUGHLABEL_CHECK_FIELD(InRange(drive.max_speed_mps, drive.min_speed_mps, 30.0),
+                         "drive.max_speed_mps", "between the minimum speed and 30 m/s (108 km/h)",
+                         drive.max_speed_mps);
+  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
+           {drive.max_accel_mps2, "drive.max_accel_mps2"},
+           {drive.max_brake_mps2, "drive.max_brake_mps2"},
+           {drive.max_curvature_per_m, "drive.max_curvature_per_m"},
+           {imu.rate_hz, "imu.rate_hz"},
+           {odometry.rate_hz, "odometry.rate_hz"},
+           {camera_timing.rate_hz, "camera_timing.rate_hz"},
+           {truth_radius_m, "truth_radius_m"},
+           {world.cell_m, "world.cell_m"},
+           {world.margin_m, "world.margin_m"},
+           {depth.max_range_m, "depth.max_range_m"}}) {
+    ROUGHLABEL_CHECK_FIELD(Positive(value), field, "> 0", value);
+  }
+  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
+           {imu.accel_noise_mps2, "imu.accel_noise_mps2"},
+           {imu.gyro_noise_radps, "imu.gyro_noise_radps"},
+           {imu.accel_bias_mps2, "imu.accel_bias_mps2"},
+           {imu.gyro_bias_radps, "imu.gyro_bias_radps"},
+           {odometry.speed_noise_mps, "odometry.speed_noise_mps"},
+           {camera_timing.jitter_s, "camera_timing.jitter_s"},
+           {depth.disparity_noise_px, "depth.disparity_noise_px"},
+           {perturb_rotation_rad, "perturb_rotation_rad"},
+           {perturb_translation_m, "perturb_translation_m"},
+           {world.hill_amplitude_m, "world.hill_amplitude_m"}}) {
+    ROUGHLABEL_CHECK_FIELD(NonNegative(value), field, ">= 0", value);
+  }
+  if (imu.rate_hz * drive.step_s > 1.0 || odometry.rate_hz * drive.step_s > 1.0) {
+    return Status::Error("sensor rates must be at most the simulation rate (1 kHz)");
+  }
+  ROUGHLABEL_CHECK_FIELD(InRange(odometry.scale_error, -0.5, 0.5), "odometry.scale_error",
+                         "in [-0.5, 0.5]", odometry.scale_error);
+  ROUGHLABEL_CHECK_FIELD(
+      std::isfinite(camera_timing.time_offset_s) && std::abs(camera_timing.time_offset_s) <= 10.0,
+      "camera_timing.time_offset_s", "finite, at most 10 s", camera_timing.time_offset_s);
+  ROUGHLABEL_CHECK_FIELD(InRange(camera.width, 1, 8192), "camera.width", "in 1..8192 px",
+                         camera.width);
+  ROUGHLABEL_CHECK_FIELD(InRange(camera.height, 1, 8192), "camera.height", "in 1..8192 px",
+                         camera.height);
+  ROUGHLABEL_CHECK_FIELD(Positive(camera.fx), "camera.fx", "> 0", camera.fx);
+  ROUGHLABEL_CHECK_FIELD(Positive(camera.fy), "camera.fy", "> 0", camera.fy);
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cx), "camera.cx", "finite", camera.cx);
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cy), "camera.cy", "finite", camera.cy);
+  for (const auto& [value, field] :
+       std::vector<std::pair<double, const char*>>{{camera_mount.x_m, "camera_mount.x_m"},
+                                                   {camera_mount.y_m, "camera_mount.y_m"},
+                                                   {camera_mount.z_m, "camera_mount.z_m"},
+                                                   {imu_mount.x_m, "imu_mount.x_m"},
+                                                   {imu_mount.y_m, "imu_mount.y_m"},
+                                                   {imu_mount.z_m, "imu_mount.z_m"}}) {
+    ROUGHLABEL_CHECK_FIELD(InRange(value, -10.0, 10.0), field, "in [-10, 10] m", value);
+  }
+  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
+           {camera_mount.roll_deg, "camera_mount.roll_deg"},
+           {camera_mount.pitch_down_deg, "camera_mount.pitch_down_deg"},
+           {camera_mount.yaw_deg, "camera_mount.yaw_deg"},
+           {imu_mount.roll_deg, "imu_mount.roll_deg"},
+           {imu_mount.pitch_deg, "imu_mount.pitch_deg"},
+           {imu_mount.yaw_deg, "imu_mount.yaw_deg"}}) {
+    ROUGHLABEL_CHECK_FIELD(InRange(value, -180.0, 180.0), field, "in [-180, 180] deg", value);
+  }
+  ROUGHLABEL_CHECK_FIELD(
+      camera_timing.drop_probability >= 0.0 && camera_timing.drop_probability < 1.0,
+      "camera_timing.drop_probability", "in [0, 1)", camera_timing.drop_probability);
+  ROUGHLABEL_CHECK_FIELD(label_rows >= 0, "label_rows", ">= 0", label_rows);
+  ROUGHLABEL_CHECK_FIELD(world.cell_m <= 0.2, "world.cell_m", "at most 0.2 m", world.cell_m);
+  ROUGHLABEL_CHECK_FIELD(world.margin_m <= 1000.0, "world.margin_m", "at most 1000 m",
+                         world.margin_m);
+  ROUGHLABEL_CHECK_FIELD(InRange(render.supersample, 1, 8), "render.supersample", "in 1..8",
+                         render.supersample);
+  ROUGHLABEL_CHECK_FIELD(InRange(render.threads, 1, kMaxThreads), "render.threads",
+                         "in 1.." + std::to_string(kMaxThreads), render.threads);
+  return Status::Ok();
 }
 
 namespace {
-
-Status Positive(double value, const char* flag) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    return Status::Error(std::string(flag) + " must be positive (got " + std::to_string(value) +
-                         ")");
-  }
-  return Status::Ok();
-}
-
-Status Validate(const SimulatorOptions& o) {
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.drive.duration_s, "--duration_s"));
-  if (o.drive.duration_s > 3600.0) {
-    return Status::Error("--duration_s must be at most 3600 s (one hour); split longer drives");
-  }
-  if (o.drive.rest_s < 0.0) return Status::Error("--rest_s must be >= 0");
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.drive.min_speed_mps, "--min_speed_kmh"));
-  if (o.drive.max_speed_mps < o.drive.min_speed_mps || o.drive.max_speed_mps > 30.0) {
-    return Status::Error("--max_speed_kmh must lie between --min_speed_kmh and 108 km/h");
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.imu.rate_hz, "--imu_rate_hz"));
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.odometry.rate_hz, "--odom_rate_hz"));
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.camera_timing.rate_hz, "--camera_rate_hz"));
-  if (o.imu.rate_hz * o.drive.step_s > 1.0 || o.odometry.rate_hz * o.drive.step_s > 1.0) {
-    return Status::Error("sensor rates must be at most the simulation rate (1 kHz)");
-  }
-  if (!o.camera.valid()) {
-    return Status::Error("--camera_width, --camera_height, --camera_fx, --camera_fy must be > 0");
-  }
-  if (o.camera.width > 8192 || o.camera.height > 8192) {
-    return Status::Error("camera resolution above 8192 px is not supported");
-  }
-  if (o.camera_timing.drop_probability < 0.0 || o.camera_timing.drop_probability >= 1.0) {
-    return Status::Error("--drop_probability must lie in [0, 1)");
-  }
-  if (o.label_rows < 0) return Status::Error("--truth_label_rows must be >= 0");
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.truth_radius_m, "--truth_p2p_radius_m"));
-  ROUGHLABEL_RETURN_IF_ERROR(Positive(o.world.cell_m, "--world_cell_m"));
-  if (o.world.cell_m > 0.2) return Status::Error("--world_cell_m must be at most 0.2 m");
-  return Status::Ok();
-}
 
 Eigen::Vector3d RandomUnitVector(Rng& rng) {
   Eigen::Vector3d v(rng.Normal(), rng.Normal(), rng.Normal());
@@ -70,7 +132,7 @@ Eigen::Vector3d RandomUnitVector(Rng& rng) {
 }  // namespace
 
 StatusOr<Scenario> BuildScenario(const SimulatorOptions& o) {
-  ROUGHLABEL_RETURN_IF_ERROR(Validate(o));
+  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   Scenario sc;
   {
     Rng rng = Rng::Stream(o.seed, 1);
@@ -84,7 +146,7 @@ StatusOr<Scenario> BuildScenario(const SimulatorOptions& o) {
   sc.vehicle = SimulateVehicle(sc.world, sc.plan, vehicle);
   {
     Rng rng = Rng::Stream(o.seed, 3);
-    sc.imu = SimulateImu(sc.vehicle, o.imu_from_robot, o.imu, o.drive.duration_s, rng);
+    sc.imu = SimulateImu(sc.vehicle, o.imu_mount.ImuFromRobot(), o.imu, o.drive.duration_s, rng);
   }
   {
     Rng rng = Rng::Stream(o.seed, 4);
@@ -98,8 +160,8 @@ StatusOr<Scenario> BuildScenario(const SimulatorOptions& o) {
 
   Rig& rig = sc.true_rig;
   rig.camera = o.camera;
-  rig.cam_from_robot = o.cam_from_robot;
-  rig.imu_from_robot = o.imu_from_robot;
+  rig.cam_from_robot = o.camera_mount.CamFromRobot();
+  rig.imu_from_robot = o.imu_mount.ImuFromRobot();
   rig.path_height_m = o.vehicle.path_height_m;
   rig.gravity_mps2 = o.imu.gravity_mps2;
   rig.time_offset_s = o.camera_timing.time_offset_s;

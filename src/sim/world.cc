@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
+
+#include "roughlabel/core/parallel.h"
 
 namespace roughlabel::sim {
 namespace {
@@ -381,12 +382,12 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
   const double reach = hw + 1.5;  // beyond this the trail and its patches do not matter
   max_h = std::max(max_h, 0.0);
   // Tiles are independent: split them between threads (the result does not depend on it).
-  const int threads = std::max(1, std::min<int>(o.threads, static_cast<int>(wanted.size())));
+  const int threads = ParallelWorkers(wanted.size(), std::max(1, o.threads), 1);
   std::vector<double> thread_max(threads, max_h), thread_min(threads, min_h);
-  auto fill_tiles = [&](int thread) {
+  auto fill_tiles = [&](int thread, size_t begin, size_t end) {
     double& max_h = thread_max[thread];
     double& min_h = thread_min[thread];
-    for (size_t wi = thread; wi < wanted.size(); wi += threads) {
+    for (size_t wi = begin; wi < end; ++wi) {
       const int tile_index = wanted[wi];
       const int tx = tile_index % w.ntx_, ty = tile_index / w.ntx_;
       World::Tile& tile = w.tiles_[tile_index];
@@ -515,10 +516,7 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(fill_tiles, i);
-  fill_tiles(0);
-  for (std::thread& t : pool) t.join();
+  ParallelFor(wanted.size(), threads, 1, fill_tiles);
   for (int i = 0; i < threads; ++i) {
     max_h = std::max(max_h, thread_max[i]);
     min_h = std::min(min_h, thread_min[i]);

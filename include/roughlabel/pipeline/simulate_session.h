@@ -36,6 +36,9 @@ struct SimulationOptions {
   // noise-free depth image, label rows as queries and neighbours, as `label --p2p` would on
   // perfect depth; slower).
   std::string truth_p2p_source = "heightmap";
+
+  // Every field in range, the simulator's included ("`sim.drive.duration_s` must be ...").
+  Status Check() const;
 };
 
 struct SimulationSummary {

@@ -18,13 +18,27 @@
 
 namespace roughlabel::sim {
 
-// The default true camera mount (configs/rig_sim.yaml): 0.3 m ahead of and 0.1 m below the
-// robot origin, pitched 12 degrees down.
-Eigen::Isometry3d DefaultCamFromRobot();
 // cam_from_robot for a camera at `position_robot` with roll, pitch (down positive) and yaw
 // (left positive) relative to looking straight ahead.
 Eigen::Isometry3d CamFromRobotMount(const Eigen::Vector3d& position_robot, double roll_rad,
                                     double pitch_down_rad, double yaw_rad);
+
+// Where the true camera sits on the robot: position in the robot frame and roll, pitch (down
+// positive) and yaw (left positive) from looking straight ahead. The default is
+// configs/rig_sim.yaml's: 0.3 m ahead of and 0.1 m below the robot origin, pitched 12° down.
+struct CameraMount {
+  double x_m = 0.3, y_m = 0.0, z_m = -0.1;
+  double roll_deg = 0.0, pitch_down_deg = 12.0, yaw_deg = 0.0;
+  Eigen::Isometry3d CamFromRobot() const;
+};
+
+// Where the true IMU sits: position in the robot frame and its axes' ZYX Euler angles
+// relative to the robot's.
+struct ImuMount {
+  double x_m = 0.0, y_m = 0.0, z_m = 0.0;
+  double roll_deg = 0.0, pitch_deg = 0.0, yaw_deg = 0.0;
+  Eigen::Isometry3d ImuFromRobot() const;
+};
 
 struct SimulatorOptions {
   uint64_t seed = 1;
@@ -37,14 +51,17 @@ struct SimulatorOptions {
   DepthNoiseOptions depth;
   RenderOptions render;
   PinholeCamera camera{1024, 544, 600.0, 600.0, 511.5, 271.5};
-  Eigen::Isometry3d cam_from_robot = DefaultCamFromRobot();
-  Eigen::Isometry3d imu_from_robot = Eigen::Isometry3d::Identity();
+  CameraMount camera_mount;
+  ImuMount imu_mount;
   // rig_nominal.yaml = the true rig with cam_from_robot perturbed by a rotation of this angle
   // about a random axis and a translation of this length in a random direction.
   double perturb_rotation_rad = 2.0 * M_PI / 180.0;
   double perturb_translation_m = 0.05;
   int label_rows = 300;         // rows of the truth class image (SPEC §6 --max_label_rows)
   double truth_radius_m = 0.2;  // SPEC §7 r
+
+  // Finite values in range; the message names the field (core/options_check.h).
+  Status Check() const;
 };
 
 struct Scenario {
@@ -59,7 +76,7 @@ struct Scenario {
   Rig nominal_rig;
 };
 
-// Checks the options (an error names the offending flag) and builds the scenario.
+// Checks the options (SimulatorOptions::Check) and builds the scenario.
 StatusOr<Scenario> BuildScenario(const SimulatorOptions& options);
 
 struct SimulatedFrame {
