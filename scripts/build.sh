@@ -6,8 +6,11 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${ROUGHLABEL_BUILD_DIR:-build}"
 GENERATOR=()
 if command -v ninja > /dev/null; then GENERATOR=(-G Ninja); fi
+# ccache, where installed, makes a rebuild of an unchanged file a cache hit (not required).
+LAUNCHER=()
+if command -v ccache > /dev/null; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  cmake -S . -B "$BUILD_DIR" "${GENERATOR[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
+  cmake -S . -B "$BUILD_DIR" "${GENERATOR[@]}" "${LAUNCHER[@]}" -DCMAKE_BUILD_TYPE=Release "$@"
 elif [ $# -gt 0 ]; then
   cmake -S . -B "$BUILD_DIR" "$@"
 fi

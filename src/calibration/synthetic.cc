@@ -1,27 +1,13 @@
 #include "roughlabel/calibration/synthetic.h"
 
 #include <cmath>
-#include <random>
+
+#include "roughlabel/core/random.h"
 
 namespace roughlabel::calibration {
 namespace {
 
 constexpr double kGravity = 9.81;  // m/s², as CalibrationOptions::gravity_mps2
-
-// Deterministic uniform / normal from mt19937_64 (no std::*_distribution: byte-stable).
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : gen_(seed) {}
-  double Uniform() { return (gen_() >> 11) * (1.0 / 9007199254740992.0); }
-  double Uniform(double a, double b) { return a + (b - a) * Uniform(); }
-  double Normal() {
-    const double u1 = std::max(Uniform(), 1e-300), u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
- private:
-  std::mt19937_64 gen_;
-};
 
 }  // namespace
 

@@ -232,298 +232,374 @@ Surface World::SurfaceAt(double x, double y) const {
   return LatticeSurface(ix, iy);
 }
 
-StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint64_t seed) {
-  if (plan.size() < 2) return Status::Error("world: the planned drive is empty");
-  if (!(o.cell_m > 0.0) || !(o.far_cell_m > 0.0) || o.margin_m < 1.0) {
-    return Status::Error("world: --world_cell_m must be positive and --world_margin_m >= 1");
-  }
-  World w;
-  w.trail_ = ResamplePath(plan, 0.5);
-  const double s_total = w.trail_.back().s_m;
-  double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
-  for (const PathPoint& p : w.trail_) {
-    min_x = std::min(min_x, p.x_m);
-    max_x = std::max(max_x, p.x_m);
-    min_y = std::min(min_y, p.y_m);
-    max_y = std::max(max_y, p.y_m);
-  }
-  std::vector<CentreSegment> centre;
-  for (size_t i = 0; i + 1 < w.trail_.size(); ++i) {
-    CentreSegment c;
-    c.a = {w.trail_[i].x_m, w.trail_[i].y_m};
-    c.b = {w.trail_[i + 1].x_m, w.trail_[i + 1].y_m};
-    c.s_a = w.trail_[i].s_m;
-    c.length = (c.b - c.a).norm();
-    centre.push_back(c);
-  }
-  if (centre.empty()) {  // standing still: a single point
-    CentreSegment c;
-    c.a = c.b = {w.trail_[0].x_m, w.trail_[0].y_m};
-    centre.push_back(c);
+// GenerateWorld's steps, in order: the centreline, the far field (hills), the patch layout
+// along the trail, the fine grid's tiles near the trail, off-trail blobs, then every tile's
+// cells (in parallel; tiles are independent). A friend of World: it fills World's grids.
+class WorldBuilder {
+ public:
+  WorldBuilder(const WorldOptions& o, uint64_t seed) : o_(o), seed_(seed) {}
+
+  StatusOr<World> Build(const DrivePlan& plan) {
+    TraceCentreline(plan);
+    BuildFarField();
+    LayOutPatches();
+    ROUGHLABEL_RETURN_IF_ERROR(PlanFineTiles());
+    PlaceBlobs();
+    FillFineTiles();
+    return std::move(w_);
   }
 
-  // Far grid: hills only.
-  w.fcell_ = o.far_cell_m;
-  w.fx0_ = std::floor((min_x - o.far_margin_m) / w.fcell_) * w.fcell_;
-  w.fy0_ = std::floor((min_y - o.far_margin_m) / w.fcell_) * w.fcell_;
-  w.fnx_ = static_cast<int>(std::ceil((max_x + o.far_margin_m - w.fx0_) / w.fcell_)) + 2;
-  w.fny_ = static_cast<int>(std::ceil((max_y + o.far_margin_m - w.fy0_) / w.fcell_)) + 2;
+ private:
+  // What a fine-grid cell is made of.
+  struct Cell {
+    double height_m = 0.0;
+    Rgb colour = Rgb::Zero();
+    Surface label = Surface::kGrass;
+  };
+  // The centreline segments and blobs that can reach one tile, and its corner distances.
+  struct TileNeighbourhood {
+    int tx = 0, ty = 0;
+    std::vector<const CentreSegment*> segments;
+    std::vector<const Blob*> blobs;
+    double d00 = 0.0, d10 = 0.0, d01 = 0.0, d11 = 0.0;
+  };
+
+  void TraceCentreline(const DrivePlan& plan);
+  void BuildFarField();
+  void LayOutPatches();
+  Status PlanFineTiles();
+  void PlaceBlobs();
+  void FillFineTiles();
+  TileNeighbourhood Neighbourhood(int tile_index) const;
+  Cell MakeCell(const TileNeighbourhood& n, int lx, int ly) const;
+  double DistanceToTrail(double x, double y) const {
+    double best = 1e300;
+    for (const PathPoint& p : w_.trail_) best = std::min(best, std::hypot(x - p.x_m, y - p.y_m));
+    return best;
+  }
+
+  const WorldOptions& o_;
+  const uint64_t seed_;
+  World w_;
+  double min_x_ = 1e300, max_x_ = -1e300, min_y_ = 1e300, max_y_ = -1e300;
+  std::vector<CentreSegment> centre_;
+  double max_h_ = -1e300, min_h_ = 1e300;
+  double tile_m_ = 0.0, half_diag_ = 0.0;
+  std::vector<double> corner_distance_;  // at tile corners, (ntx + 1) x (nty + 1)
+  std::vector<int> wanted_;              // fine tiles to fill
+  std::vector<Blob> blobs_;
+};
+
+void WorldBuilder::TraceCentreline(const DrivePlan& plan) {
+  w_.trail_ = ResamplePath(plan, 0.5);
+  for (const PathPoint& p : w_.trail_) {
+    min_x_ = std::min(min_x_, p.x_m);
+    max_x_ = std::max(max_x_, p.x_m);
+    min_y_ = std::min(min_y_, p.y_m);
+    max_y_ = std::max(max_y_, p.y_m);
+  }
+  for (size_t i = 0; i + 1 < w_.trail_.size(); ++i) {
+    CentreSegment c;
+    c.a = {w_.trail_[i].x_m, w_.trail_[i].y_m};
+    c.b = {w_.trail_[i + 1].x_m, w_.trail_[i + 1].y_m};
+    c.s_a = w_.trail_[i].s_m;
+    c.length = (c.b - c.a).norm();
+    centre_.push_back(c);
+  }
+  if (centre_.empty()) {  // standing still: a single point
+    CentreSegment c;
+    c.a = c.b = {w_.trail_[0].x_m, w_.trail_[0].y_m};
+    centre_.push_back(c);
+  }
+}
+
+// Far grid: hills only.
+void WorldBuilder::BuildFarField() {
+  World& w = w_;
+  w.fcell_ = o_.far_cell_m;
+  w.fx0_ = std::floor((min_x_ - o_.far_margin_m) / w.fcell_) * w.fcell_;
+  w.fy0_ = std::floor((min_y_ - o_.far_margin_m) / w.fcell_) * w.fcell_;
+  w.fnx_ = static_cast<int>(std::ceil((max_x_ + o_.far_margin_m - w.fx0_) / w.fcell_)) + 2;
+  w.fny_ = static_cast<int>(std::ceil((max_y_ + o_.far_margin_m - w.fy0_) / w.fcell_)) + 2;
   w.far_height_.resize(static_cast<size_t>(w.fnx_) * w.fny_);
   w.far_albedo_.resize(w.far_height_.size() * 3);
-  double max_h = -1e300, min_h = 1e300;
   for (int iy = 0; iy < w.fny_; ++iy) {
     for (int ix = 0; ix < w.fnx_; ++ix) {
       const double x = w.fx0_ + ix * w.fcell_, y = w.fy0_ + iy * w.fcell_;
       const double h =
-          o.hill_amplitude_m * FractalNoise(x, y, o.hill_wavelength_m, 3, 0.4, seed + 10);
+          o_.hill_amplitude_m * FractalNoise(x, y, o_.hill_wavelength_m, 3, 0.4, seed_ + 10);
       const size_t i = static_cast<size_t>(iy) * w.fnx_ + ix;
       w.far_height_[i] = static_cast<float>(h);
-      max_h = std::max(max_h, h);
-      min_h = std::min(min_h, h);
-      const Rgb c = Colour(Surface::kGrass, x, y, 0.0, seed) *
-                    (1.0 + 0.15 * FractalNoise(x, y, 2.0, 2, 0.5, seed + 700));
+      max_h_ = std::max(max_h_, h);
+      min_h_ = std::min(min_h_, h);
+      const Rgb c = Colour(Surface::kGrass, x, y, 0.0, seed_) *
+                    (1.0 + 0.15 * FractalNoise(x, y, 2.0, 2, 0.5, seed_ + 700));
       for (int k = 0; k < 3; ++k) w.far_albedo_[i * 3 + k] = ToByte(c[k]);
     }
   }
+}
 
-  // Layout of the patches along the trail.
-  if (!o.segments.empty()) {
-    w.segments_ = o.segments;
+// Layout of the patches along the trail.
+void WorldBuilder::LayOutPatches() {
+  if (!o_.segments.empty()) {
+    w_.segments_ = o_.segments;
   } else {
-    Rng rng = Rng::Stream(seed, 77);
+    const double s_total = w_.trail_.back().s_m;
+    Rng rng = Rng::Stream(seed_, 77);
     const Surface kinds[3] = {Surface::kGravel, Surface::kRuts, Surface::kRocks};
     int order[3] = {0, 1, 2};
     int next = 3;
-    double s = o.first_patch_m;
+    double s = o_.first_patch_m;
     while (s < s_total) {
       if (next == 3) {  // a new shuffled round: every kind appears in every three patches
         for (int i = 2; i > 0; --i) std::swap(order[i], order[rng.Next() % (i + 1)]);
         next = 0;
       }
-      const double length = rng.Uniform(o.patch_min_m, o.patch_max_m);
-      w.segments_.push_back({s, s + length, kinds[order[next++]]});
-      s += length + rng.Uniform(o.gap_min_m, o.gap_max_m);
+      const double length = rng.Uniform(o_.patch_min_m, o_.patch_max_m);
+      w_.segments_.push_back({s, s + length, kinds[order[next++]]});
+      s += length + rng.Uniform(o_.gap_min_m, o_.gap_max_m);
     }
   }
-  std::sort(w.segments_.begin(), w.segments_.end(),
+  std::sort(w_.segments_.begin(), w_.segments_.end(),
             [](const TrailSegment& a, const TrailSegment& b) { return a.begin_m < b.begin_m; });
+}
 
-  // Fine grid: tiles within the margin of the trail.
-  w.cell_ = o.cell_m;
-  w.inv_cell_ = 1.0 / o.cell_m;
-  const double tile_m = World::kTileCells * w.cell_;
-  w.x0_ = std::floor((min_x - o.margin_m) / tile_m) * tile_m;
-  w.y0_ = std::floor((min_y - o.margin_m) / tile_m) * tile_m;
-  w.ntx_ = static_cast<int>(std::ceil((max_x + o.margin_m - w.x0_) / tile_m));
-  w.nty_ = static_cast<int>(std::ceil((max_y + o.margin_m - w.y0_) / tile_m));
+// Fine grid: tiles within the margin of the trail.
+Status WorldBuilder::PlanFineTiles() {
+  World& w = w_;
+  w.cell_ = o_.cell_m;
+  w.inv_cell_ = 1.0 / o_.cell_m;
+  tile_m_ = World::kTileCells * w.cell_;
+  half_diag_ = tile_m_ * 0.7072;
+  w.x0_ = std::floor((min_x_ - o_.margin_m) / tile_m_) * tile_m_;
+  w.y0_ = std::floor((min_y_ - o_.margin_m) / tile_m_) * tile_m_;
+  w.ntx_ = static_cast<int>(std::ceil((max_x_ + o_.margin_m - w.x0_) / tile_m_));
+  w.nty_ = static_cast<int>(std::ceil((max_y_ + o_.margin_m - w.y0_) / tile_m_));
   w.max_gx_ = w.ntx_ * World::kTileCells;
   w.max_gy_ = w.nty_ * World::kTileCells;
-  w.tiles_.resize(static_cast<size_t>(w.ntx_) * w.nty_);
-  const double half_diag = tile_m * 0.7072;
-  auto distance_to_trail = [&](double x, double y) {
-    double best = 1e300;
-    for (const PathPoint& p : w.trail_) best = std::min(best, std::hypot(x - p.x_m, y - p.y_m));
-    return best;
-  };
+  // Refuse before allocating the tile table: a bounding box 100 times larger than the cell
+  // limit cannot hold few enough wanted tiles to pass the check below.
+  const int64_t tiles = static_cast<int64_t>(w.ntx_) * w.nty_;
+  const int64_t tile_cells = static_cast<int64_t>(World::kTileStride) * World::kTileStride;
+  if (!(w.ntx_ > 0 && w.nty_ > 0) || tiles > 100 * (o_.max_cells / tile_cells + 1)) {
+    return Status::Error("world: the drive's fine height map would cover " + std::to_string(tiles) +
+                         " tiles; shorten --duration_s, coarsen "
+                         "--world_cell_m or narrow --world_margin_m");
+  }
+  w.tiles_.resize(static_cast<size_t>(tiles));
   // Distance to the trail at tile corners (shared by neighbouring tiles, so the bilinear
-  // interpolation below is continuous across tile edges).
-  std::vector<double> corner_distance(static_cast<size_t>(w.ntx_ + 1) * (w.nty_ + 1));
+  // interpolation in MakeCell is continuous across tile edges).
+  corner_distance_.resize(static_cast<size_t>(w.ntx_ + 1) * (w.nty_ + 1));
   for (int ty = 0; ty <= w.nty_; ++ty) {
     for (int tx = 0; tx <= w.ntx_; ++tx) {
-      corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx] =
-          distance_to_trail(w.x0_ + tx * tile_m, w.y0_ + ty * tile_m);
+      corner_distance_[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx] =
+          DistanceToTrail(w.x0_ + tx * tile_m_, w.y0_ + ty * tile_m_);
     }
   }
-  std::vector<int> wanted;
-  std::vector<double> tile_centre_distance(w.tiles_.size());
   for (int ty = 0; ty < w.nty_; ++ty) {
     for (int tx = 0; tx < w.ntx_; ++tx) {
-      const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
-      const size_t i = static_cast<size_t>(ty) * w.ntx_ + tx;
-      tile_centre_distance[i] = distance_to_trail(cx, cy);
+      const double cx = w.x0_ + (tx + 0.5) * tile_m_, cy = w.y0_ + (ty + 0.5) * tile_m_;
       // One ring of tiles beyond the margin, where the detail has tapered to zero, so that
       // the fine grid meets the far field without a step.
-      if (tile_centre_distance[i] <= o.margin_m + half_diag + tile_m) {
-        wanted.push_back(static_cast<int>(i));
+      if (DistanceToTrail(cx, cy) <= o_.margin_m + half_diag_ + tile_m_) {
+        wanted_.push_back(ty * w.ntx_ + tx);
       }
     }
   }
   const int64_t cells =
-      static_cast<int64_t>(wanted.size()) * World::kTileStride * World::kTileStride;
-  if (cells > o.max_cells) {
+      static_cast<int64_t>(wanted_.size()) * World::kTileStride * World::kTileStride;
+  if (cells > o_.max_cells) {
     return Status::Error("world: the drive needs " + std::to_string(cells) +
                          " fine height-map cells, more than the limit " +
-                         std::to_string(o.max_cells) +
+                         std::to_string(o_.max_cells) +
                          "; shorten --duration_s, coarsen --world_cell_m or narrow "
                          "--world_margin_m");
   }
+  return Status::Ok();
+}
 
-  // Off-trail blobs of gravel and rocks.
-  std::vector<Blob> blobs;
-  {
-    Rng rng = Rng::Stream(seed, 78);
-    const double area_ha = wanted.size() * tile_m * tile_m / 1e4;
-    const int count = static_cast<int>(std::lround(area_ha * o.offtrail_patches_per_ha));
-    for (int i = 0; i < count; ++i) {
-      const int tile = wanted[rng.Next() % wanted.size()];
-      const int tx = tile % w.ntx_, ty = tile / w.ntx_;
-      Blob b;
-      b.centre = {w.x0_ + (tx + rng.Uniform()) * tile_m, w.y0_ + (ty + rng.Uniform()) * tile_m};
-      b.radius_m = rng.Uniform(1.5, 5.0);
-      b.surface = rng.Bernoulli(0.5) ? Surface::kGravel : Surface::kRocks;
-      if (distance_to_trail(b.centre.x(), b.centre.y()) < o.trail_half_width_m + b.radius_m + 1.0) {
-        continue;
-      }
-      blobs.push_back(b);
+// Off-trail blobs of gravel and rocks.
+void WorldBuilder::PlaceBlobs() {
+  Rng rng = Rng::Stream(seed_, 78);
+  const double area_ha = wanted_.size() * tile_m_ * tile_m_ / 1e4;
+  const int count = static_cast<int>(std::lround(area_ha * o_.offtrail_patches_per_ha));
+  for (int i = 0; i < count; ++i) {
+    const int tile = wanted_[rng.Next() % wanted_.size()];
+    const int tx = tile % w_.ntx_, ty = tile / w_.ntx_;
+    Blob b;
+    b.centre = {w_.x0_ + (tx + rng.Uniform()) * tile_m_, w_.y0_ + (ty + rng.Uniform()) * tile_m_};
+    b.radius_m = rng.Uniform(1.5, 5.0);
+    b.surface = rng.Bernoulli(0.5) ? Surface::kGravel : Surface::kRocks;
+    if (DistanceToTrail(b.centre.x(), b.centre.y()) < o_.trail_half_width_m + b.radius_m + 1.0) {
+      continue;
+    }
+    blobs_.push_back(b);
+  }
+}
+
+WorldBuilder::TileNeighbourhood WorldBuilder::Neighbourhood(int tile_index) const {
+  TileNeighbourhood n;
+  n.tx = tile_index % w_.ntx_;
+  n.ty = tile_index / w_.ntx_;
+  const double reach = o_.trail_half_width_m + 1.5;
+  const double cx = w_.x0_ + (n.tx + 0.5) * tile_m_, cy = w_.y0_ + (n.ty + 0.5) * tile_m_;
+  for (const CentreSegment& c : centre_) {
+    const double d = std::hypot(cx - c.a.x(), cy - c.a.y()) - c.length;
+    if (d <= reach + half_diag_ + 0.1) n.segments.push_back(&c);
+  }
+  for (const Blob& b : blobs_) {
+    if (std::hypot(cx - b.centre.x(), cy - b.centre.y()) <= b.radius_m * 1.4 + half_diag_) {
+      n.blobs.push_back(&b);
     }
   }
+  const double* cd = &corner_distance_[static_cast<size_t>(n.ty) * (w_.ntx_ + 1) + n.tx];
+  n.d00 = cd[0];
+  n.d10 = cd[1];
+  n.d01 = cd[w_.ntx_ + 1];
+  n.d11 = cd[w_.ntx_ + 2];
+  return n;
+}
 
-  const double hw = o.trail_half_width_m;
+WorldBuilder::Cell WorldBuilder::MakeCell(const TileNeighbourhood& n, int lx, int ly) const {
+  const double hw = o_.trail_half_width_m;
   const double reach = hw + 1.5;  // beyond this the trail and its patches do not matter
-  max_h = std::max(max_h, 0.0);
+  const int ix = n.tx * World::kTileCells + lx, iy = n.ty * World::kTileCells + ly;
+  const double x = w_.x0_ + ix * w_.cell_, y = w_.y0_ + iy * w_.cell_;
+  // Nearest centreline point (exact over the segments that can be within reach).
+  double d = 1e300, s = 0.0, lateral = 0.0;
+  const Eigen::Vector2d q(x, y);
+  for (const CentreSegment* c : n.segments) {
+    const Eigen::Vector2d ab = c->b - c->a;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((q - c->a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d foot = c->a + u * ab;
+    const double dist = (q - foot).norm();
+    if (dist < d) {
+      d = dist;
+      s = c->s_a + u * c->length;
+      const Eigen::Vector2d dir =
+          len2 > 0.0 ? Eigen::Vector2d(ab / std::sqrt(len2)) : Eigen::Vector2d(1.0, 0.0);
+      lateral = dir.x() * (q.y() - foot.y()) - dir.y() * (q.x() - foot.x());
+    }
+  }
+  // Taper the detail to zero at the margin (it is zero where a tile borders the far field:
+  // those tiles' points lie beyond margin + 0.29 tile).
+  const double fx = static_cast<double>(lx) / World::kTileCells;
+  const double fy = static_cast<double>(ly) / World::kTileCells;
+  const double d_coarse =
+      (1 - fy) * ((1 - fx) * n.d00 + fx * n.d10) + fy * ((1 - fx) * n.d01 + fx * n.d11);
+  const double taper = Smoothstep(o_.margin_m, std::max(0.5 * o_.margin_m, o_.margin_m - 8.0),
+                                  std::min(d, d_coarse));
+  // Weights: trail, patch on the trail, off-trail blob.
+  const double w_trail = Smoothstep(hw + 0.5, hw - 0.3, d);
+  double w_patch = 0.0;
+  Surface patch = Surface::kTrail;
+  if (d < reach && !w_.segments_.empty()) {
+    auto it =
+        std::upper_bound(w_.segments_.begin(), w_.segments_.end(), s,
+                         [](double value, const TrailSegment& seg) { return value < seg.begin_m; });
+    if (it != w_.segments_.begin()) {
+      const TrailSegment& seg = *(it - 1);
+      if (s < seg.end_m) {
+        patch = seg.surface;
+        w_patch = std::min(Smoothstep(seg.begin_m, seg.begin_m + 1.5, s),
+                           Smoothstep(seg.end_m, seg.end_m - 1.5, s)) *
+                  Smoothstep(hw + 1.2, hw + 0.2, d);
+      }
+    }
+  }
+  double w_blob = 0.0;
+  Surface blob = Surface::kGravel;
+  for (const Blob* b : n.blobs) {
+    const double r = b->radius_m * (1.0 + 0.3 * FractalNoise(x, y, 2.5, 2, 0.5, seed_ + 800));
+    const double wb = Smoothstep(r, r - 0.8, (q - b->centre).norm());
+    if (wb > w_blob) {
+      w_blob = wb;
+      blob = b->surface;
+    }
+  }
+  double detail = 0.0;
+  Cell cell;
+  Rgb& colour = cell.colour;
+  if (w_trail < 1.0) {
+    detail = Detail(Surface::kGrass, o_, x, y, lateral, s, seed_, nullptr);
+    colour = Colour(Surface::kGrass, x, y, 0.0, seed_);
+  }
+  if (w_trail > 0.0) {
+    const double dt =
+        Detail(Surface::kTrail, o_, x, y, lateral, s, seed_, nullptr) - o_.trail_depression_m;
+    detail += w_trail * (dt - detail);
+    colour += w_trail * (kDirt - colour);
+  }
+  if (w_patch > 0.0) {
+    double rk = 0.0;
+    const double dp = Detail(patch, o_, x, y, lateral, s, seed_, &rk) - o_.trail_depression_m;
+    detail += w_patch * (dp - detail);
+    colour += w_patch * (Colour(patch, x, y, rk, seed_) - colour);
+  }
+  if (w_blob > 0.0) {
+    double rk = 0.0;
+    const double db = Detail(blob, o_, x, y, lateral, s, seed_, &rk);
+    detail += w_blob * (db - detail);
+    colour += w_blob * (Colour(blob, x, y, rk, seed_) - colour);
+  }
+  if (w_blob > 0.5) {
+    cell.label = blob;
+  } else if (w_patch > 0.5) {
+    cell.label = patch;
+  } else if (w_trail > 0.5) {
+    cell.label = Surface::kTrail;
+  }
+  // Texture: large-scale shading variation and per-cell grain (stones, clumps).
+  const double grain =
+      (cell.label == Surface::kGravel || cell.label == Surface::kRocks) ? 0.3 : 0.2;
+  colour *= (1.0 + 0.18 * FractalNoise(x, y, 1.2, 2, 0.5, seed_ + 900)) *
+            (1.0 + grain * LatticeValue(ix, iy, seed_ + 901));
+  cell.height_m = w_.FarHeight(x, y) + taper * detail;
+  return cell;
+}
+
+void WorldBuilder::FillFineTiles() {
+  max_h_ = std::max(max_h_, 0.0);
   // Tiles are independent: split them between threads (the result does not depend on it).
-  const int threads = ParallelWorkers(wanted.size(), std::max(1, o.threads), 1);
-  std::vector<double> thread_max(threads, max_h), thread_min(threads, min_h);
-  auto fill_tiles = [&](int thread, size_t begin, size_t end) {
-    double& max_h = thread_max[thread];
-    double& min_h = thread_min[thread];
+  const int threads = ParallelWorkers(wanted_.size(), std::max(1, o_.threads), 1);
+  std::vector<double> thread_max(threads, max_h_), thread_min(threads, min_h_);
+  ParallelFor(wanted_.size(), threads, 1, [&](int thread, size_t begin, size_t end) {
     for (size_t wi = begin; wi < end; ++wi) {
-      const int tile_index = wanted[wi];
-      const int tx = tile_index % w.ntx_, ty = tile_index / w.ntx_;
-      World::Tile& tile = w.tiles_[tile_index];
-      const size_t n = static_cast<size_t>(World::kTileStride) * World::kTileStride;
-      tile.height.resize(n);
-      tile.albedo.resize(n * 3);
-      tile.surface.resize(n);
-      const double cx = w.x0_ + (tx + 0.5) * tile_m, cy = w.y0_ + (ty + 0.5) * tile_m;
-      std::vector<const CentreSegment*> near_segments;
-      for (const CentreSegment& c : centre) {
-        const double d = std::hypot(cx - c.a.x(), cy - c.a.y()) - c.length;
-        if (d <= reach + half_diag + 0.1) near_segments.push_back(&c);
-      }
-      std::vector<const Blob*> near_blobs;
-      for (const Blob& b : blobs) {
-        if (std::hypot(cx - b.centre.x(), cy - b.centre.y()) <= b.radius_m * 1.4 + half_diag) {
-          near_blobs.push_back(&b);
-        }
-      }
-      const double* cd = &corner_distance[static_cast<size_t>(ty) * (w.ntx_ + 1) + tx];
-      const double d00 = cd[0], d10 = cd[1], d01 = cd[w.ntx_ + 1], d11 = cd[w.ntx_ + 2];
+      const int tile_index = wanted_[wi];
+      const TileNeighbourhood n = Neighbourhood(tile_index);
+      World::Tile& tile = w_.tiles_[tile_index];
+      const size_t cells = static_cast<size_t>(World::kTileStride) * World::kTileStride;
+      tile.height.resize(cells);
+      tile.albedo.resize(cells * 3);
+      tile.surface.resize(cells);
       for (int ly = 0; ly < World::kTileStride; ++ly) {
         for (int lx = 0; lx < World::kTileStride; ++lx) {
-          const int ix = tx * World::kTileCells + lx, iy = ty * World::kTileCells + ly;
-          const double x = w.x0_ + ix * w.cell_, y = w.y0_ + iy * w.cell_;
-          // Nearest centreline point (exact over the segments that can be within reach).
-          double d = 1e300, s = 0.0, lateral = 0.0;
-          const Eigen::Vector2d q(x, y);
-          for (const CentreSegment* c : near_segments) {
-            const Eigen::Vector2d ab = c->b - c->a;
-            const double len2 = ab.squaredNorm();
-            const double u = len2 > 0.0 ? std::clamp((q - c->a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-            const Eigen::Vector2d foot = c->a + u * ab;
-            const double dist = (q - foot).norm();
-            if (dist < d) {
-              d = dist;
-              s = c->s_a + u * c->length;
-              const Eigen::Vector2d dir =
-                  len2 > 0.0 ? Eigen::Vector2d(ab / std::sqrt(len2)) : Eigen::Vector2d(1.0, 0.0);
-              lateral = dir.x() * (q.y() - foot.y()) - dir.y() * (q.x() - foot.x());
-            }
-          }
-          // Taper the detail to zero at the margin (it is zero where a tile borders the far
-          // field: those tiles' points lie beyond margin + 0.29 tile).
-          const double fx = static_cast<double>(lx) / World::kTileCells;
-          const double fy = static_cast<double>(ly) / World::kTileCells;
-          const double d_coarse =
-              (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
-          const double taper = Smoothstep(o.margin_m, std::max(0.5 * o.margin_m, o.margin_m - 8.0),
-                                          std::min(d, d_coarse));
-          // Weights: trail, patch on the trail, off-trail blob.
-          const double w_trail = Smoothstep(hw + 0.5, hw - 0.3, d);
-          double w_patch = 0.0;
-          Surface patch = Surface::kTrail;
-          if (d < reach && !w.segments_.empty()) {
-            auto it = std::upper_bound(
-                w.segments_.begin(), w.segments_.end(), s,
-                [](double value, const TrailSegment& seg) { return value < seg.begin_m; });
-            if (it != w.segments_.begin()) {
-              const TrailSegment& seg = *(it - 1);
-              if (s < seg.end_m) {
-                patch = seg.surface;
-                w_patch = std::min(Smoothstep(seg.begin_m, seg.begin_m + 1.5, s),
-                                   Smoothstep(seg.end_m, seg.end_m - 1.5, s)) *
-                          Smoothstep(hw + 1.2, hw + 0.2, d);
-              }
-            }
-          }
-          double w_blob = 0.0;
-          Surface blob = Surface::kGravel;
-          for (const Blob* b : near_blobs) {
-            const double r =
-                b->radius_m * (1.0 + 0.3 * FractalNoise(x, y, 2.5, 2, 0.5, seed + 800));
-            const double wb = Smoothstep(r, r - 0.8, (q - b->centre).norm());
-            if (wb > w_blob) {
-              w_blob = wb;
-              blob = b->surface;
-            }
-          }
-          double rockness = 0.0;
-          double detail = 0.0;
-          Rgb colour = Rgb::Zero();
-          if (w_trail < 1.0) {
-            detail = Detail(Surface::kGrass, o, x, y, lateral, s, seed, nullptr);
-            colour = Colour(Surface::kGrass, x, y, 0.0, seed);
-          }
-          if (w_trail > 0.0) {
-            const double dt =
-                Detail(Surface::kTrail, o, x, y, lateral, s, seed, nullptr) - o.trail_depression_m;
-            detail += w_trail * (dt - detail);
-            colour += w_trail * (kDirt - colour);
-          }
-          if (w_patch > 0.0) {
-            double rk = 0.0;
-            const double dp = Detail(patch, o, x, y, lateral, s, seed, &rk) - o.trail_depression_m;
-            detail += w_patch * (dp - detail);
-            colour += w_patch * (Colour(patch, x, y, rk, seed) - colour);
-            rockness = std::max(rockness, w_patch * rk);
-          }
-          if (w_blob > 0.0) {
-            double rk = 0.0;
-            const double db = Detail(blob, o, x, y, lateral, s, seed, &rk);
-            detail += w_blob * (db - detail);
-            colour += w_blob * (Colour(blob, x, y, rk, seed) - colour);
-          }
-          Surface label = Surface::kGrass;
-          if (w_blob > 0.5) {
-            label = blob;
-          } else if (w_patch > 0.5) {
-            label = patch;
-          } else if (w_trail > 0.5) {
-            label = Surface::kTrail;
-          }
-          // Texture: large-scale shading variation and per-cell grain (stones, clumps).
-          const double grain = (label == Surface::kGravel || label == Surface::kRocks) ? 0.3 : 0.2;
-          colour *= (1.0 + 0.18 * FractalNoise(x, y, 1.2, 2, 0.5, seed + 900)) *
-                    (1.0 + grain * LatticeValue(ix, iy, seed + 901));
-          const double h = w.FarHeight(x, y) + taper * detail;
+          const Cell cell = MakeCell(n, lx, ly);
           const size_t i = static_cast<size_t>(ly) * World::kTileStride + lx;
-          tile.height[i] = static_cast<float>(h);
-          for (int k = 0; k < 3; ++k) tile.albedo[i * 3 + k] = ToByte(colour[k]);
-          tile.surface[i] = static_cast<uint8_t>(label);
-          max_h = std::max(max_h, h);
-          min_h = std::min(min_h, h);
+          tile.height[i] = static_cast<float>(cell.height_m);
+          for (int k = 0; k < 3; ++k) tile.albedo[i * 3 + k] = ToByte(cell.colour[k]);
+          tile.surface[i] = static_cast<uint8_t>(cell.label);
+          thread_max[thread] = std::max(thread_max[thread], cell.height_m);
+          thread_min[thread] = std::min(thread_min[thread], cell.height_m);
         }
       }
     }
-  };
-  ParallelFor(wanted.size(), threads, 1, fill_tiles);
+  });
   for (int i = 0; i < threads; ++i) {
-    max_h = std::max(max_h, thread_max[i]);
-    min_h = std::min(min_h, thread_min[i]);
+    max_h_ = std::max(max_h_, thread_max[i]);
+    min_h_ = std::min(min_h_, thread_min[i]);
   }
-  w.max_height_ = max_h;
-  w.min_height_ = min_h;
-  return w;
+  w_.max_height_ = max_h_;
+  w_.min_height_ = min_h_;
+}
+
+StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint64_t seed) {
+  if (plan.size() < 2) return Status::Error("world: the planned drive is empty");
+  if (!(o.cell_m > 0.0) || !(o.far_cell_m > 0.0) || o.margin_m < 1.0) {
+    return Status::Error("world: --world_cell_m must be positive and --world_margin_m >= 1");
+  }
+  return WorldBuilder(o, seed).Build(plan);
 }
 
 }  // namespace roughlabel::sim

@@ -1,4 +1,4 @@
-// Agreement of two label sets over the pixels labeled by either (issue 7's acceptance
+// Agreement of two label sets over the pixels labeled by either (the calibration's acceptance
 // measure): a frame present in one set only counts as unlabeled in the other.
 #pragma once
 
