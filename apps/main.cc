@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <cstring>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <string>
@@ -69,5 +70,13 @@ int main(int argc, char** argv) {
   FLAGS_minloglevel = 1;  // warnings and errors only; progress is printed by the commands
   google::InitGoogleLogging(argv[0]);
   roughlabel::apps::Args args(rest_argv + 1, rest_argv + rest_argc);
-  return it->second.run(args);
+  // Library code returns Status for bad input; an exception from a dependency (yaml-cpp,
+  // OpenCV, rosbag, std::bad_alloc) still ends as the one-line reason and exit status 1.
+  try {
+    return it->second.run(args);
+  } catch (const std::exception& e) {
+    return roughlabel::apps::Fail(name, std::string("unexpected error: ") + e.what());
+  } catch (...) {
+    return roughlabel::apps::Fail(name, "unexpected error (unknown exception)");
+  }
 }
