@@ -1,6 +1,7 @@
 roughlabel_library(NAME calibration
   SRCS propagation.cc calibrator.cc synthetic.cc time_offset_search.cc features.cc
        keyframes.cc ground_plane.cc sensor_noise.cc affine_patch.cc preintegration.cc
+       session_front_end.cc
   DEPS roughlabel::core Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(roughlabel_calibration PUBLIC ${OpenCV_INCLUDE_DIRS})
 roughlabel_test(NAME calibration_cost_functions_test SRCS cost_functions_test.cc
@@ -14,4 +15,6 @@ roughlabel_test(NAME calibration_sensor_noise_test SRCS sensor_noise_test.cc
 roughlabel_test(NAME calibration_affine_patch_test SRCS affine_patch_test.cc
   DEPS roughlabel::calibration)
 roughlabel_test(NAME calibration_preintegration_test SRCS preintegration_test.cc
+  DEPS roughlabel::calibration)
+roughlabel_test(NAME calibration_session_front_end_test SRCS session_front_end_test.cc
   DEPS roughlabel::calibration)

@@ -6,7 +6,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::calibration {
+
+Status AffinePatchOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(radius_px >= 2 && radius_px <= 30, "radius_px", "in 2..30", radius_px);
+  ROUGHLABEL_CHECK_FIELD(max_iterations >= 1, "max_iterations", ">= 1", max_iterations);
+  ROUGHLABEL_CHECK_FIELD(Positive(epsilon_px), "epsilon_px", "> 0", epsilon_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_ncc, -1.0, 1.0), "min_ncc", "in [-1, 1]", min_ncc);
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(max_scale) && max_scale > 1.0, "max_scale", "> 1",
+                         max_scale);
+  return Status::Ok();
+}
 
 bool SampleBilinear(const cv::Mat& image, double x, double y, float* value) {
   DCHECK_EQ(image.type(), CV_32FC1);

@@ -4,7 +4,22 @@
 #include <cmath>
 #include <random>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::calibration {
+
+Status GroundPlaneOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(bottom_fraction > 0.0 && bottom_fraction <= 1.0, "bottom_fraction",
+                         "in (0, 1]", bottom_fraction);
+  ROUGHLABEL_CHECK_FIELD(stride_px >= 1, "stride_px", ">= 1", stride_px);
+  ROUGHLABEL_CHECK_FIELD(iterations >= 1, "iterations", ">= 1", iterations);
+  ROUGHLABEL_CHECK_FIELD(Positive(inlier_threshold_m), "inlier_threshold_m", "> 0",
+                         inlier_threshold_m);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_inlier_fraction, 0.0, 1.0), "min_inlier_fraction", "in [0, 1]",
+                         min_inlier_fraction);
+  ROUGHLABEL_CHECK_FIELD(min_points >= 3, "min_points", ">= 3", min_points);
+  return Status::Ok();
+}
 
 std::optional<GroundPlaneMeasurement> FitGroundPlane(const cv::Mat& depth,
                                                      const PinholeCamera& camera,

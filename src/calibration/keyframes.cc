@@ -4,7 +4,20 @@
 #include <cmath>
 #include <map>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::calibration {
+
+Status KeyframeOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_distance_m), "min_distance_m", ">= 0", min_distance_m);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_rotation_rad), "min_rotation_rad", ">= 0",
+                         min_rotation_rad);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(max_interval_s), "max_interval_s", ">= 0", max_interval_s);
+  ROUGHLABEL_CHECK_FIELD(max_keyframes >= 0, "max_keyframes", ">= 0", max_keyframes);
+  ROUGHLABEL_CHECK_FIELD(max_track_keyframes == 0 || max_track_keyframes >= 2,
+                         "max_track_keyframes", "0 (no limit) or >= 2", max_track_keyframes);
+  return Status::Ok();
+}
 
 std::vector<int> SelectKeyframes(const std::vector<double>& stamps_s, const DeadReckoningTable& dr,
                                  double time_offset_s, const KeyframeOptions& options) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::calibration {
 namespace {
 
@@ -26,6 +28,23 @@ double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 }  // namespace
+
+Status TimeOffsetSearchOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(min_offset_s), "min_offset_s", "finite", min_offset_s);
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(max_offset_s) && max_offset_s >= min_offset_s,
+                         "max_offset_s", ">= min_offset_s", max_offset_s);
+  // Also bounds the number of candidates (a tiny step would search for hours).
+  ROUGHLABEL_CHECK_FIELD(Positive(step_s) && (max_offset_s - min_offset_s) / step_s <= 1e6,
+                         "step_s", "> 0 and at least (max_offset_s - min_offset_s) / 1e6", step_s);
+  ROUGHLABEL_CHECK_FIELD(min_samples >= 2, "min_samples", ">= 2", min_samples);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_yaw_rate_std_radps), "min_yaw_rate_std_radps", ">= 0",
+                         min_yaw_rate_std_radps);
+  ROUGHLABEL_CHECK_FIELD(Positive(max_yaw_rate_radps), "max_yaw_rate_radps", "> 0",
+                         max_yaw_rate_radps);
+  ROUGHLABEL_CHECK_FIELD(Positive(outlier_mads), "outlier_mads", "> 0", outlier_mads);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_outlier_rad), "min_outlier_rad", ">= 0", min_outlier_rad);
+  return Status::Ok();
+}
 
 StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
     const std::vector<ImageYawIncrement>& image_yaw, const DeadReckoningTable& dr,

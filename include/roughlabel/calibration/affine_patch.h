@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "roughlabel/core/status.h"
+
 namespace roughlabel::calibration {
 
 struct AffinePatchOptions {
@@ -25,6 +27,8 @@ struct AffinePatchOptions {
   // factor (either singular value of its linear part, or its inverse): far beyond, the image
   // holds detail the template never saw.
   double max_scale = 1.4;
+
+  Status Check() const;
 };
 
 // x_image = A x + t for template coordinates x relative to the template centre.

@@ -12,6 +12,7 @@
 
 #include "roughlabel/calibration/affine_patch.h"
 #include "roughlabel/core/camera.h"
+#include "roughlabel/core/status.h"
 
 namespace roughlabel::calibration {
 
@@ -41,6 +42,9 @@ struct FeatureTrackerOptions {
   // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
   double depth_consistency = 0.03;
   double max_depth_m = 40.0;
+
+  // Every field within the range OpenCV and the checks above accept (NaN refused).
+  Status Check() const;
 };
 
 struct FeaturePoint {

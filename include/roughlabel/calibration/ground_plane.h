@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "roughlabel/calibration/problem.h"
+#include "roughlabel/core/status.h"
 
 namespace roughlabel::calibration {
 
@@ -18,6 +19,8 @@ struct GroundPlaneOptions {
   double min_inlier_fraction = 0.6;
   int min_points = 50;
   uint64_t seed = 1;
+
+  Status Check() const;
 };
 
 std::optional<GroundPlaneMeasurement> FitGroundPlane(const cv::Mat& depth,

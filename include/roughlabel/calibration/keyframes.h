@@ -8,6 +8,7 @@
 #include "roughlabel/calibration/features.h"
 #include "roughlabel/calibration/problem.h"
 #include "roughlabel/calibration/propagation.h"
+#include "roughlabel/core/status.h"
 
 namespace roughlabel::calibration {
 
@@ -15,13 +16,15 @@ struct KeyframeOptions {
   double min_distance_m = 0.5;
   double min_rotation_rad = 0.05;
   double max_interval_s = 0.5;
-  int max_keyframes = 400;
+  int max_keyframes = 400;  // 0 or 1: no cap
   // A landmark lives for at most this many keyframes; a longer track is cut into segments that
   // overlap by one keyframe, each its own landmark (0 = no limit). KLT drifts: on simulated
   // 60 s sessions the error of a track against the truth grows from 0.35 px at its second
   // keyframe to 1.7 px after twelve, and long drifting tracks pulled the camera's forward
   // position 5-11 cm off (docs/calibration.md).
   int max_track_keyframes = 4;
+
+  Status Check() const;
 };
 
 // Indices into `stamps_s` (camera clock) of the keyframes; motion measured by dead reckoning

@@ -31,6 +31,8 @@ struct TimeOffsetSearchOptions {
   // deviations (at least min_outlier_rad) are dropped and the search repeated.
   double outlier_mads = 5.0;
   double min_outlier_rad = 0.005;
+
+  Status Check() const;
 };
 
 struct TimeOffsetSearchResult {

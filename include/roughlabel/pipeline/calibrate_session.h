@@ -1,7 +1,8 @@
-// `roughlabel calibrate` (SPEC §8, issue 7): per-session calibration of cam_from_robot, the
+// `roughlabel calibrate` (SPEC §8): per-session calibration of cam_from_robot, the
 // camera-IMU time offset and the dead-reckoned path from the session's own images, depth, IMU
-// and odometry. Reads the bag (io), runs the front end and the factor graph (calibration),
-// writes the calibration YAML, the corrected trajectory CSV and a report (text + JSON).
+// and odometry. Reads the bag (io), feeds the front end (calibration/session_front_end.h) and
+// runs the factor graph (calibration), writes the calibration YAML, the corrected trajectory
+// CSV and a report (text + JSON, calibration_report.h).
 #pragma once
 
 #include <string>
@@ -11,10 +12,10 @@
 #include "roughlabel/calibration/features.h"
 #include "roughlabel/calibration/ground_plane.h"
 #include "roughlabel/calibration/keyframes.h"
-#include "roughlabel/calibration/sensor_noise.h"
 #include "roughlabel/calibration/time_offset_search.h"
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/pipeline/calibration_report.h"
 
 namespace roughlabel::pipeline {
 
@@ -48,40 +49,11 @@ struct CalibrateSessionOptions {
   double min_moving_speed_mps = 0.5;
   int min_keyframes = 10;
   int min_tracks = 50;
-};
 
-struct CalibrateSessionSummary {
-  std::string bag_path, rig_path, out_path, trajectory_path, report_txt_path, report_json_path;
-  std::string keyframes_path;  // <report prefix>_keyframes.csv: the solved keyframe states
-  Rig initial_rig;
-  Rig calibrated_rig;
-  double duration_s = 0.0;
-  int frames = 0;
-  int frames_with_depth = 0;
-  int keyframes = 0;
-  int64_t tracks = 0;   // feature tracks started by the front end
-  int tracks_used = 0;  // tracks seen in >= 2 keyframes
-  calibration::FeatureTrackerStats front_end;
-  int image_yaw_samples = 0;
-  int ground_planes = 0;
-  double coarse_time_offset_s = 0.0;
-  double coarse_correlation = 0.0;
-  // The odometry's white speed noise measured from the bag (0 samples: not measurable).
-  calibration::WhiteNoiseEstimate speed_noise;
-  bool speed_noise_used = false;               // it weighted the dead reckoning
-  calibration::WhiteNoiseEstimate gyro_noise;  // the gyro's (rad/s), likewise
-  bool gyro_noise_used = false;                // it weighted the gyro rotation factors
-  calibration::CalibrationResult result;
-  int trajectory_samples = 0;
-  double front_end_time_s = 0.0;
-  double total_time_s = 0.0;
+  // Every field but the solver's (field paths as here: `features.window_px`).
+  Status Check() const;
 };
 
 StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions& options);
-
-std::string FormatCalibrationReport(const CalibrateSessionSummary& summary);
-std::string CalibrationReportJson(const CalibrateSessionSummary& summary);
-// The sections written after the rig keys in C.yaml: std_devs, observability, calibration.
-std::string CalibrationExtraYaml(const CalibrateSessionSummary& summary);
 
 }  // namespace roughlabel::pipeline
