@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <opencv2/video/tracking.hpp>
 
 namespace roughlabel::calibration {
@@ -103,6 +104,30 @@ TEST(AffinePatchTest, RefusesTexturelessTemplatesAndAsksForANewOneWhenScaledFar)
   ASSERT_TRUE(patch.Align(zoomed, c));
   EXPECT_NEAR(patch.warp().linear(0, 0), 1.5, 5e-3);
   EXPECT_TRUE(patch.NeedsNewTemplate());
+}
+
+TEST(AffinePatchOptionsTest, CheckNamesTheBadField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(AffinePatchOptions().Check().ok());
+  AffinePatchOptions o;
+  o.radius_px = 31;
+  EXPECT_EQ(o.Check().message(), "`radius_px` must be in 2..30 (got 31)");
+  o = AffinePatchOptions();
+  o.max_iterations = 0;
+  EXPECT_FALSE(o.Check().ok());
+  o = AffinePatchOptions();
+  o.epsilon_px = nan;
+  EXPECT_EQ(o.Check().message(), "`epsilon_px` must be > 0 (got nan)");
+  o = AffinePatchOptions();
+  o.min_ncc = 1.5;
+  EXPECT_FALSE(o.Check().ok());
+  o.min_ncc = nan;
+  EXPECT_FALSE(o.Check().ok());
+  o = AffinePatchOptions();
+  o.max_scale = 1.0;
+  EXPECT_EQ(o.Check().message(), "`max_scale` must be > 1 (got 1)");
+  o.max_scale = nan;
+  EXPECT_FALSE(o.Check().ok());
 }
 
 }  // namespace

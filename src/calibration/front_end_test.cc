@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -238,6 +239,115 @@ TEST(GroundPlaneTest, FitsThePlaneOfASyntheticDepthImage) {
   EXPECT_NEAR(g->distance_m, d, 1e-3);
   EXPECT_NEAR(g->normal_cam.dot(n), 1.0, 1e-6);
   EXPECT_FALSE(FitGroundPlane(cv::Mat(), cam, {}).has_value());
+}
+
+// Each options struct names the offending field and its value; NaN never passes.
+TEST(OptionsCheckTest, FeatureTrackerOptions) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(FeatureTrackerOptions().Check().ok());
+  FeatureTrackerOptions o;
+  o.window_px = 1;
+  EXPECT_EQ(o.Check().message(), "`window_px` must be >= 3 (got 1)");
+  o = FeatureTrackerOptions();
+  o.klt_max_iterations = 0;
+  EXPECT_EQ(o.Check().message(), "`klt_max_iterations` must be in 1..100 (OpenCV's range) (got 0)");
+  o = FeatureTrackerOptions();
+  o.klt_epsilon_px = nan;
+  EXPECT_EQ(o.Check().message(), "`klt_epsilon_px` must be > 0 (got nan)");
+  o = FeatureTrackerOptions();
+  o.affine.radius_px = 1;
+  EXPECT_EQ(o.Check().message(), "`affine.radius_px` must be in 2..30 (got 1)");
+  o = FeatureTrackerOptions();
+  o.ransac_confidence = 1.0;
+  EXPECT_EQ(o.Check().message(), "`ransac_confidence` must be in (0, 1) (got 1)");
+  for (double FeatureTrackerOptions::*field :
+       {&FeatureTrackerOptions::quality_level, &FeatureTrackerOptions::min_distance_px,
+        &FeatureTrackerOptions::forward_backward_px, &FeatureTrackerOptions::affine_max_shift_px,
+        &FeatureTrackerOptions::ransac_threshold_px, &FeatureTrackerOptions::depth_consistency,
+        &FeatureTrackerOptions::max_depth_m}) {
+    FeatureTrackerOptions bad;
+    bad.*field = nan;
+    EXPECT_FALSE(bad.Check().ok());
+    bad.*field = -1.0;
+    EXPECT_FALSE(bad.Check().ok());
+  }
+  for (int FeatureTrackerOptions::*field :
+       {&FeatureTrackerOptions::max_features, &FeatureTrackerOptions::block_size,
+        &FeatureTrackerOptions::border_px, &FeatureTrackerOptions::pyramid_levels}) {
+    FeatureTrackerOptions bad;
+    bad.*field = -1;
+    EXPECT_FALSE(bad.Check().ok());
+  }
+}
+
+TEST(OptionsCheckTest, KeyframeOptions) {
+  EXPECT_TRUE(KeyframeOptions().Check().ok());
+  KeyframeOptions o;
+  o.min_rotation_rad = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(o.Check().message(), "`min_rotation_rad` must be >= 0 (got nan)");
+  o = KeyframeOptions();
+  o.max_interval_s = -0.1;
+  EXPECT_FALSE(o.Check().ok());
+  o = KeyframeOptions();
+  o.max_keyframes = -1;
+  EXPECT_FALSE(o.Check().ok());
+  o = KeyframeOptions();
+  o.max_track_keyframes = 1;
+  EXPECT_EQ(o.Check().message(), "`max_track_keyframes` must be 0 (no limit) or >= 2 (got 1)");
+  o.max_track_keyframes = 0;
+  EXPECT_TRUE(o.Check().ok());
+}
+
+TEST(OptionsCheckTest, TimeOffsetSearchOptions) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(TimeOffsetSearchOptions().Check().ok());
+  TimeOffsetSearchOptions o;
+  o.min_offset_s = nan;
+  EXPECT_EQ(o.Check().message(), "`min_offset_s` must be finite (got nan)");
+  o = TimeOffsetSearchOptions();
+  o.max_offset_s = -0.5;
+  EXPECT_EQ(o.Check().message(), "`max_offset_s` must be >= min_offset_s (got -0.5)");
+  o = TimeOffsetSearchOptions();
+  o.step_s = 0.0;
+  EXPECT_FALSE(o.Check().ok());
+  o.step_s = 1e-9;  // 6e8 candidates
+  EXPECT_FALSE(o.Check().ok());
+  o = TimeOffsetSearchOptions();
+  o.min_samples = 1;
+  EXPECT_FALSE(o.Check().ok());
+  for (double TimeOffsetSearchOptions::*field :
+       {&TimeOffsetSearchOptions::min_yaw_rate_std_radps,
+        &TimeOffsetSearchOptions::max_yaw_rate_radps, &TimeOffsetSearchOptions::outlier_mads,
+        &TimeOffsetSearchOptions::min_outlier_rad}) {
+    TimeOffsetSearchOptions bad;
+    bad.*field = nan;
+    EXPECT_FALSE(bad.Check().ok());
+    bad.*field = -1.0;
+    EXPECT_FALSE(bad.Check().ok());
+  }
+}
+
+TEST(OptionsCheckTest, GroundPlaneOptions) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(GroundPlaneOptions().Check().ok());
+  GroundPlaneOptions o;
+  o.bottom_fraction = nan;
+  EXPECT_EQ(o.Check().message(), "`bottom_fraction` must be in (0, 1] (got nan)");
+  o = GroundPlaneOptions();
+  o.stride_px = 0;
+  EXPECT_FALSE(o.Check().ok());
+  o = GroundPlaneOptions();
+  o.iterations = 0;
+  EXPECT_FALSE(o.Check().ok());
+  o = GroundPlaneOptions();
+  o.inlier_threshold_m = nan;
+  EXPECT_FALSE(o.Check().ok());
+  o = GroundPlaneOptions();
+  o.min_inlier_fraction = 1.5;
+  EXPECT_FALSE(o.Check().ok());
+  o = GroundPlaneOptions();
+  o.min_points = 2;
+  EXPECT_FALSE(o.Check().ok());
 }
 
 }  // namespace
