@@ -143,6 +143,94 @@ double SampleDepth(const cv::Mat& depth, const Eigen::Vector2d& pixel, double co
   return z;
 }
 
+void FeatureTracker::TrackPrevious(const cv::Mat& gray, const cv::Mat& gray_f,
+                                   std::vector<cv::Point2f>* points, std::vector<int64_t>* ids,
+                                   std::vector<AffinePatch>* patches) {
+  const cv::Size win(options_.window_px, options_.window_px);
+  std::vector<cv::Point2f> next, back;
+  std::vector<uchar> st, st_back;
+  std::vector<float> err;
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                              options_.klt_max_iterations, options_.klt_epsilon_px);
+  cv::calcOpticalFlowPyrLK(prev_gray_, gray, prev_points_, next, st, err, win,
+                           options_.pyramid_levels, stop);
+  cv::calcOpticalFlowPyrLK(gray, prev_gray_, next, back, st_back, err, win, options_.pyramid_levels,
+                           stop);
+  std::vector<cv::Point2f> p0, p1;
+  std::vector<int64_t> kept;
+  std::vector<size_t> kept_index;
+  const float b = static_cast<float>(options_.border_px);
+  for (size_t i = 0; i < next.size(); ++i) {
+    if (!st[i] || next[i].x < b || next[i].y < b || next[i].x > gray.cols - 1 - b ||
+        next[i].y > gray.rows - 1 - b) {
+      ++stats_.rejected_klt;
+      continue;
+    }
+    const cv::Point2f d = back[i] - prev_points_[i];
+    if (!st_back[i] || std::hypot(d.x, d.y) > options_.forward_backward_px) {
+      ++stats_.rejected_forward_backward;
+      continue;
+    }
+    p0.push_back(prev_points_[i]);
+    p1.push_back(next[i]);
+    kept.push_back(prev_ids_[i]);
+    kept_index.push_back(i);
+  }
+  std::vector<uchar> inlier(p1.size(), 1);
+  if (p1.size() >= 12) {
+    cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, options_.ransac_threshold_px,
+                           options_.ransac_confidence, inlier);
+    if (inlier.size() != p1.size()) inlier.assign(p1.size(), 1);  // degenerate: keep all
+  }
+  for (size_t i = 0; i < p1.size(); ++i) {
+    if (!inlier[i]) {
+      ++stats_.rejected_ransac;
+      continue;
+    }
+    points->push_back(p1[i]);
+    ids->push_back(kept[i]);
+    if (options_.affine_refinement) patches->push_back(std::move(prev_patches_[kept_index[i]]));
+  }
+  if (options_.affine_refinement) {
+    // Each feature's alignment is independent of the others: in parallel, then counted in
+    // order (the same result for any thread count).
+    std::vector<RefineOutcome> outcome(points->size());
+    cv::parallel_for_(cv::Range(0, static_cast<int>(points->size())), [&](const cv::Range& r) {
+      for (int j = r.start; j < r.end; ++j) {
+        outcome[j] = RefinePosition(gray_f, options_, &(*patches)[j], &(*points)[j]);
+      }
+    });
+    for (RefineOutcome o : outcome) Count(o, &stats_);
+  }
+  stats_.tracked += static_cast<int64_t>(points->size());
+}
+
+void FeatureTracker::TopUp(const cv::Mat& gray, const cv::Mat& gray_f,
+                           std::vector<cv::Point2f>* points, std::vector<int64_t>* ids,
+                           std::vector<AffinePatch>* patches) {
+  const int want = options_.max_features - static_cast<int>(points->size());
+  if (want > options_.max_features / 5) {
+    cv::Mat mask(gray.size(), CV_8UC1, cv::Scalar(0));
+    const int b = options_.border_px;
+    mask(cv::Rect(b, b, gray.cols - 2 * b, gray.rows - 2 * b)).setTo(255);
+    for (const cv::Point2f& p : *points) {
+      cv::circle(mask, p, static_cast<int>(options_.min_distance_px), cv::Scalar(0), -1);
+    }
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(gray, corners, want, options_.quality_level, options_.min_distance_px,
+                            mask, options_.block_size);
+    for (const cv::Point2f& c : corners) {
+      points->push_back(c);
+      ids->push_back(next_id_++);
+      if (options_.affine_refinement) {
+        patches->emplace_back();
+        patches->back().Reset(gray_f, Eigen::Vector2d(c.x, c.y), options_.affine);
+      }
+    }
+    stats_.detected += static_cast<int64_t>(corners.size());
+  }
+}
+
 TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth, double stamp_s,
                                      int index) {
   cv::Mat gray;
@@ -157,87 +245,10 @@ TrackedFrame FeatureTracker::Process(const cv::Mat& image, const cv::Mat& depth,
   std::vector<cv::Point2f> points;
   std::vector<int64_t> ids;
   std::vector<AffinePatch> patches;
-  const cv::Size win(options_.window_px, options_.window_px);
   if (!prev_gray_.empty() && !prev_points_.empty() && prev_gray_.size() == gray.size()) {
-    std::vector<cv::Point2f> next, back;
-    std::vector<uchar> st, st_back;
-    std::vector<float> err;
-    const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                options_.klt_max_iterations, options_.klt_epsilon_px);
-    cv::calcOpticalFlowPyrLK(prev_gray_, gray, prev_points_, next, st, err, win,
-                             options_.pyramid_levels, stop);
-    cv::calcOpticalFlowPyrLK(gray, prev_gray_, next, back, st_back, err, win,
-                             options_.pyramid_levels, stop);
-    std::vector<cv::Point2f> p0, p1;
-    std::vector<int64_t> kept;
-    std::vector<size_t> kept_index;
-    const float b = static_cast<float>(options_.border_px);
-    for (size_t i = 0; i < next.size(); ++i) {
-      if (!st[i] || next[i].x < b || next[i].y < b || next[i].x > gray.cols - 1 - b ||
-          next[i].y > gray.rows - 1 - b) {
-        ++stats_.rejected_klt;
-        continue;
-      }
-      const cv::Point2f d = back[i] - prev_points_[i];
-      if (!st_back[i] || std::hypot(d.x, d.y) > options_.forward_backward_px) {
-        ++stats_.rejected_forward_backward;
-        continue;
-      }
-      p0.push_back(prev_points_[i]);
-      p1.push_back(next[i]);
-      kept.push_back(prev_ids_[i]);
-      kept_index.push_back(i);
-    }
-    std::vector<uchar> inlier(p1.size(), 1);
-    if (p1.size() >= 12) {
-      cv::findFundamentalMat(p0, p1, cv::FM_RANSAC, options_.ransac_threshold_px,
-                             options_.ransac_confidence, inlier);
-      if (inlier.size() != p1.size()) inlier.assign(p1.size(), 1);  // degenerate: keep all
-    }
-    for (size_t i = 0; i < p1.size(); ++i) {
-      if (!inlier[i]) {
-        ++stats_.rejected_ransac;
-        continue;
-      }
-      points.push_back(p1[i]);
-      ids.push_back(kept[i]);
-      if (options_.affine_refinement) patches.push_back(std::move(prev_patches_[kept_index[i]]));
-    }
-    if (options_.affine_refinement) {
-      // Each feature's alignment is independent of the others: in parallel, then counted in
-      // order (the same result for any thread count).
-      std::vector<RefineOutcome> outcome(points.size());
-      cv::parallel_for_(cv::Range(0, static_cast<int>(points.size())), [&](const cv::Range& r) {
-        for (int j = r.start; j < r.end; ++j) {
-          outcome[j] = RefinePosition(gray_f, options_, &patches[j], &points[j]);
-        }
-      });
-      for (RefineOutcome o : outcome) Count(o, &stats_);
-    }
-    stats_.tracked += static_cast<int64_t>(points.size());
+    TrackPrevious(gray, gray_f, &points, &ids, &patches);
   }
-  // Top up with new corners away from the existing ones.
-  const int want = options_.max_features - static_cast<int>(points.size());
-  if (want > options_.max_features / 5) {
-    cv::Mat mask(gray.size(), CV_8UC1, cv::Scalar(0));
-    const int b = options_.border_px;
-    mask(cv::Rect(b, b, gray.cols - 2 * b, gray.rows - 2 * b)).setTo(255);
-    for (const cv::Point2f& p : points) {
-      cv::circle(mask, p, static_cast<int>(options_.min_distance_px), cv::Scalar(0), -1);
-    }
-    std::vector<cv::Point2f> corners;
-    cv::goodFeaturesToTrack(gray, corners, want, options_.quality_level, options_.min_distance_px,
-                            mask, options_.block_size);
-    for (const cv::Point2f& c : corners) {
-      points.push_back(c);
-      ids.push_back(next_id_++);
-      if (options_.affine_refinement) {
-        patches.emplace_back();
-        patches.back().Reset(gray_f, Eigen::Vector2d(c.x, c.y), options_.affine);
-      }
-    }
-    stats_.detected += static_cast<int64_t>(corners.size());
-  }
+  TopUp(gray, gray_f, &points, &ids, &patches);
   TrackedFrame frame;
   frame.index = index;
   frame.stamp_s = stamp_s;

@@ -27,6 +27,33 @@ double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
   return (saa > 0 && sbb > 0) ? sab / std::sqrt(saa * sbb) : 0.0;
 }
 
+// The candidate offset whose gyro yaw increments correlate best (Pearson) with the image's,
+// refined by a parabola through its neighbours' scores.
+void BestOffset(const std::vector<ImageYawIncrement>& samples, const DeadReckoningTable& dr,
+                const TimeOffsetSearchOptions& options, double* best_offset, double* best_score) {
+  std::vector<double> image_d(samples.size()), gyro_d(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) image_d[i] = samples[i].dyaw_rad;
+  std::vector<double> offsets, scores;
+  for (double d = options.min_offset_s; d <= options.max_offset_s + 1e-12; d += options.step_s) {
+    for (size_t i = 0; i < samples.size(); ++i) {
+      gyro_d[i] =
+          dr.PoseAt(samples[i].t1_s + d).theta_rad - dr.PoseAt(samples[i].t0_s + d).theta_rad;
+    }
+    offsets.push_back(d);
+    scores.push_back(Pearson(image_d, gyro_d));
+  }
+  size_t best = 0;
+  for (size_t i = 1; i < scores.size(); ++i)
+    if (scores[i] > scores[best]) best = i;
+  *best_offset = offsets[best];
+  *best_score = scores[best];
+  if (best > 0 && best + 1 < scores.size()) {
+    const double a = scores[best - 1], b = scores[best], c = scores[best + 1];
+    const double den = a - 2 * b + c;
+    if (den < 0) *best_offset += 0.5 * (a - c) / den * options.step_s;
+  }
+}
+
 }  // namespace
 
 Status TimeOffsetSearchOptions::Check() const {
@@ -83,32 +110,7 @@ StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
          "calibrated; record a drive with turns";
     return Status::Error(m.str());
   }
-  // Pearson correlation of image and gyro yaw increments for each candidate offset.
-  auto search = [&](const std::vector<ImageYawIncrement>& samples, double* best_offset,
-                    double* best_score) {
-    std::vector<double> image_d(samples.size()), gyro_d(samples.size());
-    for (size_t i = 0; i < samples.size(); ++i) image_d[i] = samples[i].dyaw_rad;
-    std::vector<double> offsets, scores;
-    for (double d = options.min_offset_s; d <= options.max_offset_s + 1e-12; d += options.step_s) {
-      for (size_t i = 0; i < samples.size(); ++i) {
-        gyro_d[i] =
-            dr.PoseAt(samples[i].t1_s + d).theta_rad - dr.PoseAt(samples[i].t0_s + d).theta_rad;
-      }
-      offsets.push_back(d);
-      scores.push_back(Pearson(image_d, gyro_d));
-    }
-    size_t best = 0;
-    for (size_t i = 1; i < scores.size(); ++i)
-      if (scores[i] > scores[best]) best = i;
-    *best_offset = offsets[best];
-    *best_score = scores[best];
-    if (best > 0 && best + 1 < scores.size()) {
-      const double a = scores[best - 1], b = scores[best], c = scores[best + 1];
-      const double den = a - 2 * b + c;
-      if (den < 0) *best_offset += 0.5 * (a - c) / den * options.step_s;
-    }
-  };
-  search(used, &r.time_offset_s, &r.correlation);
+  BestOffset(used, dr, options, &r.time_offset_s, &r.correlation);
   // Drop increments that disagree with the gyro at the first answer, then search again.
   std::vector<double> abs_res(used.size());
   for (size_t i = 0; i < used.size(); ++i) {
@@ -126,7 +128,7 @@ StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
   }
   r.num_outliers = static_cast<int>(used.size() - kept.size());
   if (static_cast<int>(kept.size()) >= options.min_samples && r.num_outliers > 0) {
-    search(kept, &r.time_offset_s, &r.correlation);
+    BestOffset(kept, dr, options, &r.time_offset_s, &r.correlation);
   }
   return r;
 }

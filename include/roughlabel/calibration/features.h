@@ -85,6 +85,14 @@ class FeatureTracker {
   const FeatureTrackerStats& stats() const { return stats_; }
 
  private:
+  // The previous frame's features tracked into `gray` (KLT, forward-backward check, RANSAC,
+  // affine refinement) and appended to points, ids and patches.
+  void TrackPrevious(const cv::Mat& gray, const cv::Mat& gray_f, std::vector<cv::Point2f>* points,
+                     std::vector<int64_t>* ids, std::vector<AffinePatch>* patches);
+  // New corners away from `points`, up to max_features.
+  void TopUp(const cv::Mat& gray, const cv::Mat& gray_f, std::vector<cv::Point2f>* points,
+             std::vector<int64_t>* ids, std::vector<AffinePatch>* patches);
+
   FeatureTrackerOptions options_;
   FeatureTrackerStats stats_;
   cv::Mat prev_gray_;
