@@ -12,6 +12,7 @@
 
 #include "roughlabel/calibration/affine_patch.h"
 #include "roughlabel/core/camera.h"
+#include "roughlabel/core/status.h"
 
 namespace roughlabel::calibration {
 
@@ -41,6 +42,9 @@ struct FeatureTrackerOptions {
   // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
   double depth_consistency = 0.03;
   double max_depth_m = 40.0;
+
+  // Every field within the range OpenCV and the checks above accept (NaN refused).
+  Status Check() const;
 };
 
 struct FeaturePoint {
@@ -81,6 +85,14 @@ class FeatureTracker {
   const FeatureTrackerStats& stats() const { return stats_; }
 
  private:
+  // The previous frame's features tracked into `gray` (KLT, forward-backward check, RANSAC,
+  // affine refinement) and appended to points, ids and patches.
+  void TrackPrevious(const cv::Mat& gray, const cv::Mat& gray_f, std::vector<cv::Point2f>* points,
+                     std::vector<int64_t>* ids, std::vector<AffinePatch>* patches);
+  // New corners away from `points`, up to max_features.
+  void TopUp(const cv::Mat& gray, const cv::Mat& gray_f, std::vector<cv::Point2f>* points,
+             std::vector<int64_t>* ids, std::vector<AffinePatch>* patches);
+
   FeatureTrackerOptions options_;
   FeatureTrackerStats stats_;
   cv::Mat prev_gray_;
