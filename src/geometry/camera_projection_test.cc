@@ -38,7 +38,7 @@ TEST(CameraProjection, BehindCameraIsRejected) {
 TEST(CameraProjection, ProjectionMatrixWithBaselineUsesAllColumns) {
   // A right stereo camera: P(0,3) = -fx * baseline.
   PinholeCamera P{1024, 544, 500, 500, 512, 272};
-  P(0, 3) = -500 * 0.2;
+  P.tx = -500 * 0.2;
   const auto px = ProjectCameraPoint(P, {0, 0, 10});
   ASSERT_TRUE(px.has_value());
   EXPECT_DOUBLE_EQ(px->u, 512.0 - 10.0);
