@@ -165,10 +165,10 @@ int RunCalibrate(const Args& args) {
   o.solver.dr_yaw_rate_sigma_radps = FLAGS_calib_dr_yaw_rate_sigma_radps;
   o.solver.dr_min_sigma_rad = FLAGS_calib_dr_min_sigma_rad;
   o.solver.height_sigma_per_m = FLAGS_calib_height_sigma_per_m;
-  o.solver.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
-  o.solver.verbose = FLAGS_calib_verbose;
-  o.solver.function_tolerance = FLAGS_calib_function_tolerance;
-  o.solver.max_iterations = FLAGS_calib_max_iterations;
+  o.solver.ceres.num_threads = FLAGS_threads <= 0 ? 2 : FLAGS_threads;
+  o.solver.ceres.minimizer_progress_to_stdout = FLAGS_calib_verbose;
+  o.solver.ceres.function_tolerance = FLAGS_calib_function_tolerance;
+  o.solver.ceres.max_num_iterations = FLAGS_calib_max_iterations;
   o.keyframes.max_keyframes = FLAGS_calib_max_keyframes;
   o.keyframes.min_distance_m = FLAGS_calib_keyframe_distance_m;
   o.keyframes.max_track_keyframes = FLAGS_calib_max_track_keyframes;

@@ -45,7 +45,7 @@ void Run(benchmark::State& state, double duration_s, bool covariance, const std:
   o.estimate_body_tilt = body_tilt;
   o.accelerometer_factor = accelerometer && body_tilt;
   if (!accelerometer) o.reanchor_threshold_s = 0.0;
-  o.num_threads = 2;
+  o.ceres.num_threads = 2;
   double total = 0;
   int n = 0;
   for (auto _ : state) {

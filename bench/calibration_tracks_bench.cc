@@ -329,7 +329,7 @@ int main(int argc, char** argv) {
 
   // 2. The joint solve.
   CalibrationOptions co;
-  co.num_threads = 2;
+  co.ceres.num_threads = 2;
   co.accelerometer_factor = modes.find("accelerometer") != std::string::npos;
   Run(
       "real tracks, no length limit", [&] { return Calibrate(problem, co); }, truth);

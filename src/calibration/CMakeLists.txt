@@ -1,5 +1,6 @@
 roughlabel_library(NAME calibration
-  SRCS propagation.cc calibrator.cc synthetic.cc time_offset_search.cc features.cc
+  SRCS propagation.cc calibrator.cc calibration_graph.cc calibration_solve.cc warm_start.cc
+       prior_cost.cc synthetic.cc time_offset_search.cc features.cc
        keyframes.cc ground_plane.cc sensor_noise.cc affine_patch.cc preintegration.cc
   DEPS roughlabel::core Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(roughlabel_calibration PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -14,4 +15,6 @@ roughlabel_test(NAME calibration_sensor_noise_test SRCS sensor_noise_test.cc
 roughlabel_test(NAME calibration_affine_patch_test SRCS affine_patch_test.cc
   DEPS roughlabel::calibration)
 roughlabel_test(NAME calibration_preintegration_test SRCS preintegration_test.cc
+  DEPS roughlabel::calibration)
+roughlabel_test(NAME calibration_motion_model_test SRCS motion_model_test.cc
   DEPS roughlabel::calibration)

@@ -5,6 +5,8 @@
 // determined it. Pure: plain data in, plain data out.
 #pragma once
 
+#include <ceres/solver.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
@@ -20,6 +22,12 @@
 namespace roughlabel::calibration {
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
+
+// SPARSE_SCHUR with SuiteSparse, at most 100 iterations, function tolerance 1e-8, gradient and
+// parameter tolerance 1e-14 (the parameter tolerance is relative to the norm of all parameters,
+// landmarks tens of metres away: small, so that the calibration blocks themselves converge),
+// one thread, no progress output.
+ceres::Solver::Options DefaultCalibrationSolverOptions();
 
 struct CalibrationOptions {
   double pixel_sigma_px = 1.0;
@@ -46,7 +54,7 @@ struct CalibrationOptions {
   double max_time_offset_s = 0.5;  // bound on |time_offset_s - prior|
   // Observations closer than this to the camera at the initial guess are left out (m).
   double min_initial_depth_m = 0.5;
-  // Body tilt (cost_functions.h, tilt[3]): per-keyframe height, roll and pitch, chained by
+  // Body tilt (parameter_blocks.h, tilt[3]): per-keyframe height, roll and pitch, chained by
   // the gyro's roll and pitch rates and held near level by a weak prior (the gauge: a tilt
   // shared by every keyframe is indistinguishable from a rig rotation, so the robot frame is
   // the body's mean attitude over the session). false: the planar model (tilt fixed at 0).
@@ -71,8 +79,7 @@ struct CalibrationOptions {
   // the rate measured there, sigma = its standard error, at least rest_bias_min_sigma_radps (bias
   // drift). Without them a mean body roll or pitch looks like a roll/pitch-rate bias times the mean
   // yaw rate.
-  // Off by default: on simulated sessions it changed the rotation error by < 0.02° (60 s) and
-  // made a 20 s session worse (0.23 -> 0.30°); docs/calibration.md.
+  // Off by default: it did not improve simulated sessions (docs/calibration.md).
   bool rest_bias_prior = false;
   double rest_max_speed_mps = 0.15;
   double rest_margin_s = 0.3;  // ... for this long before and after the sample
@@ -99,21 +106,25 @@ struct CalibrationOptions {
   // carried from its keyframe variable's time to its own by a within-interval model (planar
   // dead reckoning, first-order tilt, a climb along the pitch), which errs with the distance
   // driven in between; with the accelerometer's tight increments a coarse offset 8 ms off
-  // put 2 cm into camera x (seed 5, docs/calibration.md).
+  // put 2 cm into camera x on a simulated session (docs/calibration.md).
   double reanchor_threshold_s = 0.0005;
   bool use_ground_plane = false;
   double ground_normal_sigma = 0.01;
   double ground_distance_sigma_m = 0.02;
-  int max_iterations = 100;
-  double function_tolerance = 1e-8;
-  int num_threads = 1;
   // Observations whose reprojection error exceeds this after a first solve are removed and
   // the problem solved again (0 = no second pass).
   double outlier_threshold_px = 5.0;
   bool compute_covariance = true;
   // Verdict: "data" when posterior sigma < ratio * prior sigma, else "prior".
   double data_determined_ratio = 0.5;
-  bool verbose = false;
+  // The Ceres solver (DefaultCalibrationSolverOptions: sparse Schur complement with
+  // SuiteSparse, landmarks eliminated first; the graph sets linear_solver_ordering).
+  // num_threads also runs the covariance.
+  ceres::Solver::Options ceres = DefaultCalibrationSolverOptions();
+
+  // Every numeric field finite and in range, and the accelerometer factor only with the body
+  // tilt; the message names the field in backquotes (core/options_check.h).
+  Status Check() const;
 };
 
 // One calibration parameter's uncertainty and observability.
@@ -166,6 +177,8 @@ struct CalibrationResult {
   std::string brief_report;
 };
 
+// Solves the factor graph (calibration_graph.h), re-anchored in a second pass when the solved
+// offset moved by more than options.reanchor_threshold_s. Bad options: Check()'s error.
 StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
                                       const CalibrationOptions& options);
 

@@ -1,8 +1,6 @@
 // The accelerometer factor of the calibration graph: IMU preintegration (preintegration.h)
 // between consecutive keyframes against the keyframes' attitudes, IMU positions and IMU
-// velocities. Parameter blocks as in cost_functions.h, plus
-//   velocity[3]    the IMU's velocity in the dead-reckoning frame at a keyframe time (m/s)
-//   accel_bias[3]  the accelerometer bias in robot axes (m/s², measured = true + bias)
+// velocities. Parameter blocks: parameter_blocks.h (velocity[3], accel_bias[3]).
 // The dead-reckoning frame's z is up and gravity is (0, 0, -g0) in it: with this factor the
 // accelerometer levels the frame, where without it the level prior on the body tilt does.
 #pragma once
@@ -11,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "roughlabel/calibration/cost_functions.h"
+#include "roughlabel/calibration/parameter_blocks.h"
 #include "roughlabel/calibration/preintegration.h"
 
 namespace roughlabel::calibration {
@@ -45,7 +43,7 @@ class InertialCost {
     const Vec3 p_b = Vec3(pb[0], pb[1], tb[0]) + r_b * lever;
     const Vec3 v_a(va[0], va[1], va[2]), v_b(vb[0], vb[1], vb[2]);
     const Vec3 ba(accel_bias[0], accel_bias[1], accel_bias[2]);
-    const Vec3 bg(tilt_bias[0], tilt_bias[1], motion[1]);
+    const Vec3 bg(tilt_bias[kRollRateBias], tilt_bias[kPitchRateBias], motion[kYawRateBias]);
     const Vec3 dv = q.delta_v.cast<T>() + q.dv_dba.cast<T>() * ba + q.dv_dbg.cast<T>() * bg;
     const Vec3 dp = q.delta_p.cast<T>() + q.dp_dba.cast<T>() * ba + q.dp_dbg.cast<T>() * bg;
     const Vec3 g(T(0.0), T(0.0), T(-m_.gravity_mps2));
@@ -60,8 +58,9 @@ class InertialCost {
   }
 
   static ceres::CostFunction* Create(const InertialIncrement& m) {
-    return new ceres::AutoDiffCostFunction<InertialCost, 6, 3, 3, 3, 3, 3, 3, 3, 2, 2>(
-        new InertialCost(m));
+    return new ceres::AutoDiffCostFunction<InertialCost, 6, kPoseSize, kTiltSize, kVelocitySize,
+                                           kPoseSize, kTiltSize, kVelocitySize, kAccelBiasSize,
+                                           kTiltBiasSize, kMotionSize>(new InertialCost(m));
   }
 
  private:
