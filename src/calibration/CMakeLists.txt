@@ -18,3 +18,5 @@ roughlabel_test(NAME calibration_preintegration_test SRCS preintegration_test.cc
   DEPS roughlabel::calibration)
 roughlabel_test(NAME calibration_motion_model_test SRCS motion_model_test.cc
   DEPS roughlabel::calibration)
+roughlabel_test(NAME calibration_options_test SRCS calibration_options_test.cc
+  DEPS roughlabel::calibration)

@@ -364,57 +364,6 @@ TEST(CalibratorTest, NoTracksIsAnError) {
   EXPECT_NE(r.status().message().find("no feature track"), std::string::npos);
 }
 
-// Check(): the message names the field in backquotes with the value; NaN is refused.
-TEST(CalibrationOptionsTest, CheckNamesTheBadField) {
-  EXPECT_TRUE(CalibrationOptions().Check().ok()) << CalibrationOptions().Check().message();
-  const auto message = [](auto set) {
-    CalibrationOptions o;
-    set(o);
-    return o.Check().message();
-  };
-  EXPECT_EQ(message([](CalibrationOptions& o) { o.pixel_sigma_px = -1; }),
-            "`pixel_sigma_px` must be > 0 (got -1)");
-  EXPECT_NE(
-      message([](CalibrationOptions& o) { o.loss_scale = std::nan(""); }).find("`loss_scale`"),
-      std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) { o.dr_min_sigma_m = 0; }).find("`dr_min_sigma_m`"),
-            std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) {
-              o.dr_speed_sigma_mps = -0.1;
-            }).find("`dr_speed_sigma_mps` must be >= 0"),
-            std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) {
-              o.reanchor_threshold_s = INFINITY;
-            }).find("`reanchor_threshold_s`"),
-            std::string::npos);
-  EXPECT_NE(
-      message([](CalibrationOptions& o) { o.rest_min_samples = 0; }).find("`rest_min_samples`"),
-      std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) { o.gravity_mps2 = 1; }).find("`gravity_mps2`"),
-            std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) {
-              o.estimate_body_tilt = false;
-            }).find("`accelerometer_factor` needs `estimate_body_tilt`"),
-            std::string::npos);
-  EXPECT_TRUE(message([](CalibrationOptions& o) {
-                o.estimate_body_tilt = false;
-                o.accelerometer_factor = false;
-              }).empty());
-  EXPECT_NE(message([](CalibrationOptions& o) { o.ceres.max_num_iterations = -1; }).find("`ceres`"),
-            std::string::npos);
-  EXPECT_NE(message([](CalibrationOptions& o) { o.ceres.num_threads = 0; }).find("`ceres`"),
-            std::string::npos);
-}
-
-TEST(CalibrationOptionsTest, CalibrateRefusesBadOptionsBeforeLookingAtTheProblem) {
-  CalibrationOptions o;
-  o.outlier_threshold_px = -1;
-  const auto r = Calibrate(CalibrationProblem(), o);  // an empty problem: not even 3 keyframes
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("`outlier_threshold_px`"), std::string::npos)
-      << r.status().message();
-}
-
 TEST(CorrectedTrajectoryTest, PassesThroughKeyframesAndFollowsDeadReckoningBetween) {
   std::vector<MotionSample> motion;
   for (int i = 0; i <= 200; ++i) motion.push_back({i * 0.01, 2.0, 0.2});
