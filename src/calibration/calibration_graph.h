@@ -5,9 +5,10 @@
 //
 // Ceres's results depend on the order in which blocks are added, so the steps add them in a
 // fixed order (rig, offset, motion, poses, tilts, tilt bias; then the visual factors landmark
-// by landmark, the motion factors keyframe by keyframe, the priors), and on the blocks'
-// addresses (an elimination group and the covariance order blocks by address), which the
-// storage below fixes.
+// by landmark, the motion factors keyframe by keyframe, the priors), and, in the last bits, on
+// the blocks' addresses (Ceres orders an elimination group and the covariance by address):
+// the keyframe blocks live in one array and the session-wide blocks in one struct, so that
+// order does not depend on the allocator's history.
 #pragma once
 
 #include <ceres/ceres.h>
