@@ -1,6 +1,6 @@
 roughlabel_library(NAME calibration
-  SRCS propagation.cc calibrator.cc calibration_graph.cc calibration_solve.cc warm_start.cc
-       prior_cost.cc synthetic.cc time_offset_search.cc features.cc
+  SRCS propagation.cc calibrator.cc calibration_graph.cc calibration_factors.cc
+       calibration_solve.cc warm_start.cc prior_cost.cc synthetic.cc time_offset_search.cc features.cc
        keyframes.cc ground_plane.cc sensor_noise.cc affine_patch.cc preintegration.cc
   DEPS roughlabel::core Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS})
 target_include_directories(roughlabel_calibration PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,7 +1,8 @@
 // The calibration factor graph of one solve (SPEC §8), built and solved in named steps:
 // Validate, InitialiseVariables, AddParameterBlocks, AddVisualFactors, AddMotionFactors,
-// AddPriors, Solve, RemoveOutliersAndResolve, Extract, ComputeCovariance. Internal to the
-// calibrator (calibrator.h's Calibrate drives it, once or twice).
+// AddPriors, Solve, RemoveOutliersAndResolve, Extract, ComputeCovariance (calibration_graph.cc:
+// validation and variables; calibration_factors.cc: factors; calibration_solve.cc: the rest).
+// Internal to the calibrator (calibrator.h's Calibrate drives it, once or twice).
 //
 // Ceres's results depend on the order in which blocks are added, so the steps add them in a
 // fixed order (rig, offset, motion, poses, tilts, tilt bias; then the visual factors landmark
