@@ -321,7 +321,7 @@ void SolveAll(const CalibrationProblem& problem, const PerfectTracks& p,
               const SessionFrontEnd& front_end, double offset0, const std::string& modes,
               const Rig& truth) {
   CalibrationOptions co;
-  co.num_threads = 2;
+  co.ceres.num_threads = 2;
   co.accelerometer_factor = modes.find("accelerometer") != std::string::npos;
   Run(
       "real tracks, no length limit", [&] { return Calibrate(problem, co); }, truth);

@@ -1,5 +1,6 @@
 roughlabel_library(NAME calibration
-  SRCS propagation.cc calibrator.cc synthetic.cc time_offset_search.cc features.cc
+  SRCS propagation.cc calibrator.cc calibration_graph.cc calibration_factors.cc
+       calibration_solve.cc warm_start.cc prior_cost.cc synthetic.cc time_offset_search.cc features.cc
        keyframes.cc ground_plane.cc sensor_noise.cc affine_patch.cc preintegration.cc
        session_front_end.cc
   DEPS roughlabel::core Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS})
@@ -17,4 +18,8 @@ roughlabel_test(NAME calibration_affine_patch_test SRCS affine_patch_test.cc
 roughlabel_test(NAME calibration_preintegration_test SRCS preintegration_test.cc
   DEPS roughlabel::calibration)
 roughlabel_test(NAME calibration_session_front_end_test SRCS session_front_end_test.cc
+  DEPS roughlabel::calibration)
+roughlabel_test(NAME calibration_motion_model_test SRCS motion_model_test.cc
+  DEPS roughlabel::calibration)
+roughlabel_test(NAME calibration_options_test SRCS calibration_options_test.cc
   DEPS roughlabel::calibration)

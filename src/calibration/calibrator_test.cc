@@ -40,8 +40,8 @@ CalibrationOptions NoiseFreeOptions() {
   o.loss = RobustLoss::kNone;
   o.outlier_threshold_px = 0;
   o.compute_covariance = false;
-  o.function_tolerance = 1e-12;
-  o.max_iterations = 40;
+  o.ceres.function_tolerance = 1e-12;
+  o.ceres.max_num_iterations = 40;
   o.speed_scale_sigma = 1e3;
   o.gyro_bias_sigma_radps = 1e3;
   o.reanchor_threshold_s = 0.0;  // one pass: the synthetic truth is exact from any offset
@@ -270,7 +270,7 @@ TEST(CalibratorTest, AccelerometerFactorTightensTheCameraLateralOffset) {
   so.initial_time_offset_s = 0.0295;  // as the coarse search would start it
   SyntheticSession s = MakeSyntheticSession(so);
   CalibrationOptions o;
-  o.num_threads = 2;
+  o.ceres.num_threads = 2;
   o.reanchor_threshold_s = 0.0;
   o.accelerometer_factor = false;
   const auto without = Calibrate(s.problem, o);
