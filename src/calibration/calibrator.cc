@@ -92,7 +92,7 @@ Status CalibrationOptions::Check() const {
   if (accelerometer_factor && !estimate_body_tilt) {
     return Status::Error(
         "`accelerometer_factor` needs `estimate_body_tilt` (the accelerometer measures gravity "
-        "in the tilted body frame): for the planar model turn `accelerometer_factor` off");
+        "in the tilted body frame): for the planar model add `accelerometer_factor`=false");
   }
   std::string ceres_error;
   if (!ceres.IsValid(&ceres_error)) return Status::Error("`ceres`: " + ceres_error);

@@ -5,6 +5,22 @@
 
 namespace roughlabel {
 
+Status InField(const std::string& prefix, const Status& inner) {
+  if (inner.ok()) return inner;
+  const std::string& m = inner.message();
+  if (m.find('`') == std::string::npos) return inner.WithContext(prefix);
+  std::string out;
+  bool open = false;
+  for (char c : m) {
+    out += c;
+    if (c == '`') {
+      open = !open;
+      if (open) out += prefix + ".";
+    }
+  }
+  return Status::Error(out);
+}
+
 int ResolveThreads(int requested) {
   if (requested > 0) return std::min(requested, kMaxThreads);
   const int cores = static_cast<int>(std::thread::hardware_concurrency());

@@ -25,6 +25,8 @@ TEST(OptionsCheck, InFieldPrefixesTheFieldPath) {
   EXPECT_EQ(InField("a", InField("b", CheckRadius(0))).message(),
             "`a.b.radius_m` must be > 0 (got 0)");
   EXPECT_EQ(InField("a", Status::Error("plain")).message(), "a: plain");
+  EXPECT_EQ(InField("s", Status::Error("`x` needs `y` (got 1)")).message(),
+            "`s.x` needs `s.y` (got 1)");
   EXPECT_TRUE(InField("a", Status::Ok()).ok());
 }
 

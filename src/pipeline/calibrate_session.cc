@@ -8,6 +8,7 @@
 
 #include "roughlabel/calibration/propagation.h"
 #include "roughlabel/calibration/session_front_end.h"
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
@@ -28,85 +29,13 @@ void Override(std::string* value, const std::string& override_value) {
   if (!override_value.empty()) *value = override_value;
 }
 
-// Settings OpenCV or the whitening would otherwise reject with an exception or a division by
-// zero, in the words of the flags (the e2e tests name them). CalibrateSessionOptions::Check
-// covers every field but the solver's by its field path.
-// TODO(merge): this goes once apps translate field paths and CalibrationOptions::Check exists.
-Status ValidateCalibrateOptions(const CalibrateSessionOptions& o) {
-  const auto bad = [](const std::string& what) {
-    return Status::Error("invalid calibration setting: " + what);
-  };
-  if (o.features.window_px < 3) return bad("--calib_klt_window_px must be at least 3 px");
-  if (o.features.klt_max_iterations < 1 || o.features.klt_max_iterations > 100) {
-    return bad("--calib_klt_max_iterations must be in 1..100 (OpenCV's range)");
-  }
-  if (!(o.features.klt_epsilon_px > 0.0)) return bad("--calib_klt_epsilon_px must be > 0");
-  if (o.features.affine.radius_px < 2 || o.features.affine.radius_px > 30) {
-    return bad("--calib_affine_radius_px must be in 2..30 px");
-  }
-  if (!(o.features.affine.min_ncc >= -1.0 && o.features.affine.min_ncc <= 1.0)) {
-    return bad("--calib_affine_min_ncc must be in [-1, 1]");
-  }
-  if (!(o.features.affine.max_scale > 1.0)) return bad("--calib_affine_max_scale must be > 1");
-  if (!(o.features.affine_max_shift_px > 0.0)) {
-    return bad("--calib_affine_max_shift_px must be > 0");
-  }
-  if (!(o.solver.pixel_sigma_px > 0.0)) return bad("--calib_pixel_sigma_px must be > 0");
-  if (!(o.solver.depth_sigma0_m > 0.0)) return bad("--calib_depth_sigma0_m must be > 0");
-  if (!(o.solver.dr_min_sigma_m > 0.0)) return bad("--calib_dr_min_sigma_m must be > 0");
-  if (!(o.solver.dr_min_sigma_rad > 0.0)) return bad("--calib_dr_min_sigma_rad must be > 0");
-  if (!(o.solver.tilt_min_sigma_rad > 0.0)) return bad("--calib_tilt_min_sigma_rad must be > 0");
-  if (!(o.solver.gyro_min_sigma_rad > 0.0)) return bad("--calib_gyro_min_sigma_rad must be > 0");
-  if (!(o.solver.reanchor_threshold_s >= 0.0)) {
-    return bad("--calib_reanchor_threshold_s must be >= 0");
-  }
-  if (o.solver.accelerometer_factor) {
-    if (!o.solver.estimate_body_tilt) {
-      return bad(
-          "--calib_accelerometer needs --calib_body_tilt (gravity is measured in the "
-          "tilted body frame): for the planar model add --calib_accelerometer=false");
-    }
-    if (!(o.solver.accel_noise_density > 0.0)) {
-      return bad("--calib_accel_noise_density must be > 0");
-    }
-    if (!(o.solver.accel_bias_rate_sigma_mps2 >= 0.0)) {
-      return bad("--calib_accel_bias_rate_sigma_mps2 must be >= 0");
-    }
-    if (!(o.solver.accel_bias_sigma_mps2 > 0.0)) {
-      return bad("--calib_accel_bias_sigma_mps2 must be > 0");
-    }
-    if (!(o.solver.gravity_mps2 > 9.7 && o.solver.gravity_mps2 < 9.9)) {
-      return bad("--calib_gravity_mps2 must be Earth's (9.7-9.9 m/s^2)");
-    }
-  }
-  if (!(o.solver.gyro_rate_sigma_radps >= 0.0)) {
-    return bad("--calib_gyro_rate_sigma_radps must be >= 0");
-  }
-  if (o.solver.dr_speed_sigma_mps < 0.0 || o.solver.dr_yaw_rate_sigma_radps < 0.0 ||
-      o.solver.tilt_rate_sigma_radps < 0.0) {
-    return bad("noise sigmas (--calib_dr_*_sigma_*, --calib_tilt_rate_sigma_radps) must be >= 0");
-  }
-  return Status::Ok();
-}
-
+// The front end's options as this session's solver needs them.
 calibration::FrontEndOptions FrontEndOptionsFor(const CalibrateSessionOptions& o) {
-  calibration::FrontEndOptions f;
-  f.features = o.features;
-  f.keyframes = o.keyframes;
-  f.search = o.search;
-  f.coarse_time_offset_search = o.coarse_time_offset_search;
+  calibration::FrontEndOptions f = o.front_end;
   f.fit_ground_planes = o.solver.use_ground_plane;
-  f.ground = o.ground;
-  f.use_measured_speed_noise = o.measure_odometry_noise;
   // Only the gyro rotation factors (body-tilt model) weigh by the gyro's white noise.
-  f.use_measured_gyro_noise =
-      o.measure_gyro_noise && o.solver.gyro_rotation_factor && o.solver.estimate_body_tilt;
-  f.frame_step = o.frame_step;
-  f.max_frames = o.max_frames;
-  f.min_duration_s = o.min_duration_s;
-  f.min_moving_speed_mps = o.min_moving_speed_mps;
-  f.min_keyframes = o.min_keyframes;
-  f.min_tracks = o.min_tracks;
+  f.use_measured_gyro_noise = o.front_end.use_measured_gyro_noise &&
+                              o.solver.gyro_rotation_factor && o.solver.estimate_body_tilt;
   return f;
 }
 
@@ -244,18 +173,15 @@ Status WriteOutputs(const std::vector<calibration::MotionSample>& motion, double
 }  // namespace
 
 Status CalibrateSessionOptions::Check() const {
-  // The front end's options carry the same field names.
-  ROUGHLABEL_RETURN_IF_ERROR(FrontEndOptionsFor(*this).Check());
-  // TODO(merge): solver.Check()  (ROUGHLABEL_RETURN_IF_ERROR(InField("solver", solver.Check()));)
-  return Status::Ok();
+  if (bag_path.empty()) return Status::Error("`bag_path` is required");
+  if (rig_path.empty()) return Status::Error("`rig_path` is required (the nominal rig YAML)");
+  if (out_path.empty()) return Status::Error("`out_path` is required (the calibration YAML)");
+  ROUGHLABEL_RETURN_IF_ERROR(InField("front_end", front_end.Check()));
+  return InField("solver", solver.Check());
 }
 
 StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
-  if (o.bag_path.empty()) return Status::Error("--bag is required");
-  if (o.rig_path.empty()) return Status::Error("--rig is required (the nominal rig YAML)");
-  if (o.out_path.empty()) return Status::Error("--out is required (the calibration YAML to write)");
-  ROUGHLABEL_RETURN_IF_ERROR(ValidateCalibrateOptions(o));
   ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   CalibrateSessionSummary s = SummaryWithPaths(o);
   ROUGHLABEL_ASSIGN_OR_RETURN(const Rig rig, LoadNominalRig(o));

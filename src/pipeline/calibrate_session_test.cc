@@ -1,4 +1,5 @@
-// CalibrateSessionOptions::Check: the front end's options by their field paths.
+// CalibrateSessionOptions::Check: the front end's and the solver's options by their field
+// paths.
 #include "roughlabel/pipeline/calibrate_session.h"
 
 #include <gtest/gtest.h>
@@ -10,28 +11,40 @@ namespace {
 
 TEST(CalibrateSessionOptionsTest, CheckNamesTheFieldPath) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(CalibrateSessionOptions().Check().ok());
   CalibrateSessionOptions o;
-  o.features.window_px = 1;
-  EXPECT_EQ(o.Check().message(), "`features.window_px` must be >= 3 (got 1)");
-  o = CalibrateSessionOptions();
-  o.features.affine.max_scale = nan;
-  EXPECT_EQ(o.Check().message(), "`features.affine.max_scale` must be > 1 (got nan)");
-  o = CalibrateSessionOptions();
-  o.keyframes.min_distance_m = -1;
-  EXPECT_EQ(o.Check().message(), "`keyframes.min_distance_m` must be >= 0 (got -1)");
-  o = CalibrateSessionOptions();
-  o.search.max_offset_s = nan;
-  EXPECT_EQ(o.Check().message(), "`search.max_offset_s` must be >= min_offset_s (got nan)");
-  o = CalibrateSessionOptions();
-  o.ground.min_inlier_fraction = nan;
-  EXPECT_EQ(o.Check().message(), "`ground.min_inlier_fraction` must be in [0, 1] (got nan)");
-  o = CalibrateSessionOptions();
-  o.min_duration_s = nan;
-  EXPECT_EQ(o.Check().message(), "`min_duration_s` must be >= 0 (got nan)");
-  o = CalibrateSessionOptions();
-  o.max_frames = -3;
-  EXPECT_EQ(o.Check().message(), "`max_frames` must be >= 0 (0 = all) (got -3)");
+  o.bag_path = "b.bag";
+  o.rig_path = "r.yaml";
+  o.out_path = "c.yaml";
+  const CalibrateSessionOptions good = o;
+  EXPECT_TRUE(good.Check().ok());
+  o.front_end.features.window_px = 1;
+  EXPECT_EQ(o.Check().message(), "`front_end.features.window_px` must be >= 3 (got 1)");
+  o = good;
+  o.front_end.features.affine.max_scale = nan;
+  EXPECT_EQ(o.Check().message(), "`front_end.features.affine.max_scale` must be > 1 (got nan)");
+  o = good;
+  o.front_end.keyframes.min_distance_m = -1;
+  EXPECT_EQ(o.Check().message(), "`front_end.keyframes.min_distance_m` must be >= 0 (got -1)");
+  o = good;
+  o.front_end.search.max_offset_s = nan;
+  EXPECT_EQ(o.Check().message(),
+            "`front_end.search.max_offset_s` must be >= min_offset_s (got nan)");
+  o = good;
+  o.front_end.ground.min_inlier_fraction = nan;
+  EXPECT_EQ(o.Check().message(),
+            "`front_end.ground.min_inlier_fraction` must be in [0, 1] (got nan)");
+  o = good;
+  o.front_end.min_duration_s = nan;
+  EXPECT_EQ(o.Check().message(), "`front_end.min_duration_s` must be >= 0 (got nan)");
+  o = good;
+  o.front_end.max_frames = -3;
+  EXPECT_EQ(o.Check().message(), "`front_end.max_frames` must be >= 0 (0 = all) (got -3)");
+  o = good;
+  o.solver.pixel_sigma_px = 0;
+  EXPECT_EQ(o.Check().message().substr(0, 25), "`solver.pixel_sigma_px` m");
+  o = good;
+  o.out_path.clear();
+  EXPECT_FALSE(o.Check().ok());
 }
 
 }  // namespace

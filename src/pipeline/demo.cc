@@ -114,6 +114,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
     calib.out_path = options.out_dir + "/calibration.yaml";
     calib.trajectory_out_path = options.out_dir + "/calibrated_trajectory.csv";
     calib.report_out_prefix = options.out_dir + "/calibration_report";
+    calib.solver.ceres.num_threads = options.threads;
     const auto calibrated = CalibrateSession(calib);
     if (!calibrated.ok()) {
       // The demo goes on without it: calibration refusing a session is a result too.

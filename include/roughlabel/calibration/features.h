@@ -17,7 +17,7 @@
 namespace roughlabel::calibration {
 
 struct FeatureTrackerOptions {
-  int max_features = 300;
+  int max_features = 250;
   double quality_level = 0.01;
   double min_distance_px = 15.0;
   int block_size = 7;

@@ -16,7 +16,7 @@ struct KeyframeOptions {
   double min_distance_m = 0.5;
   double min_rotation_rad = 0.05;
   double max_interval_s = 0.5;
-  int max_keyframes = 400;  // 0 or 1: no cap
+  int max_keyframes = 300;  // 0 or 1: no cap
   // A landmark lives for at most this many keyframes; a longer track is cut into segments that
   // overlap by one keyframe, each its own landmark (0 = no limit). KLT drifts: on simulated
   // 60 s sessions the error of a track against the truth grows from 0.35 px at its second

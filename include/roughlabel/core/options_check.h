@@ -21,13 +21,10 @@ Status FieldError(const std::string& field, const std::string& requirement, cons
   return Status::Error(s.str());
 }
 
-// Field-path prefix for a nested struct's Check(): "`x` ..." becomes "`prefix.x` ...".
-inline Status InField(const std::string& prefix, const Status& inner) {
-  if (inner.ok()) return inner;
-  const std::string& m = inner.message();
-  if (!m.empty() && m[0] == '`') return Status::Error("`" + prefix + "." + m.substr(1));
-  return inner.WithContext(prefix);
-}
+// Field-path prefix for a nested struct's Check(): every backquoted field becomes
+// `prefix.field` ("`x` needs `y`" -> "`p.x` needs `p.y`"); a message that names no field gets
+// "prefix: " in front.
+Status InField(const std::string& prefix, const Status& inner);
 
 // Range checks that also refuse NaN (every comparison with NaN is false).
 inline bool Positive(double x) { return x > 0.0 && std::isfinite(x); }

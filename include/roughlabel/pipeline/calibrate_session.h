@@ -9,10 +9,7 @@
 #include <vector>
 
 #include "roughlabel/calibration/calibrator.h"
-#include "roughlabel/calibration/features.h"
-#include "roughlabel/calibration/ground_plane.h"
-#include "roughlabel/calibration/keyframes.h"
-#include "roughlabel/calibration/time_offset_search.h"
+#include "roughlabel/calibration/session_front_end.h"
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
 #include "roughlabel/pipeline/calibration_report.h"
@@ -28,29 +25,15 @@ struct CalibrateSessionOptions {
   // Topic overrides ("" = the rig file's).
   RigTopics topics_override{"", "", "", "", ""};
 
-  calibration::FeatureTrackerOptions features;
-  calibration::KeyframeOptions keyframes;
+  // The front end (tracks, keyframes, coarse offset, refusals) and the factor graph. The
+  // front end's fit_ground_planes follows solver.use_ground_plane, and the gyro noise weights
+  // only the gyro rotation factors (solver.gyro_rotation_factor with the body tilt).
+  calibration::FrontEndOptions front_end;
   calibration::CalibrationOptions solver;
-  calibration::TimeOffsetSearchOptions search;
-  bool coarse_time_offset_search = true;
-  // Weight the dead reckoning by the odometry's white noise measured from the bag (false:
-  // only solver.dr_speed_sigma_mps, the ablation of the fixed guess).
-  bool measure_odometry_noise = true;
-  // Weight the gyro rotation factors by the gyro's white noise measured from the bag (false:
-  // solver.gyro_rate_sigma_radps and the floor alone).
-  bool measure_gyro_noise = true;
-  calibration::GroundPlaneOptions ground;  // used with solver.use_ground_plane
-  int frame_step = 1;                      // use every n-th image
-  int max_frames = 0;                      // 0 = all
   // Diagnostics: image vs gyro yaw increments at the nominal offset (t0,t1,image,gyro).
   std::string debug_yaw_csv_path;
-  // Refusals (exit 1 with a reason instead of numbers that look fine).
-  double min_duration_s = 8.0;
-  double min_moving_speed_mps = 0.5;
-  int min_keyframes = 10;
-  int min_tracks = 50;
 
-  // Every field but the solver's (field paths as here: `features.window_px`).
+  // Every field, by its path (`front_end.features.window_px`, `solver.pixel_sigma_px`).
   Status Check() const;
 };
 
