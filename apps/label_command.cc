@@ -77,11 +77,8 @@ int RunLabel(const Args& args) {
   o.calibration_path = FLAGS_calibration;
   o.trajectory_path = FLAGS_trajectory;
   o.out_dir = FLAGS_out;
-  o.topic_imu = FLAGS_topic_imu;
-  o.topic_odom = FLAGS_topic_odom;
-  o.topic_image = FLAGS_topic_image;
-  o.topic_depth = FLAGS_topic_depth;
-  o.topic_camera_info = FLAGS_topic_camera_info;
+  o.topics_override = {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
+                       FLAGS_topic_camera_info};
   auto filter = imu::ParseImuFilter(FLAGS_imu_filter);
   if (!filter.ok()) return Fail(cmd, filter.status().message());
   o.metric.filter = *filter;

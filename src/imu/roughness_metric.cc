@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::imu {
 
 StatusOr<ImuFilter> ParseImuFilter(const std::string& name) {
@@ -192,6 +194,14 @@ float LabelValue(double metric, ImuClasses classes) {
       return static_cast<float>(metric);
   }
   return NoInformationValue(classes);
+}
+
+Status ImuMetricOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(window_samples >= 0, "window_samples",
+                         ">= 1 sample (or 0 for the filter's default)", window_samples);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(gaussian_sigma_samples), "gaussian_sigma_samples",
+                         "> 0 samples (or 0 for window / 5)", gaussian_sigma_samples);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::imu

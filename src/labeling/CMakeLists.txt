@@ -1,8 +1,10 @@
 roughlabel_library(NAME labeling
-  SRCS path_projection.cc perspective_labeler.cc render.cc
+  SRCS path_projection.cc perspective_labeler.cc render.cc frame_labeler.cc
   DEPS roughlabel::core roughlabel::geometry roughlabel::imu opencv_core opencv_imgproc)
 roughlabel_test(NAME labeling_path_projection_test SRCS path_projection_test.cc
   DEPS roughlabel::labeling)
 roughlabel_test(NAME labeling_perspective_labeler_test SRCS perspective_labeler_test.cc
   DEPS roughlabel::labeling)
 roughlabel_test(NAME labeling_render_test SRCS render_test.cc DEPS roughlabel::labeling)
+roughlabel_test(NAME labeling_frame_labeler_test SRCS frame_labeler_test.cc
+  DEPS roughlabel::labeling)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::labeling {
 
 StatusOr<PathClip> ParsePathClip(const std::string& name) {
@@ -46,6 +48,13 @@ std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
     }
   }
   return out;
+}
+
+Status ProjectionOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(path_height_m), "path_height_m", "finite", path_height_m);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(max_lookahead_s), "max_lookahead_s", ">= 0 s (0 = all)",
+                         max_lookahead_s);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::labeling

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::labeling {
 namespace {
 
@@ -125,6 +127,15 @@ cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps) {
     }
   }
   return mask;
+}
+
+Status LabelerOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(width >= 1, "width", ">= 1 px", width);
+  ROUGHLABEL_CHECK_FIELD(height >= 1, "height", ">= 1 px", height);
+  ROUGHLABEL_CHECK_FIELD(start_width_px >= 1, "start_width_px", ">= 1", start_width_px);
+  ROUGHLABEL_CHECK_FIELD(shrink_px_per_point >= 0, "shrink_px_per_point", ">= 0",
+                         shrink_px_per_point);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::labeling

@@ -25,23 +25,6 @@ std::string Num(double v, const char* fmt = "%.9f") {
 
 }  // namespace
 
-std::string FramesCsv(const std::deque<FrameRow>& rows, bool p2p) {
-  std::ostringstream out;
-  out << "index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason";
-  if (p2p) out << ",p2p_pixels,p2p_note";
-  out << "\n";
-  for (const FrameRow& r : rows) {
-    out << r.index << ',' << Num(r.stamp_s) << ',' << Num(r.corrected_stamp_s) << ','
-        << (r.start_index >= 0 ? std::to_string(r.start_index) : "") << ','
-        << Num(r.mean_speed_mps, "%.6f") << ',' << r.labeled_pixels << ',' << r.reason;
-    if (p2p) {
-      out << ',' << (r.p2p_pixels >= 0 ? std::to_string(r.p2p_pixels) : "") << ',' << r.p2p_note;
-    }
-    out << "\n";
-  }
-  return out.str();
-}
-
 std::string MetricCsv(const Path& path, const std::vector<double>& a,
                       const std::vector<double>& metric, const std::vector<double>& speed,
                       const std::vector<double>& yaw_rate, imu::ImuClasses classes) {

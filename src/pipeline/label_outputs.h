@@ -1,8 +1,7 @@
-// Text and plot outputs of `roughlabel label` (SPEC §10). Internal to the label pipeline.
+// Text and plot outputs of `roughlabel label` (SPEC §10): metric.csv, the signal plot,
+// manifest.json (frames.csv is io/label_layout.h's). Internal to the label pipeline.
 #pragma once
 
-#include <deque>
-#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -12,23 +11,6 @@
 #include "roughlabel/pipeline/label_session.h"
 
 namespace roughlabel::pipeline {
-
-// One row of frames.csv.
-struct FrameRow {
-  int index = 0;
-  double stamp_s = 0.0;
-  double corrected_stamp_s = 0.0;  // stamp + time_offset_s (the IMU clock)
-  int start_index = -1;            // -1: none
-  double mean_speed_mps = std::numeric_limits<double>::quiet_NaN();
-  int labeled_pixels = 0;
-  std::string reason;   // empty when labeled
-  int p2p_pixels = -1;  // with --p2p: pixels with a point-to-plane value (-2: from a rerun)
-  std::string p2p_note;
-};
-
-// index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason
-// [,p2p_pixels,p2p_note]. Stamps with 9 decimals; empty fields where there is no value.
-std::string FramesCsv(const std::deque<FrameRow>& rows, bool p2p);
 
 // t,a,metric,class,speed,yaw_rate per path sample.
 std::string MetricCsv(const Path& path, const std::vector<double>& a,

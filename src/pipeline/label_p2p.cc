@@ -2,39 +2,33 @@
 
 #include <cmath>
 
-#include "roughlabel/pointcloud/roughness.h"
-
 namespace roughlabel::pipeline {
-namespace {
 
-StatusOr<pointcloud::RoughnessOptions> RoughnessOptionsFrom(const LabelOptions& options) {
-  pointcloud::RoughnessOptions r;
-  r.radius_m = options.p2p_radius_m;
-  ROUGHLABEL_ASSIGN_OR_RETURN(r.mode, pointcloud::ParseP2PMode(options.p2p_mode));
-  r.include_query = options.p2p_include_query;
-  r.num_threads = options.threads;
-  ROUGHLABEL_RETURN_IF_ERROR(pointcloud::ValidateRoughnessOptions(r));
-  return r;
-}
-
-}  // namespace
-
-Status ValidateP2POptions(const LabelOptions& options) {
-  const auto r = RoughnessOptionsFrom(options);
-  return r.ok() ? Status::Ok() : r.status().WithContext("--p2p");
+StatusOr<P2PSettings> ParseP2PSettings(const LabelOptions& options) {
+  P2PSettings s;
+  s.roughness.radius_m = options.p2p_radius_m;
+  auto mode = pointcloud::ParseP2PMode(options.p2p_mode);
+  if (!mode.ok()) return mode.status().WithContext("--p2p");
+  s.roughness.mode = *mode;
+  s.roughness.include_query = options.p2p_include_query;
+  s.roughness.num_threads = options.threads;
+  const Status valid = pointcloud::ValidateRoughnessOptions(s.roughness);
+  if (!valid.ok()) return valid.WithContext("--p2p");
+  s.neighbors = options.p2p_neighbors;
+  return s;
 }
 
 StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,
                                      const cv::Mat& labeled, int no_information,
-                                     const LabelOptions& options) {
-  ROUGHLABEL_ASSIGN_OR_RETURN(const pointcloud::RoughnessOptions r, RoughnessOptionsFrom(options));
+                                     const P2PSettings& settings) {
   cv::Mat neighbours = labeled;
-  if (options.p2p_neighbors == P2PNeighbors::kAllValid) {
+  if (settings.neighbors == P2PNeighbors::kAllValid) {
     neighbours = cv::Mat(labeled.size(), CV_8UC1, cv::Scalar(255));
   }
   P2PLabels out;
-  ROUGHLABEL_ASSIGN_OR_RETURN(out.distance_m, pointcloud::ComputeOrganizedRoughness(
-                                                  depth_m, camera, labeled, neighbours, r));
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      out.distance_m, pointcloud::ComputeOrganizedRoughness(depth_m, camera, labeled, neighbours,
+                                                            settings.roughness));
   out.classes = cv::Mat(labeled.size(), CV_8UC1, cv::Scalar(no_information));
   for (int row = 0; row < labeled.rows; ++row) {
     const float* d = out.distance_m.ptr<float>(row);

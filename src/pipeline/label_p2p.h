@@ -4,11 +4,21 @@
 
 #include <opencv2/core.hpp>
 
+#include "roughlabel/core/camera.h"
 #include "roughlabel/core/status.h"
-#include "roughlabel/geometry/camera_projection.h"
 #include "roughlabel/pipeline/label_session.h"
+#include "roughlabel/pointcloud/roughness.h"
 
 namespace roughlabel::pipeline {
+
+// The --p2p options, parsed and checked once before any frame is read.
+struct P2PSettings {
+  pointcloud::RoughnessOptions roughness;
+  P2PNeighbors neighbors = P2PNeighbors::kLabeled;
+};
+
+// From LabelOptions' p2p_* fields (num_threads = options.threads); errors name --p2p.
+StatusOr<P2PSettings> ParseP2PSettings(const LabelOptions& options);
 
 struct P2PLabels {
   cv::Mat distance_m;  // CV_32FC1, NaN where there is no value
@@ -16,13 +26,10 @@ struct P2PLabels {
   int valued_pixels = 0;
 };
 
-// Checks the --p2p options (mode, radius) before any frame is read.
-Status ValidateP2POptions(const LabelOptions& options);
-
 // Query pixels: `labeled` (CV_8UC1, nonzero = IMU-labeled). Neighbours: the labeled pixels
-// or, with P2PNeighbors::kAllValid, every valid depth pixel. Intrinsics from P.
+// or, with P2PNeighbors::kAllValid, every valid depth pixel.
 StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,
                                      const cv::Mat& labeled, int no_information,
-                                     const LabelOptions& options);
+                                     const P2PSettings& settings);
 
 }  // namespace roughlabel::pipeline

@@ -6,10 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
-#include <filesystem>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <thread>
@@ -17,11 +15,13 @@
 #include "label_job_pool.h"
 #include "label_outputs.h"
 #include "label_p2p.h"
-#include "roughlabel/core/version.h"
-#include "roughlabel/geometry/camera_projection.h"
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/rig_io.h"
+#include "roughlabel/io/session_inputs.h"
+#include "roughlabel/labeling/frame_labeler.h"
 #include "roughlabel/labeling/render.h"
 
 namespace roughlabel::pipeline {
@@ -31,21 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string FrameName(int index, const char* ext) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%06d%s", index, ext);
-  return buf;
-}
-
-// Writes `image` to `path` unless the file is already there (a rerun). Returns whether it
-// was written.
-StatusOr<bool> WriteIfMissing(const std::string& path, const cv::Mat& image,
-                              const std::vector<int>& params = {}) {
-  if (io::FileExists(path)) return false;
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, image, params));
-  return true;
 }
 
 // Everything computed before the frames are read.
@@ -58,11 +43,19 @@ struct Session {
   std::vector<double> a, metric, speed, yaw_rate;
 };
 
-Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
-                  LabelSummary* summary) {
-  // Rig, calibration, topic overrides.
+// The options that can be refused before the bag is opened.
+Status CheckOptions(const LabelOptions& o) {
+  if (o.bag_path.empty()) return Status::Error("--bag is required (a ROS1 bag)");
+  if (o.out_dir.empty()) return Status::Error("--out is required (the output directory)");
+  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
+  if (o.p2p && o.no_images) return Status::Error("--p2p needs the camera; drop --no_images");
+  return Status::Ok();
+}
+
+// The rig file, the calibration's extrinsics and time offset over it, the topic overrides.
+Status LoadRig(const LabelOptions& o, Rig* rig) {
   if (!o.rig_path.empty()) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(s->rig, io::LoadRig(o.rig_path));
+    ROUGHLABEL_ASSIGN_OR_RETURN(*rig, io::LoadRig(o.rig_path));
   } else if (!o.no_images) {
     return Status::Error(
         "--rig is required (a rig YAML, SPEC §2, e.g. configs/rig_sim.yaml); "
@@ -71,18 +64,17 @@ Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
   if (!o.calibration_path.empty()) {
     auto cal = io::LoadRig(o.calibration_path);
     if (!cal.ok()) return cal.status().WithContext("--calibration");
-    s->rig.cam_from_robot = cal->cam_from_robot;
-    s->rig.imu_from_robot = cal->imu_from_robot;
-    s->rig.time_offset_s = cal->time_offset_s;
+    rig->cam_from_robot = cal->cam_from_robot;
+    rig->imu_from_robot = cal->imu_from_robot;
+    rig->time_offset_s = cal->time_offset_s;
   }
-  RigTopics& t = s->rig.topics;
-  if (!o.topic_imu.empty()) t.imu = o.topic_imu;
-  if (!o.topic_odom.empty()) t.odom = o.topic_odom;
-  if (!o.topic_image.empty()) t.image = o.topic_image;
-  if (!o.topic_depth.empty()) t.depth = o.topic_depth;
-  if (!o.topic_camera_info.empty()) t.camera_info = o.topic_camera_info;
+  io::ApplyTopicOverrides(o.topics_override, &rig->topics);
+  return Status::Ok();
+}
 
-  // Signals.
+Status ReadSignals(const LabelOptions& o, const io::BagReader& bag, Session* s,
+                   LabelSummary* summary) {
+  const RigTopics& t = s->rig.topics;
   ROUGHLABEL_ASSIGN_OR_RETURN(s->imu, bag.ReadImu(t.imu, &summary->imu_stamps));
   if (s->imu.size() < 2) {
     return Status::Error("IMU topic " + t.imu + " in " + o.bag_path + " has " +
@@ -97,7 +89,31 @@ Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
   summary->imu_samples = static_cast<int>(s->imu.size());
   summary->odom_samples = static_cast<int>(s->odom.size());
   summary->duration_s = s->imu.back().t_s - s->imu.front().t_s;
+  return Status::Ok();
+}
 
+// The --trajectory resampled at the IMU stamps; `first` is the first stamp it covers.
+StatusOr<Path> ResampledTrajectory(const LabelOptions& o, const std::vector<double>& stamps,
+                                   size_t* first) {
+  auto traj = io::ReadTrajectoryCsv(o.trajectory_path);
+  if (!traj.ok()) return traj.status().WithContext("--trajectory");
+  int first_kept = -1;
+  auto path = trajectory::ResampleTrajectory(*traj, stamps, &first_kept);
+  if (!path.ok()) return path.status().WithContext("--trajectory " + o.trajectory_path);
+  if (path->size() < 2) {
+    return Status::Error(
+        "--trajectory " + o.trajectory_path + " spans " + std::to_string(traj->front().t_s) + ".." +
+        std::to_string(traj->back().t_s) + " s, which does not overlap the IMU stamps " +
+        std::to_string(stamps.front()) + ".." + std::to_string(stamps.back()) +
+        " s (is it on the same clock?)");
+  }
+  *first = static_cast<size_t>(first_kept);
+  return path;
+}
+
+// a, the metric, speed and yaw rate at the IMU stamps, and the path: dead reckoning (eq.
+// 4.1) or the given trajectory; the signals are cut to the samples the path covers.
+Status ComputePath(const LabelOptions& o, Session* s, LabelSummary* summary) {
   const Eigen::Matrix3d robot_from_imu = s->rig.imu_from_robot.linear().transpose();
   std::vector<double> a = imu::VerticalAcceleration(s->imu, robot_from_imu, s->rig.gravity_mps2);
   auto metric = imu::RoughnessMetric(a, o.metric);
@@ -108,26 +124,11 @@ Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
                                 ? imu::RobotYawRate(s->imu, robot_from_imu)
                                 : trajectory::InterpolateYawRate(s->odom, stamps);
   std::vector<double> speed = trajectory::InterpolateSpeed(s->odom, stamps);
-
-  // Path: dead reckoning at the IMU stamps (eq. 4.1), or the given trajectory resampled.
   size_t first = 0;
   if (o.trajectory_path.empty()) {
     ROUGHLABEL_ASSIGN_OR_RETURN(s->path, trajectory::DeadReckon(stamps, speed, yaw));
   } else {
-    auto traj = io::ReadTrajectoryCsv(o.trajectory_path);
-    if (!traj.ok()) return traj.status().WithContext("--trajectory");
-    int first_kept = -1;
-    auto path = trajectory::ResampleTrajectory(*traj, stamps, &first_kept);
-    if (!path.ok()) return path.status().WithContext("--trajectory " + o.trajectory_path);
-    if (path->size() < 2) {
-      return Status::Error(
-          "--trajectory " + o.trajectory_path + " spans " + std::to_string(traj->front().t_s) +
-          ".." + std::to_string(traj->back().t_s) + " s, which does not overlap the IMU stamps " +
-          std::to_string(stamps.front()) + ".." + std::to_string(stamps.back()) +
-          " s (is it on the same clock?)");
-    }
-    s->path = std::move(path).value();
-    first = static_cast<size_t>(first_kept);
+    ROUGHLABEL_ASSIGN_OR_RETURN(s->path, ResampledTrajectory(o, stamps, &first));
   }
   const size_t n = s->path.size();
   s->a.assign(a.begin() + first, a.begin() + first + n);
@@ -141,56 +142,27 @@ Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
   return Status::Ok();
 }
 
-Status WriteSignalOutputs(const LabelOptions& o, const Session& s) {
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(o.out_dir + "/path.csv", s.path));
+Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
+                  LabelSummary* summary) {
+  ROUGHLABEL_RETURN_IF_ERROR(LoadRig(o, &s->rig));
+  ROUGHLABEL_RETURN_IF_ERROR(ReadSignals(o, bag, s, summary));
+  return ComputePath(o, s, summary);
+}
+
+Status WriteSignalOutputs(const LabelOptions& o, const io::LabelLayout& out, const Session& s) {
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out.Path(io::kPathCsv), s.path));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(
-      o.out_dir + "/metric.csv", MetricCsv(s.path, s.a, s.metric, s.speed, s.yaw_rate, o.classes)));
+      out.Path(io::kMetricCsv), MetricCsv(s.path, s.a, s.metric, s.speed, s.yaw_rate, o.classes)));
   if (!o.write_plots) return Status::Ok();
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir + "/plots"));
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(out.Path(io::kPlotsDir)));
   ROUGHLABEL_RETURN_IF_ERROR(
-      io::WriteImageAtomic(o.out_dir + "/plots/imu_signal.png",
+      io::WriteImageAtomic(out.PlotPath(io::kImuSignalPlot),
                            SignalPlot(s.path, s.a, s.metric, s.speed, o.metric, o.classes)));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
-      o.out_dir + "/plots/path.png",
+      out.PlotPath(io::kPathPlot),
       labeling::RenderPathPlot(s.path, o.trajectory_path.empty()
                                            ? "dead-reckoned path (eq. 4.1), start green, end red"
                                            : "trajectory " + o.trajectory_path)));
-  return Status::Ok();
-}
-
-// The camera model: P from CameraInfo when the bag has one, else from the rig's camera:.
-// `expected` receives the image size the camera model is for (CameraInfo's, else the rig's).
-Status ResolveCamera(const LabelOptions& o, const io::BagReader& bag, const Rig& rig,
-                     PinholeCamera* camera, cv::Size* expected, std::string* source,
-                     LabelSummary* summary) {
-  ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(rig.topics.camera_info));
-  *expected =
-      info ? cv::Size(info->width, info->height) : cv::Size(rig.camera.width, rig.camera.height);
-  *source = info ? "CameraInfo on " + rig.topics.camera_info : "the rig's camera: block";
-  if (info && info->P.norm() > 0.0 && info->P(2, 2) != 0.0) {
-    *camera = PinholeCamera::FromProjection(info->P, info->width, info->height);
-    summary->used_camera_info = true;
-    return Status::Ok();
-  }
-  if (info && info->K.norm() > 0.0) {
-    *camera = PinholeCamera{static_cast<int>(info->width),
-                            static_cast<int>(info->height),
-                            info->K(0, 0),
-                            info->K(1, 1),
-                            info->K(0, 2),
-                            info->K(1, 2)};
-    summary->used_camera_info = true;
-    return Status::Ok();
-  }
-  if (!rig.camera.valid()) {
-    return Status::Error("no camera model: " + o.bag_path + " has no CameraInfo on " +
-                         rig.topics.camera_info +
-                         " and the rig's camera: fx, fy are 0 (set "
-                         "them in the rig, or --topic_camera_info)");
-  }
-  *camera = rig.camera;
-  camera->width = expected->width;  // the frames are checked against this size
-  camera->height = expected->height;
   return Status::Ok();
 }
 
@@ -224,7 +196,248 @@ class Progress {
   Clock::time_point start_, last_;
 };
 
+// What every frame shares, fixed before the first one is read.
+struct FrameSetup {
+  FrameSetup(const LabelOptions& options, const Session& session)
+      : o(options), s(session), out(options.out_dir) {}
+  const LabelOptions& o;
+  const Session& s;
+  io::LabelLayout out;
+  io::ResolvedCamera camera;
+  trajectory::SyncOptions sync;
+  labeling::FrameLabelerOptions labeler;
+  bool categorical = true;
+  int p2p_no_information = 4;  // value of labels_p2p where there is no point-to-plane class
+  std::optional<P2PSettings> p2p;
+  int threads = 1;  // of the job pool
+};
+
+StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag, const Session& s,
+                                 const std::optional<P2PSettings>& p2p, LabelSummary* summary) {
+  FrameSetup f(o, s);
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(s.rig.topics.camera_info));
+  ROUGHLABEL_ASSIGN_OR_RETURN(f.camera, io::ResolveCamera(info, s.rig, o.bag_path));
+  summary->used_camera_info = f.camera.from_camera_info();
+  f.sync = o.sync;
+  f.sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
+  f.labeler.projection = o.projection;
+  f.labeler.projection.path_height_m = s.rig.path_height_m;
+  f.labeler.labeler = o.labeler;
+  f.labeler.labeler.classes = o.classes;
+  f.labeler.min_speed_mps = o.min_speed_mps;
+  f.categorical = o.classes != imu::ImuClasses::kContinuous;
+  f.p2p_no_information = f.categorical ? imu::NumClasses(o.classes) : 4;
+  f.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  f.p2p = p2p;
+  // The pool already runs frames in parallel.
+  if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
+  return f;
+}
+
+Status MakeFrameDirs(const FrameSetup& f) {
+  std::vector<const char*> dirs = {io::kImagesDir, io::kLabelsImuValueDir, io::kVelocityMaskDir};
+  if (f.categorical) dirs.push_back(io::kLabelsImuDir);
+  if (f.o.write_overlays) dirs.push_back(io::kOverlaysDir);
+  if (f.p2p) {
+    dirs.push_back(io::kLabelsP2PDir);
+    dirs.push_back(io::kP2PDistanceDir);
+  }
+  for (const char* d : dirs) ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(f.out.Path(d)));
+  return Status::Ok();
+}
+
+// A size mismatch means the wrong topic or camera model: every label would be off.
+Status CheckFrameSizes(const FrameSetup& f, const io::ImageFrame& frame,
+                       const io::ImageFrame* depth) {
+  const PinholeCamera& camera = f.camera.camera;
+  if (frame.image.cols != camera.width || frame.image.rows != camera.height) {
+    return Status::Error("image " + std::to_string(frame.index) + " on " + f.s.rig.topics.image +
+                         " is " + std::to_string(frame.image.cols) + "x" +
+                         std::to_string(frame.image.rows) + " but " + f.camera.size_source +
+                         " says " + std::to_string(camera.width) + "x" +
+                         std::to_string(camera.height) + "; check the topics in the rig file");
+  }
+  if (depth != nullptr && depth->image.size() != frame.image.size()) {
+    return Status::Error("depth image on " + f.s.rig.topics.depth + " at stamp " +
+                         std::to_string(depth->stamp_s) + " is " +
+                         std::to_string(depth->image.cols) + "x" +
+                         std::to_string(depth->image.rows) + ", the colour image is " +
+                         std::to_string(frame.image.cols) + "x" + std::to_string(frame.image.rows) +
+                         "; roughlabel needs depth registered to the colour camera");
+  }
+  return Status::Ok();
+}
+
+// The frame's row of frames.csv and its label (labeling::LabelFrame).
+labeling::FrameLabel DecideFrame(const FrameSetup& f, const io::ImageFrame& frame,
+                                 io::FrameRow* row) {
+  row->index = frame.index;
+  row->stamp_s = frame.stamp_s;
+  row->corrected_stamp_s = frame.stamp_s + f.sync.time_offset_s;
+  const int start = trajectory::StartIndex(f.s.path, frame.index, frame.stamp_s, f.sync);
+  row->start_index = start;
+  labeling::FrameLabel label = labeling::LabelFrame(
+      f.s.path, f.s.metric, f.s.speed, start, f.s.rig.cam_from_robot, f.camera.camera, f.labeler);
+  row->mean_speed_mps = label.mean_speed_mps;
+  row->labeled_pixels = label.labeled_pixels;
+  row->reason = label.reason;
+  return label;
+}
+
+// A labeled frame's images, written by a pool worker.
+struct FrameJob {
+  int index = 0;
+  cv::Mat image;
+  bool have_depth = false;  // a depth frame was paired with the image
+  cv::Mat depth_image;
+  std::shared_ptr<const labeling::LabelResult> labels;
+  std::vector<cv::Point2d> path_px;
+  io::FrameRow* row = nullptr;  // in a std::deque: stable while more rows are added
+};
+
+// Writes one frame's files that are not there yet (a rerun skips finished frames).
+class FrameFiles {
+ public:
+  FrameFiles(const io::LabelLayout& out, int index) : out_(out), index_(index) {}
+  std::string Path(const char* folder, const std::string& ext) const {
+    return out_.FramePath(folder, index_, ext);
+  }
+  bool Exists(const char* folder, const std::string& ext) const {
+    return io::FileExists(Path(folder, ext));
+  }
+  Status Put(const char* folder, const std::string& ext, const cv::Mat& image,
+             const std::vector<int>& params = {}) {
+    const std::string path = Path(folder, ext);
+    if (io::FileExists(path)) return Status::Ok();
+    ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, image, params));
+    ++written_;
+    return Status::Ok();
+  }
+  int written() const { return written_; }
+
+ private:
+  const io::LabelLayout& out_;
+  const int index_;
+  int written_ = 0;
+};
+
+Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files) {
+  if (!job.have_depth || job.depth_image.size() != job.image.size()) {
+    job.row->p2p_note = !job.have_depth ? "no_depth" : "depth_size_mismatch";
+    return Status::Ok();
+  }
+  if (files->Exists(io::kLabelsP2PDir, ".png") && files->Exists(io::kP2PDistanceDir, ".tiff")) {
+    job.row->p2p_pixels = -2;  // already done: count unknown without recomputing
+    return Status::Ok();
+  }
+  const cv::Mat mask = job.labels->metric == job.labels->metric;  // not NaN -> 255
+  auto p2p = ComputeP2PLabels(job.depth_image, f.camera.camera, mask, f.p2p_no_information, *f.p2p);
+  if (!p2p.ok()) {
+    return p2p.status().WithContext("frame " + std::to_string(job.index) + " (point-to-plane)");
+  }
+  job.row->p2p_pixels = p2p->valued_pixels;
+  ROUGHLABEL_RETURN_IF_ERROR(files->Put(io::kLabelsP2PDir, ".png", p2p->classes));
+  return files->Put(io::kP2PDistanceDir, ".tiff", p2p->distance_m);
+}
+
+Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int>* already_done) {
+  const LabelOptions& o = f.o;
+  const labeling::LabelResult& labels = *job.labels;
+  FrameFiles files(f.out, job.index);
+  // zlib level 1: ~30 % faster than the default 3 for ~4 % more bytes.
+  ROUGHLABEL_RETURN_IF_ERROR(
+      files.Put(io::kImagesDir, ".png", job.image, {cv::IMWRITE_PNG_COMPRESSION, 1}));
+  if (f.categorical)
+    ROUGHLABEL_RETURN_IF_ERROR(files.Put(io::kLabelsImuDir, ".png", labels.classes));
+  ROUGHLABEL_RETURN_IF_ERROR(files.Put(io::kLabelsImuValueDir, ".tiff", labels.metric));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      files.Put(io::kVelocityMaskDir, ".tiff",
+                labeling::VelocityMask(labels.metric, job.row->mean_speed_mps)));
+  const std::string overlay_ext = "." + o.overlay_format;
+  if (o.write_overlays && !files.Exists(io::kOverlaysDir, overlay_ext)) {
+    ROUGHLABEL_RETURN_IF_ERROR(
+        files.Put(io::kOverlaysDir, overlay_ext,
+                  labeling::RenderOverlay(job.image, labels.metric, o.classes, job.path_px)));
+  }
+  if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(WriteP2PFiles(f, job, &files));
+  if (files.written() == 0) ++*already_done;
+  return Status::Ok();
+}
+
+FrameJob MakeFrameJob(const io::ImageFrame& frame, const io::ImageFrame* depth,
+                      labeling::FrameLabel label, io::FrameRow* row) {
+  FrameJob job;
+  job.index = frame.index;
+  job.image = frame.image;
+  if (depth != nullptr) {
+    job.depth_image = depth->image;
+    job.have_depth = true;
+  }
+  job.path_px.reserve(label.projected.size());
+  for (const auto& p : label.projected) job.path_px.emplace_back(p.u, p.v);
+  job.labels = std::make_shared<const labeling::LabelResult>(std::move(label.labels));
+  job.row = row;
+  return job;
+}
+
+// Reads every frame, decides its label on this thread and hands the labeled ones to the
+// pool; returns the rows of frames.csv.
+StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::BagReader& bag,
+                                               LabelSummary* summary) {
+  const LabelOptions& o = f.o;
+  std::deque<io::FrameRow> rows;
+  Progress progress(o.progress, f.s.path.front().t_s, f.s.path.back().t_s);
+  std::atomic<int> already_done{0};
+  JobPool pool(f.threads);
+  auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
+    if (o.max_frames > 0 && summary->frames >= o.max_frames) return Status::Ok();
+    ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(f, frame, depth));
+    ++summary->frames;
+    rows.emplace_back();
+    labeling::FrameLabel label = DecideFrame(f, frame, &rows.back());
+    if (!label.labeled()) {
+      ++summary->reasons[label.reason];
+      progress.Update(summary->frames, frame.stamp_s);
+      return Status::Ok();
+    }
+    ++summary->frames_labeled;
+    FrameJob job = MakeFrameJob(frame, depth, std::move(label), &rows.back());
+    progress.Update(summary->frames, frame.stamp_s);
+    return pool.Submit([&f, &already_done, job = std::move(job)]() {
+      return WriteFrameFiles(f, job, &already_done);
+    });
+  };
+  const std::string depth_topic = f.p2p ? f.s.rig.topics.depth : "";
+  const Status read =
+      bag.ForEachFrame(f.s.rig.topics.image, depth_topic, visit, 0.02, &summary->image_stamps);
+  const Status written = pool.Finish();
+  ROUGHLABEL_RETURN_IF_ERROR(read);
+  ROUGHLABEL_RETURN_IF_ERROR(written);
+  summary->frames_already_done = already_done.load();
+  return rows;
+}
+
 }  // namespace
+
+Status LabelOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(InField("metric", metric.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("sync", sync.Check()));
+  if (time_offset_override_s) {
+    ROUGHLABEL_CHECK_FIELD(std::isfinite(*time_offset_override_s), "time_offset_override_s",
+                           "finite", *time_offset_override_s);
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_speed_mps), "min_speed_mps", ">= 0 m/s", min_speed_mps);
+  ROUGHLABEL_CHECK_FIELD(overlay_format == "jpg" || overlay_format == "png", "overlay_format",
+                         "jpg or png", "'" + overlay_format + "'");
+  ROUGHLABEL_CHECK_FIELD(max_frames >= 0, "max_frames", ">= 0 (0 = all)", max_frames);
+  ROUGHLABEL_CHECK_FIELD(threads >= 0, "threads", ">= 0 (0 = all cores)", threads);
+  if (p2p) {
+    ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m), "p2p_radius_m", "> 0 m", p2p_radius_m);
+  }
+  return Status::Ok();
+}
 
 StatusOr<YawRateSource> ParseYawRateSource(const std::string& name) {
   if (name == "gyro") return YawRateSource::kGyro;
@@ -240,198 +453,31 @@ StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name) {
 
 StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   const auto t0 = Clock::now();
-  if (o.bag_path.empty()) return Status::Error("--bag is required (a ROS1 bag)");
-  if (o.out_dir.empty()) return Status::Error("--out is required (the output directory)");
-  if (o.p2p) ROUGHLABEL_RETURN_IF_ERROR(ValidateP2POptions(o));
-  if (o.p2p && o.no_images) return Status::Error("--p2p needs the camera; drop --no_images");
-  if (o.labeler.start_width_px < 1 || o.labeler.shrink_px_per_point < 0) {
-    return Status::Error("--start_width_px must be >= 1 and --shrink_px_per_point >= 0");
-  }
-  if (!(o.min_speed_mps >= 0.0)) return Status::Error("--min_speed_mps must be >= 0");
-  if (o.overlay_format != "jpg" && o.overlay_format != "png") {
-    return Status::Error("--overlay_format must be jpg or png, got '" + o.overlay_format + "'");
+  ROUGHLABEL_RETURN_IF_ERROR(CheckOptions(o));
+  std::optional<P2PSettings> p2p;
+  if (o.p2p) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(p2p, ParseP2PSettings(o));
   }
 
   LabelSummary summary;
   summary.out_dir = o.out_dir;
+  const io::LabelLayout out(o.out_dir);
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto bag, io::BagReader::Open(o.bag_path));
   summary.bag_bytes = bag->size_bytes();
   Session s;
   ROUGHLABEL_RETURN_IF_ERROR(LoadInputs(o, *bag, &s, &summary));
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir));
-  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, s));
-
-  std::deque<FrameRow> rows;
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(out.dir()));
+  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
   if (!o.no_images) {
-    PinholeCamera camera;
-    cv::Size camera_size;
-    std::string camera_source;
+    ROUGHLABEL_ASSIGN_OR_RETURN(const FrameSetup frames, SetUpFrames(o, *bag, s, p2p, &summary));
+    ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(frames));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
+                                LabelFrames(frames, *bag, &summary));
     ROUGHLABEL_RETURN_IF_ERROR(
-        ResolveCamera(o, *bag, s.rig, &camera, &camera_size, &camera_source, &summary));
-    const bool categorical = o.classes != imu::ImuClasses::kContinuous;
-    std::vector<std::string> dirs = {"images", "labels_imu_value", "velocity_mask"};
-    if (categorical) dirs.push_back("labels_imu");
-    if (o.write_overlays) dirs.push_back("overlays");
-    if (o.p2p) {
-      dirs.push_back("labels_p2p");
-      dirs.push_back("p2p_distance");
-    }
-    for (const auto& d : dirs) ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir + "/" + d));
-
-    trajectory::SyncOptions sync = o.sync;
-    sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
-    labeling::ProjectionOptions projection = o.projection;
-    projection.path_height_m = s.rig.path_height_m;
-    labeling::LabelerOptions labeler = o.labeler;
-    labeler.classes = o.classes;
-    const int no_info = categorical ? imu::NumClasses(o.classes) : 255;
-    Progress progress(o.progress, s.path.front().t_s, s.path.back().t_s);
-    const std::string out = o.out_dir + "/";
-    const std::string depth_topic = o.p2p ? s.rig.topics.depth : "";
-    const int threads =
-        o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-    LabelOptions p2p_options = o;
-    if (threads > 1) p2p_options.threads = 1;  // the pool already runs frames in parallel
-    std::atomic<int> already_done{0};
-    JobPool pool(threads);
-
-    auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
-      if (o.max_frames > 0 && summary.frames >= o.max_frames) return Status::Ok();
-      // A size mismatch means the wrong topic or camera model: every label would be off.
-      if (frame.image.size() != camera_size) {
-        return Status::Error(
-            "image " + std::to_string(frame.index) + " on " + s.rig.topics.image + " is " +
-            std::to_string(frame.image.cols) + "x" + std::to_string(frame.image.rows) + " but " +
-            camera_source + " says " + std::to_string(camera_size.width) + "x" +
-            std::to_string(camera_size.height) + "; check the topics in the rig file");
-      }
-      if (depth != nullptr && depth->image.size() != frame.image.size()) {
-        return Status::Error(
-            "depth image on " + s.rig.topics.depth + " at stamp " + std::to_string(depth->stamp_s) +
-            " is " + std::to_string(depth->image.cols) + "x" + std::to_string(depth->image.rows) +
-            ", the colour image is " + std::to_string(frame.image.cols) + "x" +
-            std::to_string(frame.image.rows) +
-            "; roughlabel needs depth registered to the colour camera");
-      }
-      ++summary.frames;
-      FrameRow row;
-      row.index = frame.index;
-      row.stamp_s = frame.stamp_s;
-      row.corrected_stamp_s = frame.stamp_s + sync.time_offset_s;
-      const int start = trajectory::StartIndex(s.path, frame.index, frame.stamp_s, sync);
-      row.start_index = start;
-      const int W = frame.image.cols, H = frame.image.rows;
-      std::vector<labeling::ProjectedPathPoint> projected;
-      labeling::LabelResult labels;
-      if (start < 0) {
-        row.reason = "no_imu";
-      } else {
-        projected = labeling::ProjectPath(s.path, start, s.rig.cam_from_robot, camera, projection);
-        if (projected.empty()) {
-          row.reason = s.speed[start] < o.min_speed_mps ? "robot_stopped" : "path_not_in_view";
-        }
-      }
-      if (row.reason.empty()) {
-        std::vector<labeling::LabelPoint> points;
-        points.reserve(projected.size());
-        for (const auto& p : projected) points.push_back({p.u, p.v, s.metric[p.path_index]});
-        labeler.width = W;
-        labeler.height = H;
-        labels = labeling::LabelRows(points, labeler);
-        double speed_sum = 0.0;
-        for (int i : labels.used_points) speed_sum += s.speed[projected[i].path_index];
-        row.mean_speed_mps =
-            labels.used_points.empty() ? 0.0 : speed_sum / labels.used_points.size();
-        row.labeled_pixels = labels.labeled_pixels;
-        if (labels.labeled_pixels == 0) {
-          row.reason = "path_above_label_rows";
-        } else if (row.mean_speed_mps < o.min_speed_mps) {
-          row.reason = "robot_stopped";
-        }
-      }
-      if (!row.reason.empty()) {
-        ++summary.reasons[row.reason];
-        rows.push_back(row);
-        progress.Update(summary.frames, frame.stamp_s);
-        return Status::Ok();
-      }
-      // Labeled: encode and write what is not there yet (in the pool: the expensive part).
-      ++summary.frames_labeled;
-      rows.push_back(row);
-      FrameRow* row_ptr = &rows.back();  // std::deque: stable while more rows are added
-      auto shared = std::make_shared<labeling::LabelResult>(std::move(labels));
-      std::vector<cv::Point2d> path_px;
-      path_px.reserve(projected.size());
-      for (const auto& p : projected) path_px.emplace_back(p.u, p.v);
-      cv::Mat depth_image = depth != nullptr ? depth->image : cv::Mat();
-      const bool have_depth = depth != nullptr;
-      auto job = [&, row_ptr, shared, path_px = std::move(path_px), depth_image, have_depth,
-                  image = frame.image, index = frame.index]() -> Status {
-        int written = 0;
-        auto target = [&](const std::string& dir, const std::string& ext) {
-          return out + dir + "/" + FrameName(index, ext.c_str());
-        };
-        auto put = [&](const std::string& dir, const std::string& ext, const cv::Mat& img,
-                       const std::vector<int>& params = {}) -> Status {
-          ROUGHLABEL_ASSIGN_OR_RETURN(const bool w, WriteIfMissing(target(dir, ext), img, params));
-          written += w ? 1 : 0;
-          return Status::Ok();
-        };
-        auto put_float = [&](const std::string& dir, const cv::Mat& img) -> Status {
-          const std::string path = target(dir, ".tiff");
-          if (io::FileExists(path)) return Status::Ok();
-          ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(path, img));
-          ++written;
-          return Status::Ok();
-        };
-        // zlib level 1: ~30 % faster than the default 3 for ~4 % more bytes.
-        ROUGHLABEL_RETURN_IF_ERROR(put("images", ".png", image, {cv::IMWRITE_PNG_COMPRESSION, 1}));
-        if (categorical) ROUGHLABEL_RETURN_IF_ERROR(put("labels_imu", ".png", shared->classes));
-        ROUGHLABEL_RETURN_IF_ERROR(put_float("labels_imu_value", shared->metric));
-        ROUGHLABEL_RETURN_IF_ERROR(put_float(
-            "velocity_mask", labeling::VelocityMask(shared->metric, row_ptr->mean_speed_mps)));
-        const std::string overlay_ext = "." + o.overlay_format;
-        if (o.write_overlays && !io::FileExists(target("overlays", overlay_ext))) {
-          ROUGHLABEL_RETURN_IF_ERROR(
-              put("overlays", overlay_ext,
-                  labeling::RenderOverlay(image, shared->metric, o.classes, path_px)));
-        }
-        if (o.p2p) {
-          if (!have_depth || depth_image.size() != image.size()) {
-            row_ptr->p2p_note = !have_depth ? "no_depth" : "depth_size_mismatch";
-          } else if (!io::FileExists(target("labels_p2p", ".png")) ||
-                     !io::FileExists(target("p2p_distance", ".tiff"))) {
-            const cv::Mat mask = shared->metric == shared->metric;  // not NaN -> 255
-            auto p2p =
-                ComputeP2PLabels(depth_image, camera, mask, categorical ? no_info : 4, p2p_options);
-            if (!p2p.ok()) {
-              return p2p.status().WithContext("frame " + std::to_string(index) +
-                                              " (point-to-plane)");
-            }
-            row_ptr->p2p_pixels = p2p->valued_pixels;
-            ROUGHLABEL_RETURN_IF_ERROR(put("labels_p2p", ".png", p2p->classes));
-            ROUGHLABEL_RETURN_IF_ERROR(put_float("p2p_distance", p2p->distance_m));
-          } else {
-            row_ptr->p2p_pixels = -2;  // already done: count unknown without recomputing
-          }
-        }
-        if (written == 0) ++already_done;
-        return Status::Ok();
-      };
-      progress.Update(summary.frames, frame.stamp_s);
-      return pool.Submit(std::move(job));
-    };
-    const Status read =
-        bag->ForEachFrame(s.rig.topics.image, depth_topic, visit, 0.02, &summary.image_stamps);
-    const Status written = pool.Finish();
-    ROUGHLABEL_RETURN_IF_ERROR(read);
-    ROUGHLABEL_RETURN_IF_ERROR(written);
-    summary.frames_already_done = already_done.load();
-    ROUGHLABEL_RETURN_IF_ERROR(
-        io::WriteFileAtomic(o.out_dir + "/frames.csv", FramesCsv(rows, o.p2p)));
+        io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
   }
   ROUGHLABEL_RETURN_IF_ERROR(
-      io::WriteFileAtomic(o.out_dir + "/manifest.json", ManifestJson(o, s.rig, summary)));
+      io::WriteFileAtomic(out.Path(io::kManifestJson), ManifestJson(o, s.rig, summary)));
   summary.seconds = SecondsSince(t0);
   return summary;
 }

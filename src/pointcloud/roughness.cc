@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "moment_tree.h"
+#include "roughlabel/core/options_check.h"
 
 namespace roughlabel::pointcloud {
 namespace {
@@ -267,6 +268,12 @@ std::string P2PModeName(P2PMode mode) {
       return "mean";
   }
   return "abs";
+}
+
+Status RoughnessOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m", "> 0 m", radius_m);
+  ROUGHLABEL_CHECK_FIELD(num_threads >= 0, "num_threads", ">= 0 (0 = all cores)", num_threads);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::pointcloud

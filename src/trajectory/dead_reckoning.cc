@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::trajectory {
 
 std::vector<double> InterpolateLinear(const std::vector<double>& t, const std::vector<double>& y,
@@ -138,6 +140,14 @@ int StartIndex(const Path& path, int frame_index, double t_cam, const SyncOption
   if (it != path.begin()) gap = std::min(gap, t - std::prev(it)->t_s);
   if (gap > options.max_gap_s) return -1;
   return static_cast<int>(it - path.begin());
+}
+
+Status SyncOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(time_offset_s), "time_offset_s", "finite", time_offset_s);
+  ROUGHLABEL_CHECK_FIELD(NonNegative(max_gap_s), "max_gap_s", ">= 0 s", max_gap_s);
+  ROUGHLABEL_CHECK_FIELD(Positive(camera_rate_hz), "camera_rate_hz", "> 0 Hz", camera_rate_hz);
+  ROUGHLABEL_CHECK_FIELD(Positive(imu_rate_hz), "imu_rate_hz", "> 0 Hz", imu_rate_hz);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::trajectory

@@ -35,6 +35,9 @@ struct ImuMetricOptions {
   // Standard deviation of the Gaussian weights, in samples; 0 = window / 5 (MATLAB
   // gausswin's default alpha = 2.5 over the window).
   double gaussian_sigma_samples = 0.0;
+
+  // window_samples >= 0, gaussian_sigma_samples finite and >= 0.
+  Status Check() const;
 };
 
 int EffectiveWindow(const ImuMetricOptions& options);

@@ -24,6 +24,9 @@ struct ProjectionOptions {
   // Only path samples with t <= t[start] + max_lookahead_s are projected (0 = to the end of
   // the path). Bounds the work per frame; 30 s is far beyond the 300 label rows.
   double max_lookahead_s = 30.0;
+
+  // path_height_m finite, max_lookahead_s finite and >= 0.
+  Status Check() const;
 };
 
 struct ProjectedPathPoint {

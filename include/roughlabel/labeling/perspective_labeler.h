@@ -27,6 +27,9 @@ struct LabelerOptions {
   int max_label_rows = 300;
   bool fill_gaps = true;  // interpolate centre, half-width and metric across unlabeled rows
   imu::ImuClasses classes = imu::ImuClasses::kCoarse;
+
+  // width, height, start_width_px >= 1; shrink_px_per_point >= 0.
+  Status Check() const;
 };
 
 // What happened to one image row.

@@ -2,7 +2,8 @@
 // thesis chapters 3.1 and 4). Joins io (bag, rig, files) to the pure modules imu,
 // trajectory, labeling (and pointcloud for --p2p).
 //
-// Output tree (SPEC §10), written atomically, frame files skipped when already present:
+// Output tree (SPEC §10, io/label_layout.h), written atomically, frame files skipped when
+// already present:
 //   images/NNNNNN.png  labels_imu/NNNNNN.png  labels_imu_value/NNNNNN.tiff
 //   velocity_mask/NNNNNN.tiff  overlays/NNNNNN.jpg  [labels_p2p/, p2p_distance/ with --p2p]
 //   frames.csv  path.csv  metric.csv  plots/imu_signal.png  plots/path.png  manifest.json
@@ -40,8 +41,8 @@ struct LabelOptions {
   // CSV t,x,y,theta replacing dead reckoning (SPEC §4), resampled at the IMU stamps.
   std::string trajectory_path;
   std::string out_dir;
-  // Topic overrides; empty = the rig's topic.
-  std::string topic_imu, topic_odom, topic_image, topic_depth, topic_camera_info;
+  // Topic overrides ("" = the rig file's), applied by io::ApplyTopicOverrides.
+  RigTopics topics_override{"", "", "", "", ""};
 
   // IMU metric (SPEC §3).
   imu::ImuMetricOptions metric;
@@ -79,6 +80,10 @@ struct LabelOptions {
   // For the manifest: the command line and every flag (name -> value).
   std::string command_line;
   std::map<std::string, std::string> flags;
+
+  // Every numeric field and the nested options (`metric.`, `sync.`, `projection.`,
+  // `labeler.`), finite and in range; overlay_format; the p2p_* fields when p2p is set.
+  Status Check() const;
 };
 
 struct LabelSummary {

@@ -31,6 +31,9 @@ struct RoughnessOptions {
   P2PMode mode = P2PMode::kAbs;  // eq. 3.9 / 3.10 / 3.11
   bool include_query = false;    // true: q belongs to its own neighbourhood (thesis eq. 3.6)
   int num_threads = 1;           // worker threads; 0 = all cores
+
+  // radius_m finite and > 0, num_threads >= 0.
+  Status Check() const;
 };
 
 // Back-projection of pixel (u, v) with depth z (eq. 3.1-3.2): x = (u - cx) z / fx,

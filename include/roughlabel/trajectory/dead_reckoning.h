@@ -46,6 +46,9 @@ struct SyncOptions {
   // Nominal rates for --sync=index (eq. 4.2-4.3).
   double camera_rate_hz = 10.0;
   double imu_rate_hz = 200.0;
+
+  // time_offset_s finite, max_gap_s >= 0, both rates > 0 (all finite).
+  Status Check() const;
 };
 
 // startIndex of image k with stamp t_cam: stamp mode -> first path sample with stamp >=

@@ -1,0 +1,43 @@
+#include "roughlabel/labeling/frame_labeler.h"
+
+namespace roughlabel::labeling {
+
+FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
+                      const std::vector<double>& speed_mps, int start_index,
+                      const Eigen::Isometry3d& cam_from_robot, const PinholeCamera& camera,
+                      const FrameLabelerOptions& options) {
+  FrameLabel out;
+  if (start_index < 0) {
+    out.reason = kReasonNoImu;
+    return out;
+  }
+  out.projected = ProjectPath(path, start_index, cam_from_robot, camera, options.projection);
+  if (out.projected.empty()) {
+    // Standing still, the path ahead is the robot's own footprint, under the camera.
+    out.reason =
+        speed_mps[start_index] < options.min_speed_mps ? kReasonRobotStopped : kReasonPathNotInView;
+    return out;
+  }
+  std::vector<LabelPoint> points;
+  points.reserve(out.projected.size());
+  for (const ProjectedPathPoint& p : out.projected) {
+    points.push_back({p.u, p.v, metric[p.path_index]});
+  }
+  LabelerOptions labeler = options.labeler;
+  labeler.width = camera.width;
+  labeler.height = camera.height;
+  out.labels = LabelRows(points, labeler);
+  double speed_sum = 0.0;
+  for (int i : out.labels.used_points) speed_sum += speed_mps[out.projected[i].path_index];
+  out.mean_speed_mps =
+      out.labels.used_points.empty() ? 0.0 : speed_sum / out.labels.used_points.size();
+  out.labeled_pixels = out.labels.labeled_pixels;
+  if (out.labeled_pixels == 0) {
+    out.reason = kReasonPathAboveLabelRows;
+  } else if (out.mean_speed_mps < options.min_speed_mps) {
+    out.reason = kReasonRobotStopped;
+  }
+  return out;
+}
+
+}  // namespace roughlabel::labeling
