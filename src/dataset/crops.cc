@@ -3,6 +3,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::dataset {
 
 StatusOr<cv::Rect> BottomCentredWindow(cv::Size image, int width, int height) {
@@ -103,6 +105,20 @@ StatusOr<std::vector<Patch>> SamplePatches(const cv::Mat& labels, const PatchOpt
     }
   }
   return patches;
+}
+
+Status PatchOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(patch_size_px >= 1, "patch_size_px", ">= 1", patch_size_px);
+  ROUGHLABEL_CHECK_FIELD(stride_px >= 1, "stride_px", ">= 1", stride_px);
+  ROUGHLABEL_CHECK_FIELD(region_width_px >= 1, "region_width_px", ">= 1", region_width_px);
+  ROUGHLABEL_CHECK_FIELD(region_height_px >= 1, "region_height_px", ">= 1", region_height_px);
+  ROUGHLABEL_CHECK_FIELD(bottom_margin_px >= 0, "bottom_margin_px", ">= 0", bottom_margin_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_labeled_fraction, 0.0, 1.0), "min_labeled_fraction",
+                         "in [0, 1]", min_labeled_fraction);
+  ROUGHLABEL_CHECK_FIELD(num_classes >= 1 && num_classes <= 65535, "num_classes", "in 1..65535",
+                         num_classes);
+  ROUGHLABEL_CHECK_FIELD(ignore_value >= 0, "ignore_value", ">= 0", ignore_value);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::dataset

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::dataset {
 
 namespace {
@@ -38,6 +40,12 @@ int SpeedBracketIndex(double speed_mps, const SpeedBracketOptions& options) {
   // A tiny tolerance so that 10 km/h given as 2.7777… m/s lands in 10–20, not 0–10.
   const int k = static_cast<int>(std::floor(kmh / options.width_kmh + 1e-9));
   return std::min(k, n - 1);
+}
+
+Status SpeedBracketOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(Positive(width_kmh), "width_kmh", "> 0 km/h", width_kmh);
+  ROUGHLABEL_CHECK_FIELD(Positive(max_kmh), "max_kmh", "> 0 km/h", max_kmh);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::dataset

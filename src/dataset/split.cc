@@ -4,6 +4,8 @@
 #include <random>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::dataset {
 
 const char* SplitName(Split split) {
@@ -87,6 +89,17 @@ StatusOr<std::vector<Split>> AssignSplits(const std::vector<int64_t>& frame_indi
     assigned[best] += static_cast<double>(block.size());
   }
   return splits;
+}
+
+Status SplitOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(InRange(train_fraction, 0.0, 1.0), "train_fraction", "in [0, 1]",
+                         train_fraction);
+  ROUGHLABEL_CHECK_FIELD(InRange(val_fraction, 0.0, 1.0), "val_fraction", "in [0, 1]",
+                         val_fraction);
+  ROUGHLABEL_CHECK_FIELD(train_fraction + val_fraction <= 1.0 + 1e-9, "val_fraction",
+                         "at most 1 - train_fraction", val_fraction);
+  ROUGHLABEL_CHECK_FIELD(max_block_frames >= 1, "max_block_frames", ">= 1", max_block_frames);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::dataset

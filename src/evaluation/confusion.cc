@@ -3,6 +3,8 @@
 #include <sstream>
 #include <string>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::evaluation {
 
 ConfusionMatrix::ConfusionMatrix(int num_classes)
@@ -214,6 +216,14 @@ StatusOr<PairCounts> AccumulateConfusion(const cv::Mat& gt, const cv::Mat& pred,
   ROUGHLABEL_RETURN_IF_ERROR(status);
   matrix->Merge(local);
   return counts;
+}
+
+Status ConfusionOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(num_classes >= 1 && num_classes <= 65535, "num_classes", "in 1..65535",
+                         num_classes);
+  ROUGHLABEL_CHECK_FIELD(ignore_value >= -1, "ignore_value", ">= 0 (or -1 for num_classes)",
+                         ignore_value);
+  return Status::Ok();
 }
 
 }  // namespace roughlabel::evaluation

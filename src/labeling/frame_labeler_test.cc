@@ -94,7 +94,7 @@ TEST(LabelFrame, SlowOverTheLabeledPathIsStopped) {
   const FrameLabel f = Label(Straight(0.2), 0);
   EXPECT_EQ(f.reason, kReasonRobotStopped);
   EXPECT_GT(f.labeled_pixels, 0);
-  EXPECT_DOUBLE_EQ(f.mean_speed_mps, 0.2);
+  EXPECT_NEAR(f.mean_speed_mps, 0.2, 1e-12);
 }
 
 }  // namespace

@@ -34,6 +34,10 @@ struct PatchOptions {
   double min_labeled_fraction = 0.6;
   int num_classes = 4;
   int ignore_value = 4;
+
+  // Sizes and stride >= 1, margin >= 0, min_labeled_fraction in [0, 1], num_classes in
+  // 1..65535, ignore_value >= 0.
+  Status Check() const;
 };
 
 struct Patch {

@@ -5,11 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "roughlabel/core/status.h"
+
 namespace roughlabel::dataset {
 
 struct SpeedBracketOptions {
   double width_kmh = 10.0;
   double max_kmh = 40.0;
+
+  // Both finite and > 0.
+  Status Check() const;
 };
 
 struct SpeedBracket {

@@ -22,6 +22,9 @@ struct SplitOptions {
   bool keep_runs_together = true;
   int max_block_frames = 50;  // 5 s at 10 Hz
   uint64_t seed = 1;
+
+  // Fractions in [0, 1] summing to at most 1; max_block_frames >= 1.
+  Status Check() const;
 };
 
 // Blocks of positions into `frame_indices` (which must be strictly increasing).

@@ -22,6 +22,8 @@ struct ConfusionOptions {
   bool skip_unpredicted = false;
 
   int EffectiveIgnore() const { return ignore_value < 0 ? num_classes : ignore_value; }
+  // num_classes in 1..65535, ignore_value >= -1.
+  Status Check() const;
 };
 
 // n_ij = number of pixels of ground-truth class i predicted as class j (thesis §5.1), with one
