@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "roughlabel/dataset/frames_csv.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/label_layout.h"
 #include "tests/test_util.h"
 
 namespace roughlabel {
@@ -115,7 +115,7 @@ TEST(DatasetE2eTest, BuildsSplitsWeightsBracketsCropsAndPatches) {
   const std::vector<std::string> manifest = Lines(out + "/manifest.csv");
   ASSERT_EQ(manifest.size(), 12u);
   for (size_t k = 1; k < manifest.size(); ++k) {
-    const auto fields = dataset::SplitCsvLine(manifest[k]);
+    const auto fields = io::SplitCsvLine(manifest[k]);
     split_of[std::stoi(fields[0])] = fields[1];
   }
   EXPECT_EQ(split_of.count(5), 0u);
@@ -161,7 +161,7 @@ TEST(DatasetE2eTest, BuildsSplitsWeightsBracketsCropsAndPatches) {
   // Patches: kept ones are at least 50 % labeled here; 16x16 images.
   const std::vector<std::string> patches = Lines(out + "/patches/patches.csv");
   ASSERT_GT(patches.size(), 1u);
-  const auto first = dataset::SplitCsvLine(patches[1]);
+  const auto first = io::SplitCsvLine(patches[1]);
   EXPECT_GE(std::stod(first[5]), 0.5);
   auto patch = io::ReadImage(out + "/" + first[0]);
   ASSERT_TRUE(patch.ok()) << first[0];
@@ -204,7 +204,7 @@ TEST(DatasetE2eTest, SeveralSessionsNeverShareABlock) {
   EXPECT_TRUE(fs::exists(out + "/resized/labels/s1_000011.png"));
   const std::vector<std::string> manifest = Lines(out + "/manifest.csv");
   ASSERT_EQ(manifest.size(), 23u);
-  EXPECT_EQ(dataset::SplitCsvLine(manifest.back()).back(), "1");  // session column
+  EXPECT_EQ(io::SplitCsvLine(manifest.back()).back(), "1");  // session column
 }
 
 TEST(DatasetE2eTest, DefaultGeometryFitsTheCameraImage) {

@@ -7,7 +7,6 @@
 
 #include "roughlabel/dataset/class_weights.h"
 #include "roughlabel/dataset/crops.h"
-#include "roughlabel/dataset/frames_csv.h"
 #include "roughlabel/dataset/speed_brackets.h"
 #include "roughlabel/dataset/split.h"
 
@@ -204,40 +203,6 @@ TEST(PatchTest, ThesisRegionFitsTheCameraImage) {
   EXPECT_EQ(patches->front().centre_y, 544 - 32 - 268);
   EXPECT_EQ(patches->front().centre_x, 150);
   EXPECT_DOUBLE_EQ(patches->front().mean_label, 2.0);
-}
-
-TEST(FramesCsvTest, ParsesByHeaderName) {
-  const std::string text =
-      "index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason\n"
-      "0,1.0,1.0,3,2.5,1000,\n"
-      "\n"
-      "1,1.1,1.1,,nan,0,\"no path points, robot stopped\"\n";
-  auto t = ParseFramesCsv(text, "frames.csv");
-  ASSERT_TRUE(t.ok()) << t.status().message();
-  ASSERT_EQ(t->frames.size(), 2u);
-  EXPECT_TRUE(t->has_speed);
-  EXPECT_EQ(t->speed_column, "mean_speed_mps");
-  EXPECT_DOUBLE_EQ(t->frames[0].mean_speed_mps, 2.5);
-  EXPECT_EQ(t->frames[0].labeled_pixels, 1000);
-  EXPECT_EQ(t->frames[1].index, 1);
-  EXPECT_TRUE(std::isnan(t->frames[1].mean_speed_mps));
-  EXPECT_EQ(t->frames[1].reason, "no path points, robot stopped");
-  // Prefers a "mean" speed column over another speed column.
-  auto u = ParseFramesCsv("Index,speed_start,Mean Speed (m/s)\n4,1,2\n", "f.csv");
-  ASSERT_TRUE(u.ok());
-  EXPECT_DOUBLE_EQ(u->frames[0].mean_speed_mps, 2.0);
-  EXPECT_EQ(u->frames[0].labeled_pixels, -1);
-}
-
-TEST(FramesCsvTest, Errors) {
-  auto a = ParseFramesCsv("stamp,speed\n1,2\n", "frames.csv");
-  ASSERT_FALSE(a.ok());
-  EXPECT_NE(a.status().message().find("no `index` column"), std::string::npos);
-  auto b = ParseFramesCsv("index,speed\n0,1\nx,2\n", "frames.csv");
-  ASSERT_FALSE(b.ok());
-  EXPECT_NE(b.status().message().find("frames.csv line 3"), std::string::npos)
-      << b.status().message();
-  EXPECT_FALSE(ParseFramesCsv("", "frames.csv").ok());
 }
 
 }  // namespace

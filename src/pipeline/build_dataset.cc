@@ -11,8 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/core/version.h"
-#include "roughlabel/dataset/frames_csv.h"
+#include "roughlabel/dataset/dataset_plan.h"
 #include "roughlabel/evaluation/confusion.h"
 #include "roughlabel/io/files.h"
 
@@ -23,6 +24,7 @@ namespace {
 
 using dataset::Split;
 
+// A labeled frame: where its files are, what the plan made of it.
 struct Frame {
   int session = 0;  // position in DatasetOptions::labels_dirs
   int64_t index = 0;
@@ -32,17 +34,11 @@ struct Frame {
   std::string label_path;
   int64_t labeled_pixels = 0;
   dataset::ClassFrequencies frequencies;
-  Split split = Split::kTrain;
-  int bracket = -1;
+  Split split = Split::kTrain;  // from the plan
+  int bracket = -1;             // from the plan
 };
 
 constexpr Split kSplits[3] = {Split::kTrain, Split::kVal, Split::kTest};
-
-std::string FrameName(int64_t index) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%06lld", static_cast<long long>(index));
-  return buf;
-}
 
 std::string Absolute(const std::string& path) {
   return fs::absolute(fs::path(path)).lexically_normal().string();
@@ -73,20 +69,12 @@ StatusOr<std::map<int64_t, std::string>> NumberedPngs(const std::string& dir) {
   return files;
 }
 
-void AddFrequencies(const dataset::ClassFrequencies& from, dataset::ClassFrequencies* to) {
-  for (int c = 0; c < to->num_classes; ++c) {
-    to->class_pixels[c] += from.class_pixels[c];
-    to->image_pixels[c] += from.image_pixels[c];
-    to->images[c] += from.images[c];
-  }
-  to->total_images += from.total_images;
-}
-
-nlohmann::json WeightsJson(const dataset::ClassWeights& w, const dataset::ClassFrequencies& f,
-                           int ignore_label, const std::string& computed_over) {
+nlohmann::json WeightsJson(const dataset::WeightsPlan& plan, int ignore_label) {
+  const dataset::ClassWeights& w = plan.weights;
+  const dataset::ClassFrequencies& f = plan.frequencies;
   nlohmann::json j;
   j["equation"] = "median-frequency balancing, thesis eq. 5.3";
-  j["computed_over"] = computed_over;
+  j["computed_over"] = plan.computed_over;
   j["num_classes"] = f.num_classes;
   j["ignore_label"] = ignore_label;
   j["weights"] = w.weight;
@@ -98,6 +86,14 @@ nlohmann::json WeightsJson(const dataset::ClassWeights& w, const dataset::ClassF
   j["images"] = f.total_images;
   j["caffe_loss_param"] = dataset::CaffeLossParam(w, ignore_label);
   return j;
+}
+
+// class_weights.json and class_weights.prototxt in `dir`.
+Status WriteWeights(const std::string& dir, const dataset::WeightsPlan& plan, int ignore) {
+  ROUGHLABEL_RETURN_IF_ERROR(
+      io::WriteFileAtomic(dir + "/class_weights.json", WeightsJson(plan, ignore).dump(2) + "\n"));
+  return io::WriteFileAtomic(dir + "/class_weights.prototxt",
+                             dataset::CaffeLossParam(plan.weights, ignore));
 }
 
 // Refuses to replace anything but an earlier dataset (marked by dataset.json) or an empty dir.
@@ -118,25 +114,70 @@ struct ListKind {
   bool enabled;
 };
 
+// Pass 2: writes what the plan says into `partial`.
 class Builder {
  public:
-  Builder(const DatasetOptions& o, std::vector<Frame>* frames, DatasetSummary* s)
-      : o_(o), frames_(*frames), s_(*s) {}
+  Builder(const DatasetOptions& o, const dataset::DatasetPlan& plan, std::vector<Frame>* frames,
+          DatasetSummary* s)
+      : o_(o), plan_(plan), frames_(*frames), s_(*s) {}
 
   Status Write(const std::string& partial, const std::string& final_out);
 
  private:
-  Status WriteFrame(Frame& f, const std::string& partial, std::ostringstream& patches_csv);
+  Status MakeOutputDirs(const std::string& partial) const;
+  Status WriteFrame(const Frame& f, const std::string& partial, std::ostringstream& patches_csv);
+  Status WritePatches(const Frame& f, const cv::Mat& image, const cv::Mat& labels,
+                      const std::string& partial, std::ostringstream& patches_csv);
+  std::string ManifestRow(const Frame& f) const;
   Status WriteLists(const std::string& dir, const std::string& final_out,
                     const std::vector<const Frame*>& frames);
+  StatusOr<nlohmann::json> WriteBrackets(const std::string& partial, const std::string& final_out);
+  nlohmann::json DatasetJson(const nlohmann::json& brackets) const;
 
   const DatasetOptions& o_;
+  const dataset::DatasetPlan& plan_;
   std::vector<Frame>& frames_;
   DatasetSummary& s_;
   std::map<std::string, cv::Rect> windows_;
 };
 
-Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstream& patches_csv) {
+Status Builder::MakeOutputDirs(const std::string& partial) const {
+  for (const char* sub : {"lists", "resized/images", "resized/labels", "subimage/images",
+                          "subimage/labels", "patches/images"}) {
+    const std::string d = sub;
+    if (d.rfind("resized", 0) == 0 && !o_.write_resized) continue;
+    if (d.rfind("subimage", 0) == 0 && !o_.write_subimage) continue;
+    if (d.rfind("patches", 0) == 0 && !o_.write_patches) continue;
+    ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(partial + "/" + d));
+  }
+  return Status::Ok();
+}
+
+Status Builder::WritePatches(const Frame& f, const cv::Mat& image, const cv::Mat& labels,
+                             const std::string& partial, std::ostringstream& patches_csv) {
+  dataset::PatchOptions po = o_.patches;
+  po.num_classes = o_.num_classes;
+  po.ignore_value = o_.EffectiveIgnore();
+  auto patches = dataset::SamplePatches(labels, po);
+  if (!patches.ok()) return patches.status().WithContext(f.label_path);
+  for (const dataset::Patch& p : *patches) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%s_y%04d_x%04d.png", f.name.c_str(), p.centre_y, p.centre_x);
+    const std::string rel = std::string("patches/images/") + buf;
+    ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(partial + "/" + rel, image(p.rect).clone()));
+    char row[256];
+    std::snprintf(row, sizeof(row), "%s,%lld,%s,%d,%d,%.4f,%.6f,%ld,%.6f,%d\n", rel.c_str(),
+                  static_cast<long long>(f.index), dataset::SplitName(f.split), p.centre_x,
+                  p.centre_y, p.labeled_fraction, p.mean_label, std::lround(p.mean_label),
+                  f.speed_mps, f.session);
+    patches_csv << row;
+    ++s_.patches;
+  }
+  return Status::Ok();
+}
+
+Status Builder::WriteFrame(const Frame& f, const std::string& partial,
+                           std::ostringstream& patches_csv) {
   ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat image, io::ReadImage(f.image_path));
   ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat labels, io::ReadImage(f.label_path));
   if (image.depth() != CV_8U || (image.channels() != 3 && image.channels() != 1)) {
@@ -165,27 +206,32 @@ Status Builder::WriteFrame(Frame& f, const std::string& partial, std::ostringstr
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteImageAtomic(partial + "/subimage/labels/" + name, labels(*window).clone()));
   }
-  if (o_.write_patches) {
-    dataset::PatchOptions po = o_.patches;
-    po.num_classes = o_.num_classes;
-    po.ignore_value = o_.EffectiveIgnore();
-    auto patches = dataset::SamplePatches(labels, po);
-    if (!patches.ok()) return patches.status().WithContext(f.label_path);
-    for (const dataset::Patch& p : *patches) {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "%s_y%04d_x%04d.png", f.name.c_str(), p.centre_y, p.centre_x);
-      const std::string rel = std::string("patches/images/") + buf;
-      ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(partial + "/" + rel, image(p.rect).clone()));
-      char row[256];
-      std::snprintf(row, sizeof(row), "%s,%lld,%s,%d,%d,%.4f,%.6f,%ld,%.6f,%d\n", rel.c_str(),
-                    static_cast<long long>(f.index), dataset::SplitName(f.split), p.centre_x,
-                    p.centre_y, p.labeled_fraction, p.mean_label, std::lround(p.mean_label),
-                    f.speed_mps, f.session);
-      patches_csv << row;
-      ++s_.patches;
-    }
-  }
+  if (o_.write_patches) return WritePatches(f, image, labels, partial, patches_csv);
   return Status::Ok();
+}
+
+std::string Builder::ManifestRow(const Frame& f) const {
+  const std::string name = f.name + ".png";
+  std::ostringstream row;
+  char speed[64];
+  std::snprintf(speed, sizeof(speed), "%.4f,%.3f", f.speed_mps, f.speed_mps * 3.6);
+  row << f.index << "," << dataset::SplitName(f.split) << "," << speed << ","
+      << (f.bracket >= 0 && o_.write_brackets ? plan_.all_brackets[f.bracket].name : "") << ","
+      << f.labeled_pixels << "," << f.image_path << "," << f.label_path << ",";
+  if (o_.write_resized) {
+    row << "resized/images/" << name << ",resized/labels/" << name;
+  } else {
+    row << ",";
+  }
+  row << ",";
+  if (o_.write_subimage) {
+    const cv::Rect w = windows_.at(f.name);
+    row << "subimage/images/" << name << ",subimage/labels/" << name << "," << w.x << "," << w.y;
+  } else {
+    row << ",,,";
+  }
+  row << "," << f.session << "\n";
+  return row.str();
 }
 
 Status Builder::WriteLists(const std::string& dir, const std::string& final_out,
@@ -213,122 +259,43 @@ Status Builder::WriteLists(const std::string& dir, const std::string& final_out,
   return Status::Ok();
 }
 
-Status Builder::Write(const std::string& partial, const std::string& final_out) {
-  const int ignore = o_.EffectiveIgnore();
-  for (const char* sub : {"lists", "resized/images", "resized/labels", "subimage/images",
-                          "subimage/labels", "patches/images"}) {
-    const std::string d = sub;
-    if (d.rfind("resized", 0) == 0 && !o_.write_resized) continue;
-    if (d.rfind("subimage", 0) == 0 && !o_.write_subimage) continue;
-    if (d.rfind("patches", 0) == 0 && !o_.write_patches) continue;
-    ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(partial + "/" + d));
-  }
-  std::ostringstream patches_csv;
-  patches_csv << "patch,index,split,centre_x,centre_y,labeled_fraction,mean_label,"
-                 "class_of_mean,speed_mps,session\n";
-  std::ostringstream manifest;
-  manifest << "index,split,speed_mps,speed_kmh,bracket,labeled_pixels,image,label,"
-              "resized_image,resized_label,subimage_image,subimage_label,subimage_x,"
-              "subimage_y,session\n";
-  const std::vector<dataset::SpeedBracket> brackets = dataset::MakeSpeedBrackets(o_.brackets);
-  for (Frame& f : frames_) {
-    ROUGHLABEL_RETURN_IF_ERROR(WriteFrame(f, partial, patches_csv));
-    const std::string name = f.name + ".png";
-    char speed[64];
-    std::snprintf(speed, sizeof(speed), "%.4f,%.3f", f.speed_mps, f.speed_mps * 3.6);
-    manifest << f.index << "," << dataset::SplitName(f.split) << "," << speed << ","
-             << (f.bracket >= 0 && o_.write_brackets ? brackets[f.bracket].name : "") << ","
-             << f.labeled_pixels << "," << f.image_path << "," << f.label_path << ",";
-    if (o_.write_resized)
-      manifest << "resized/images/" << name << ",resized/labels/" << name;
-    else
-      manifest << ",";
-    manifest << ",";
-    if (o_.write_subimage) {
-      const cv::Rect w = windows_.at(f.name);
-      manifest << "subimage/images/" << name << ",subimage/labels/" << name << "," << w.x << ","
-               << w.y;
-    } else {
-      manifest << ",,,";
-    }
-    manifest << "," << f.session << "\n";
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(partial + "/manifest.csv", manifest.str()));
-  if (o_.write_patches) {
-    ROUGHLABEL_RETURN_IF_ERROR(
-        io::WriteFileAtomic(partial + "/patches/patches.csv", patches_csv.str()));
-  }
-  std::vector<const Frame*> all;
-  for (const Frame& f : frames_) all.push_back(&f);
-  ROUGHLABEL_RETURN_IF_ERROR(WriteLists(partial + "/lists", final_out, all));
-
-  // Class weights over the training frames (the whole set if there are none).
-  auto weights_over = [&](const std::vector<const Frame*>& set, std::string* over) {
-    dataset::ClassFrequencies f(o_.num_classes);
-    int train = 0;
-    for (const Frame* fr : set) {
-      if (fr->split == Split::kTrain) {
-        AddFrequencies(fr->frequencies, &f);
-        ++train;
-      }
-    }
-    *over = std::to_string(train) + " training frames";
-    if (train == 0) {
-      for (const Frame* fr : set) AddFrequencies(fr->frequencies, &f);
-      *over = "all " + std::to_string(set.size()) + " frames (no training frame)";
-    }
-    return f;
-  };
-  std::string over;
-  const dataset::ClassFrequencies freq = weights_over(all, &over);
-  s_.weights = dataset::MedianFrequencyWeights(freq);
-  const nlohmann::json weights_json = WeightsJson(s_.weights, freq, ignore, over);
-  ROUGHLABEL_RETURN_IF_ERROR(
-      io::WriteFileAtomic(partial + "/class_weights.json", weights_json.dump(2) + "\n"));
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(partial + "/class_weights.prototxt",
-                                                 dataset::CaffeLossParam(s_.weights, ignore)));
-
+// brackets/<name>/ (lists and weights) for every non-empty bracket; their JSON entries.
+StatusOr<nlohmann::json> Builder::WriteBrackets(const std::string& partial,
+                                                const std::string& final_out) {
   nlohmann::json brackets_json = nlohmann::json::array();
-  if (o_.write_brackets && s_.has_speed) {
-    for (size_t b = 0; b < brackets.size(); ++b) {
+  for (const dataset::BracketPlan& b : plan_.bracket_sets) {
+    BracketSummary bs;
+    bs.name = b.bracket.name;
+    bs.frames = b.split_frames;
+    nlohmann::json bj = {
+        {"name", bs.name},
+        {"low_kmh", b.bracket.low_kmh},
+        {"high_kmh", b.bracket.high_kmh},
+        {"frames", {{"train", bs.frames[0]}, {"val", bs.frames[1]}, {"test", bs.frames[2]}}}};
+    if (!b.frames.empty()) {
       std::vector<const Frame*> in;
-      for (const Frame& f : frames_) {
-        if (f.bracket == static_cast<int>(b)) in.push_back(&f);
-      }
-      BracketSummary bs;
-      bs.name = brackets[b].name;
-      for (const Frame* f : in) ++bs.frames[static_cast<int>(f->split)];
-      nlohmann::json bj = {
-          {"name", bs.name},
-          {"low_kmh", brackets[b].low_kmh},
-          {"high_kmh", brackets[b].high_kmh},
-          {"frames", {{"train", bs.frames[0]}, {"val", bs.frames[1]}, {"test", bs.frames[2]}}}};
-      if (!in.empty()) {
-        const std::string dir = partial + "/brackets/" + bs.name;
-        ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(dir));
-        ROUGHLABEL_RETURN_IF_ERROR(WriteLists(dir, final_out, in));
-        std::string bover;
-        const dataset::ClassFrequencies bf = weights_over(in, &bover);
-        bs.weights = dataset::MedianFrequencyWeights(bf);
-        ROUGHLABEL_RETURN_IF_ERROR(
-            io::WriteFileAtomic(dir + "/class_weights.json",
-                                WeightsJson(bs.weights, bf, ignore, bover).dump(2) + "\n"));
-        ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(
-            dir + "/class_weights.prototxt", dataset::CaffeLossParam(bs.weights, ignore)));
-        bj["weights"] = bs.weights.weight;
-      }
-      brackets_json.push_back(bj);
-      s_.brackets.push_back(bs);
+      for (size_t k : b.frames) in.push_back(&frames_[k]);
+      const std::string dir = partial + "/brackets/" + bs.name;
+      ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(dir));
+      ROUGHLABEL_RETURN_IF_ERROR(WriteLists(dir, final_out, in));
+      ROUGHLABEL_RETURN_IF_ERROR(WriteWeights(dir, b.weights, o_.EffectiveIgnore()));
+      bs.weights = b.weights.weights;
+      bj["weights"] = bs.weights.weight;
     }
+    brackets_json.push_back(bj);
+    s_.brackets.push_back(bs);
   }
+  return brackets_json;
+}
 
+nlohmann::json Builder::DatasetJson(const nlohmann::json& brackets) const {
   nlohmann::json j;
   j["version"] = kVersion;
   j["labels_dirs"] = nlohmann::json::array();
   for (const std::string& dir : o_.labels_dirs) j["labels_dirs"].push_back(Absolute(dir));
   j["label_subdir"] = o_.label_subdir;
   j["num_classes"] = o_.num_classes;
-  j["ignore_label"] = ignore;
+  j["ignore_label"] = o_.EffectiveIgnore();
   j["frames_listed"] = s_.frames_listed;
   j["frames_used"] = s_.frames_used;
   j["frames_unlabeled"] = s_.frames_unlabeled;
@@ -343,7 +310,7 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
       {"frames",
        {{"train", s_.split_frames[0]}, {"val", s_.split_frames[1]}, {"test", s_.split_frames[2]}}}};
   j["class_weights"] = s_.weights.weight;
-  j["speed_brackets"] = brackets_json;
+  j["speed_brackets"] = brackets;
   j["bracket_kmh"] = o_.brackets.width_kmh;
   j["resized"] = o_.write_resized ? nlohmann::json{{"width", o_.resized_size.width},
                                                    {"height", o_.resized_size.height},
@@ -365,112 +332,227 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
   } else {
     j["patches"] = nullptr;
   }
+  return j;
+}
+
+Status Builder::Write(const std::string& partial, const std::string& final_out) {
+  ROUGHLABEL_RETURN_IF_ERROR(MakeOutputDirs(partial));
+  std::ostringstream patches_csv;
+  patches_csv << "patch,index,split,centre_x,centre_y,labeled_fraction,mean_label,"
+                 "class_of_mean,speed_mps,session\n";
+  std::string manifest =
+      "index,split,speed_mps,speed_kmh,bracket,labeled_pixels,image,label,"
+      "resized_image,resized_label,subimage_image,subimage_label,subimage_x,"
+      "subimage_y,session\n";
+  for (const Frame& f : frames_) {
+    ROUGHLABEL_RETURN_IF_ERROR(WriteFrame(f, partial, patches_csv));
+    manifest += ManifestRow(f);
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(partial + "/manifest.csv", manifest));
+  if (o_.write_patches) {
+    ROUGHLABEL_RETURN_IF_ERROR(
+        io::WriteFileAtomic(partial + "/patches/patches.csv", patches_csv.str()));
+  }
+  std::vector<const Frame*> all;
+  for (const Frame& f : frames_) all.push_back(&f);
+  ROUGHLABEL_RETURN_IF_ERROR(WriteLists(partial + "/lists", final_out, all));
+  // Class weights over the training frames (the whole set if there are none).
+  s_.weights = plan_.weights.weights;
+  ROUGHLABEL_RETURN_IF_ERROR(WriteWeights(partial, plan_.weights, o_.EffectiveIgnore()));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const nlohmann::json brackets, WriteBrackets(partial, final_out));
   // dataset.json last: it marks a complete dataset.
-  return io::WriteFileAtomic(partial + "/dataset.json", j.dump(2) + "\n");
+  return io::WriteFileAtomic(partial + "/dataset.json", DatasetJson(brackets).dump(2) + "\n");
+}
+
+// One label directory of DatasetOptions::labels_dirs.
+struct SessionDirs {
+  io::LabelLayout layout;
+  std::string label_dir, image_dir;
+};
+
+StatusOr<SessionDirs> CheckSessionDirs(const DatasetOptions& o, const std::string& dir) {
+  if (!IsDirectory(dir)) return Status::Error("--labels " + dir + " is not a directory");
+  SessionDirs d{io::LabelLayout(dir), dir + "/" + o.label_subdir, dir + "/" + o.image_subdir};
+  for (const std::string& sub : {d.label_dir, d.image_dir}) {
+    if (!IsDirectory(sub)) {
+      return Status::Error(sub +
+                           " is missing; --labels must be a `roughlabel label` output "
+                           "directory (SPEC §10)");
+    }
+  }
+  return d;
+}
+
+// The session's frames.csv rows in index order, or (without one) a row per label file with
+// no speed and an unknown labeled-pixel count (-1).
+StatusOr<std::vector<io::FrameRow>> SessionRows(const SessionDirs& d,
+                                                const std::map<int64_t, std::string>& label_files,
+                                                DatasetSummary* summary) {
+  std::vector<io::FrameRow> rows;
+  const std::string frames_csv = d.layout.Path(io::kFramesCsv);
+  if (io::FileExists(frames_csv)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(io::FramesTable table, io::ReadFramesCsv(d.layout));
+    summary->has_speed = true;  // mean_speed_mps is a required column
+    rows = std::move(table.rows);
+  } else {
+    for (const auto& [index, path] : label_files) {
+      io::FrameRow r;
+      r.index = index;
+      r.labeled_pixels = -1;
+      rows.push_back(r);
+    }
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.index < b.index; });
+  for (size_t k = 1; k < rows.size(); ++k) {
+    if (rows[k].index == rows[k - 1].index) {
+      return Status::Error(frames_csv + ": frame " + std::to_string(rows[k].index) +
+                           " is listed twice");
+    }
+  }
+  return rows;
+}
+
+// The frame of row `r` when it has labeled pixels; std::nullopt (counted as unlabeled) when
+// it has none. frames.csv is authoritative: a frame with a reason has no label (even if a
+// stale label file is there). Only labels_imu is promised for every labeled frame; other
+// label kinds (labels_p2p needs depth) may be missing for some.
+StatusOr<std::optional<Frame>> ReadFrame(const DatasetOptions& o, int session, bool multi,
+                                         const SessionDirs& d, const io::FrameRow& r,
+                                         const std::map<int64_t, std::string>& label_files,
+                                         const std::map<int64_t, std::string>& image_files) {
+  if (!r.reason.empty() || r.labeled_pixels == 0) return std::optional<Frame>();
+  const auto label = label_files.find(r.index);
+  if (label == label_files.end()) {
+    if (o.label_subdir != io::kLabelsImuDir) return std::optional<Frame>();
+    return Status::Error(d.layout.Path(io::kFramesCsv) + " lists frame " + std::to_string(r.index) +
+                         " as labeled but " + d.label_dir + "/" +
+                         io::FrameFileName(r.index, ".png") + " is missing");
+  }
+  Frame f;
+  f.session = session;
+  f.index = r.index;
+  f.name = (multi ? "s" + std::to_string(session) + "_" : std::string()) + io::FrameStem(r.index);
+  f.speed_mps = r.mean_speed_mps;
+  f.label_path = label->second;
+  const int ignore = o.EffectiveIgnore();
+  ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat labels, io::ReadImage(f.label_path));
+  ROUGHLABEL_RETURN_IF_ERROR(evaluation::CheckClassImage(labels, o.num_classes, ignore, "label")
+                                 .WithContext(f.label_path));
+  f.frequencies = dataset::ClassFrequencies(o.num_classes);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      dataset::AddLabelImage(labels, ignore, &f.frequencies).WithContext(f.label_path));
+  for (int64_t n : f.frequencies.class_pixels) f.labeled_pixels += n;
+  if (f.labeled_pixels == 0) return std::optional<Frame>();
+  const auto image = image_files.find(r.index);
+  if (image == image_files.end()) {
+    return Status::Error(f.label_path + " has no image: expected " + d.image_dir + "/" +
+                         io::FrameFileName(r.index, ".png"));
+  }
+  f.image_path = image->second;
+  return std::optional<Frame>(std::move(f));
 }
 
 // Pass 1 for one session: reads its labels (class counts, validity) and appends its frames.
 // Nothing is written.
 Status ReadSession(const DatasetOptions& o, int session, bool multi, DatasetSummary* summary,
                    std::vector<Frame>* frames) {
-  const std::string& dir = o.labels_dirs[session];
-  if (!IsDirectory(dir)) return Status::Error("--labels " + dir + " is not a directory");
-  const std::string label_dir = dir + "/" + o.label_subdir;
-  const std::string image_dir = dir + "/" + o.image_subdir;
-  for (const std::string& d : {label_dir, image_dir}) {
-    if (!IsDirectory(d)) {
-      return Status::Error(d +
-                           " is missing; --labels must be a `roughlabel label` output "
-                           "directory (SPEC §10)");
-    }
-  }
-  const int ignore = o.EffectiveIgnore();
-  ROUGHLABEL_ASSIGN_OR_RETURN(const auto label_files, NumberedPngs(label_dir));
-  ROUGHLABEL_ASSIGN_OR_RETURN(const auto image_files, NumberedPngs(image_dir));
-  std::vector<dataset::FrameRecord> records;
-  const std::string frames_csv = dir + "/frames.csv";
-  if (io::FileExists(frames_csv)) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, io::ReadFile(frames_csv));
-    ROUGHLABEL_ASSIGN_OR_RETURN(dataset::FramesTable table,
-                                dataset::ParseFramesCsv(text, frames_csv));
-    summary->has_speed = summary->has_speed || table.has_speed;
-    records = std::move(table.frames);
-  } else {
-    for (const auto& [index, path] : label_files) {
-      dataset::FrameRecord r;
-      r.index = index;
-      r.mean_speed_mps = std::nan("");
-      records.push_back(r);
-    }
-  }
-  std::stable_sort(records.begin(), records.end(),
-                   [](const auto& a, const auto& b) { return a.index < b.index; });
-  for (size_t k = 1; k < records.size(); ++k) {
-    if (records[k].index == records[k - 1].index) {
-      return Status::Error(frames_csv + ": frame " + std::to_string(records[k].index) +
-                           " is listed twice");
-    }
-  }
-  summary->frames_listed += static_cast<int>(records.size());
+  ROUGHLABEL_ASSIGN_OR_RETURN(const SessionDirs d, CheckSessionDirs(o, o.labels_dirs[session]));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto label_files, NumberedPngs(d.label_dir));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto image_files, NumberedPngs(d.image_dir));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<io::FrameRow> rows,
+                              SessionRows(d, label_files, summary));
+  summary->frames_listed += static_cast<int>(rows.size());
   const size_t first = frames->size();
-  for (const dataset::FrameRecord& r : records) {
-    const auto label = label_files.find(r.index);
-    // frames.csv is authoritative: a frame with a reason has no label (even if a stale label
-    // file is there). Only labels_imu is promised for every labeled frame; other label kinds
-    // (labels_p2p needs depth) may be missing for some.
-    if (!r.reason.empty() || r.labeled_pixels == 0) {
+  for (const io::FrameRow& r : rows) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(std::optional<Frame> f,
+                                ReadFrame(o, session, multi, d, r, label_files, image_files));
+    if (f) {
+      frames->push_back(std::move(*f));
+    } else {
       ++summary->frames_unlabeled;
-      continue;
     }
-    if (label == label_files.end()) {
-      if (o.label_subdir != "labels_imu") {
-        ++summary->frames_unlabeled;
-        continue;
-      }
-      return Status::Error(frames_csv + " lists frame " + std::to_string(r.index) +
-                           " as labeled but " + label_dir + "/" + FrameName(r.index) +
-                           ".png is missing");
-    }
-    Frame f;
-    f.session = session;
-    f.index = r.index;
-    f.name = (multi ? "s" + std::to_string(session) + "_" : std::string()) + FrameName(r.index);
-    f.speed_mps = r.mean_speed_mps;
-    f.label_path = label->second;
-    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat labels, io::ReadImage(f.label_path));
-    ROUGHLABEL_RETURN_IF_ERROR(evaluation::CheckClassImage(labels, o.num_classes, ignore, "label")
-                                   .WithContext(f.label_path));
-    f.frequencies = dataset::ClassFrequencies(o.num_classes);
-    ROUGHLABEL_RETURN_IF_ERROR(
-        dataset::AddLabelImage(labels, ignore, &f.frequencies).WithContext(f.label_path));
-    for (int64_t n : f.frequencies.class_pixels) f.labeled_pixels += n;
-    if (f.labeled_pixels == 0) {
-      ++summary->frames_unlabeled;
-      continue;
-    }
-    const auto image = image_files.find(r.index);
-    if (image == image_files.end()) {
-      return Status::Error(f.label_path + " has no image: expected " + image_dir + "/" +
-                           FrameName(r.index) + ".png");
-    }
-    f.image_path = image->second;
-    f.bracket = dataset::SpeedBracketIndex(f.speed_mps, o.brackets);
-    if (f.bracket < 0) ++summary->frames_without_speed;
-    frames->push_back(std::move(f));
   }
   if (frames->size() == first) {
-    return Status::Error("no labeled frames in " + label_dir + " (" +
-                         std::to_string(records.size()) + " listed)");
+    return Status::Error("no labeled frames in " + d.label_dir + " (" +
+                         std::to_string(rows.size()) + " listed)");
   }
   return Status::Ok();
 }
 
+// The plan of the frames read; copies each frame's split and bracket into it.
+StatusOr<dataset::DatasetPlan> Plan(const DatasetOptions& o, std::vector<Frame>* frames,
+                                    DatasetSummary* summary) {
+  std::vector<dataset::PlanFrame> in;
+  in.reserve(frames->size());
+  for (const Frame& f : *frames) in.push_back({f.session, f.index, f.speed_mps, f.frequencies});
+  dataset::PlanOptions po;
+  po.num_classes = o.num_classes;
+  po.split = o.split;
+  po.brackets = o.write_brackets;
+  po.bracket_options = o.brackets;
+  po.has_speed = summary->has_speed;
+  ROUGHLABEL_ASSIGN_OR_RETURN(dataset::DatasetPlan plan, dataset::PlanDataset(in, po));
+  for (size_t k = 0; k < frames->size(); ++k) {
+    (*frames)[k].split = plan.splits[k];
+    (*frames)[k].bracket = plan.brackets[k];
+  }
+  summary->split_blocks = plan.split_blocks;
+  summary->split_frames = plan.split_frames;
+  summary->frames_without_speed = plan.frames_without_speed;
+  return plan;
+}
+
+// Writes into a sibling directory, then swaps it into place.
+Status WriteDataset(const DatasetOptions& o, const dataset::DatasetPlan& plan,
+                    std::vector<Frame>* frames, DatasetSummary* summary) {
+  const std::string& out = summary->out_dir;
+  const std::string partial = out + ".partial." + std::to_string(getpid());
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(partial));
+  Builder builder(o, plan, frames, summary);
+  Status status = builder.Write(partial, out);
+  if (status.ok()) {
+    fs::remove_all(out, ec);  // CheckReplaceable: empty or an earlier dataset
+    fs::rename(partial, out, ec);
+    if (ec) status = Status::Error("cannot rename " + partial + " to " + out + ": " + ec.message());
+  }
+  if (!status.ok()) fs::remove_all(partial, ec);
+  return status;
+}
+
 }  // namespace
 
-StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
-  if (o.num_classes <= 0 || o.num_classes > 65535) {
-    return Status::Error("--num_classes must be in 1..65535, got " + std::to_string(o.num_classes));
+Status DatasetOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(num_classes >= 1 && num_classes <= 65535, "num_classes", "in 1..65535",
+                         num_classes);
+  ROUGHLABEL_CHECK_FIELD(ignore_value >= -1, "ignore_value", ">= 0 (or -1 for num_classes)",
+                         ignore_value);
+  ROUGHLABEL_RETURN_IF_ERROR(InField("split", split.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("brackets", brackets.Check()));
+  if (write_resized) {
+    ROUGHLABEL_CHECK_FIELD(resized_size.width >= 1, "resized_size.width", ">= 1",
+                           resized_size.width);
+    ROUGHLABEL_CHECK_FIELD(resized_size.height >= 1, "resized_size.height", ">= 1",
+                           resized_size.height);
   }
+  if (write_subimage) {
+    ROUGHLABEL_CHECK_FIELD(subimage_width_px >= 1, "subimage_width_px", ">= 1", subimage_width_px);
+    ROUGHLABEL_CHECK_FIELD(subimage_height_px >= 1, "subimage_height_px", ">= 1",
+                           subimage_height_px);
+  }
+  if (write_patches) {
+    dataset::PatchOptions p = patches;
+    p.num_classes = num_classes;
+    p.ignore_value = EffectiveIgnore();
+    ROUGHLABEL_RETURN_IF_ERROR(InField("patches", p.Check()));
+  }
+  return Status::Ok();
+}
+
+StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
+  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   if (o.labels_dirs.empty()) return Status::Error("--labels DIR[,DIR...] is required");
   if (o.out_dir.empty()) return Status::Error("--out DIR is required");
   const std::string out = Absolute(o.out_dir);
@@ -486,38 +568,8 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
     ROUGHLABEL_RETURN_IF_ERROR(ReadSession(o, static_cast<int>(session), multi, &summary, &frames));
   }
   summary.frames_used = static_cast<int>(frames.size());
-  // Split on indices made increasing over the sessions, with a gap between sessions so that
-  // no run spans two of them.
-  std::vector<int64_t> indices;
-  int64_t offset = 0;
-  for (size_t k = 0; k < frames.size(); ++k) {
-    if (k > 0 && frames[k].session != frames[k - 1].session) offset = indices.back() + 2;
-    indices.push_back(offset + frames[k].index);
-  }
-  ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<Split> splits,
-                              dataset::AssignSplits(indices, o.split));
-  summary.split_blocks = static_cast<int>(dataset::MakeSplitBlocks(indices, o.split).size());
-  for (size_t k = 0; k < frames.size(); ++k) {
-    frames[k].split = splits[k];
-    ++summary.split_frames[static_cast<int>(splits[k])];
-  }
-
-  // Pass 2: write everything into a sibling directory, then swap it into place.
-  const std::string partial = out + ".partial." + std::to_string(getpid());
-  std::error_code ec;
-  fs::remove_all(partial, ec);
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(partial));
-  Builder builder(o, &frames, &summary);
-  Status status = builder.Write(partial, out);
-  if (status.ok()) {
-    fs::remove_all(out, ec);  // CheckReplaceable: empty or an earlier dataset
-    fs::rename(partial, out, ec);
-    if (ec) status = Status::Error("cannot rename " + partial + " to " + out + ": " + ec.message());
-  }
-  if (!status.ok()) {
-    fs::remove_all(partial, ec);
-    return status;
-  }
+  ROUGHLABEL_ASSIGN_OR_RETURN(const dataset::DatasetPlan plan, Plan(o, &frames, &summary));
+  ROUGHLABEL_RETURN_IF_ERROR(WriteDataset(o, plan, &frames, &summary));
   return summary;
 }
 
@@ -539,7 +591,7 @@ std::string FormatDatasetSummary(const DatasetSummary& s) {
     out << buf << (s.weights.present[c] ? "" : "(absent)");
   }
   out << "\n";
-  if (!s.has_speed) out << "no speed column in frames.csv: no speed brackets\n";
+  if (!s.has_speed) out << "no frames.csv (so no speeds): no speed brackets\n";
   for (const BracketSummary& b : s.brackets) {
     out << "  " << b.name << ": train " << b.frames[0] << ", val " << b.frames[1] << ", test "
         << b.frames[2] << "\n";

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/pipeline/calibrate_session.h"
 #include "roughlabel/pipeline/compare_labels.h"
@@ -38,7 +39,7 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
     EvaluateOptions eval;
     eval.gt_dir = session_dir;  // resolves to truth/terrain_p2p_class
     eval.pred_dir = label_options.out_dir;
-    eval.pred_subdir = "labels_p2p";
+    eval.pred_subdir = io::kLabelsP2PDir;
     eval.allow_unpaired = true;              // frames without labels have no p2p file
     eval.confusion.skip_unpredicted = true;  // score the p2p value where it was computed
     ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result, EvaluateDirectories(eval));
@@ -151,11 +152,11 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   for (DemoRow& row : rows) {
     ROUGHLABEL_ASSIGN_OR_RETURN(
         const LabelAgreement agreement,
-        CompareLabelSets(row.label_dir, truth.out_dir, "labels_imu", kNoInformation));
+        CompareLabelSets(row.label_dir, truth.out_dir, io::kLabelsImuDir, kNoInformation));
     row.imu_agreement = agreement.agreement();
   }
   summary.rows = rows;
-  summary.overlays_dir = nominal.out_dir + "/overlays";
+  summary.overlays_dir = io::LabelLayout(nominal.out_dir).Path(io::kOverlaysDir);
 
   std::ostringstream report;
   report << "\nroughlabel demo: " << simulated.images << " frames, " << options.duration_s
@@ -176,8 +177,8 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   }
   report << "\n" << summary.calibration_note << "\n";
   report << "IMU agreement: pixels with the same class / pixels labeled by either set.\n";
-  report << "overlays: " << summary.overlays_dir << " (nominal), " << truth.out_dir
-         << "/overlays (truth)\n";
+  report << "overlays: " << summary.overlays_dir << " (nominal), "
+         << io::LabelLayout(truth.out_dir).Path(io::kOverlaysDir) << " (truth)\n";
   summary.report = report.str();
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(options.out_dir + "/report.txt", summary.report));
   return summary;

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/files.h"
 
 namespace roughlabel::pipeline {
@@ -73,12 +74,11 @@ nlohmann::json Optional(const std::optional<double>& v) {
 
 }  // namespace
 
+Status EvaluateOptions::Check() const { return InField("confusion", confusion.Check()); }
+
 StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
+  ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   const evaluation::ConfusionOptions& co = options.confusion;
-  if (co.num_classes <= 0 || co.num_classes > 65535) {
-    return Status::Error("--num_classes must be in 1..65535, got " +
-                         std::to_string(co.num_classes));
-  }
   EvaluationResult result;
   result.num_classes = co.num_classes;
   result.ignore_value = co.EffectiveIgnore();

@@ -10,6 +10,7 @@
 
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/pointcloud/roughness.h"
 
@@ -18,12 +19,6 @@ namespace {
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-std::string IndexName(int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d.png", index);
-  return name;
 }
 
 std::string Comment(const SimulationOptions& o, const char* what) {
@@ -165,7 +160,7 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
     ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(topics.camera_info, stamp, K.width, K.height,
                                                     K_matrix, P, "camera", receive));
     ROUGHLABEL_RETURN_IF_ERROR(
-        io::WriteImageAtomic(class_dir + "/" + IndexName(index), made.truth_class));
+        io::WriteImageAtomic(class_dir + "/" + io::FrameFileName(index, ".png"), made.truth_class));
     for (int v = 0; v < made.truth_class.rows; ++v) {
       const uint8_t* row = made.truth_class.ptr<uint8_t>(v);
       for (int u = 0; u < made.truth_class.cols; ++u) ++summary.truth_class_pixels[row[u]];
@@ -191,6 +186,7 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   summary.odometry_samples = static_cast<int>(scenario.odometry.size());
 
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(truth_dir + "/trajectory.csv", truth));
+  // The truth per frame: its own columns, not the frames.csv of a label directory.
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(truth_dir + "/frames.csv", frames_csv.str()));
   ROUGHLABEL_RETURN_IF_ERROR(
       io::SaveRig(scenario.true_rig, truth_dir + "/rig.yaml", Comment(o, "True rig")));

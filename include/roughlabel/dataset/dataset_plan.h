@@ -18,9 +18,9 @@ namespace roughlabel::dataset {
 
 // One labeled frame (at least one labeled pixel), in session order, then frame order.
 struct PlanFrame {
-  int session = 0;    // sessions are numbered from 0 in the order given
-  int64_t index = 0;  // frame index in its session, strictly increasing within it
-  double speed_mps = 0.0;  // mean speed over the labeled path; NaN when unknown
+  int session = 0;               // sessions are numbered from 0 in the order given
+  int64_t index = 0;             // frame index in its session, strictly increasing within it
+  double speed_mps = 0.0;        // mean speed over the labeled path; NaN when unknown
   ClassFrequencies frequencies;  // of its label image
 };
 
@@ -42,9 +42,9 @@ struct WeightsPlan {
 
 struct BracketPlan {
   SpeedBracket bracket;
-  std::vector<size_t> frames;    // positions into the plan's frames
+  std::vector<size_t> frames;         // positions into the plan's frames
   std::array<int, 3> split_frames{};  // train, val, test
-  WeightsPlan weights;           // only when `frames` is not empty
+  WeightsPlan weights;                // only when `frames` is not empty
 };
 
 struct DatasetPlan {
@@ -53,7 +53,7 @@ struct DatasetPlan {
   int split_blocks = 0;
   std::array<int, 3> split_frames{};  // train, val, test
   int frames_without_speed = 0;
-  WeightsPlan weights;                   // of the whole set
+  WeightsPlan weights;                     // of the whole set
   std::vector<SpeedBracket> all_brackets;  // MakeSpeedBrackets(bracket_options)
   std::vector<BracketPlan> bracket_sets;   // when options.brackets and options.has_speed
 };

@@ -13,6 +13,7 @@
 #include "roughlabel/dataset/crops.h"
 #include "roughlabel/dataset/speed_brackets.h"
 #include "roughlabel/dataset/split.h"
+#include "roughlabel/io/label_layout.h"
 
 namespace roughlabel::pipeline {
 
@@ -21,8 +22,8 @@ struct DatasetOptions {
   // an s<k>_ prefix and no split block spans two sessions.
   std::vector<std::string> labels_dirs;
   std::string out_dir;  // created; replaced only if it holds an earlier dataset
-  std::string label_subdir = "labels_imu";
-  std::string image_subdir = "images";
+  std::string label_subdir = io::kLabelsImuDir;
+  std::string image_subdir = io::kImagesDir;
   int num_classes = 4;
   int ignore_value = -1;  // -1 = num_classes
   dataset::SplitOptions split;
@@ -37,6 +38,9 @@ struct DatasetOptions {
   dataset::PatchOptions patches;  // num_classes / ignore_value are taken from above
 
   int EffectiveIgnore() const { return ignore_value < 0 ? num_classes : ignore_value; }
+  // num_classes, ignore_value and the nested options (`split.`, `brackets.`, `patches.`, the
+  // sizes of the enabled outputs).
+  Status Check() const;
 };
 
 struct BracketSummary {

@@ -9,6 +9,7 @@
 #include "roughlabel/core/status.h"
 #include "roughlabel/evaluation/confusion.h"
 #include "roughlabel/evaluation/metrics.h"
+#include "roughlabel/io/label_layout.h"
 
 namespace roughlabel::pipeline {
 
@@ -18,12 +19,15 @@ struct EvaluateOptions {
   // truth/terrain_p2p_class/ is used when it has no <subdir>/.
   std::string gt_dir;
   std::string pred_dir;
-  std::string gt_subdir = "labels_imu";
-  std::string pred_subdir = "labels_imu";
+  std::string gt_subdir = io::kLabelsImuDir;
+  std::string pred_subdir = io::kLabelsImuDir;
   evaluation::ConfusionOptions confusion;  // num_classes, ignore value, skip_unpredicted
   // Files are paired by name (numeric names by value: 42.png pairs with 000042.png). By default
   // a name on one side only is an error; with this set such files are skipped and listed.
   bool allow_unpaired = false;
+
+  // `confusion.num_classes` in 1..65535, `confusion.ignore_value` >= -1.
+  Status Check() const;
 };
 
 struct ImageEvaluation {
