@@ -10,7 +10,6 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <thread>
 
 #include "label_job_pool.h"
 #include "label_outputs.h"
@@ -227,7 +226,7 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.labeler.min_speed_mps = o.min_speed_mps;
   f.categorical = o.classes != imu::ImuClasses::kContinuous;
   f.p2p_no_information = f.categorical ? imu::NumClasses(o.classes) : 4;
-  f.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  f.threads = ResolveThreads(o.threads);
   f.p2p = p2p;
   // The pool already runs frames in parallel.
   if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
