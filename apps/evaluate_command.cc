@@ -1,35 +1,45 @@
 // roughlabel evaluate --gt DIR --pred DIR [--num_classes 4 --ignore 4 --json [F]]  (SPEC §12)
+// Every default is EvaluateOptions' (option_flags.h); --num_classes and --ignore are shared
+// with `dataset`, whose DatasetOptions have the same defaults.
 #include <iostream>
 
 #include "commands.h"
 #include "flags.h"
+#include "option_flags.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/pipeline/evaluate_dirs.h"
 
-DEFINE_string(gt, "",
-              "evaluate: ground-truth class images (directory of PNGs, label output "
-              "directory, or simulate output directory).");
-DEFINE_string(pred, "", "evaluate: predicted class images, same forms as --gt.");
-DEFINE_int32(num_classes, 4,
-             "evaluate/dataset: number of classes; the value num_classes is "
-             "'no information' (4 for coarse IMU classes, 36 for fine).");
-DEFINE_int32(ignore, -1,
-             "evaluate/dataset: ground-truth value left out of the metrics; "
-             "-1 = num_classes (no information).");
-DEFINE_string(subdir, "labels_imu",
-              "evaluate: class-image subdirectory used when --gt/--pred "
-              "is a label output directory (e.g. labels_p2p).");
+namespace {
+const roughlabel::pipeline::EvaluateOptions kDefaults;
+}  // namespace
+
+// (gflags type, flag, EvaluateOptions field, help)
+#define EVALUATE_FLAGS(X)                                                                          \
+  X(string, gt, gt_dir,                                                                            \
+    "evaluate: ground-truth class images (directory of PNGs, label output directory, or simulate " \
+    "output directory).")                                                                          \
+  X(string, pred, pred_dir, "evaluate: predicted class images, same forms as --gt.")               \
+  X(int32, num_classes, confusion.num_classes,                                                     \
+    "evaluate/dataset: number of classes; the value num_classes is 'no information' (4 for "       \
+    "coarse IMU classes, 36 for fine).")                                                           \
+  X(int32, ignore, confusion.ignore_value,                                                         \
+    "evaluate/dataset: ground-truth value left out of the metrics; -1 = num_classes (no "          \
+    "information).")                                                                               \
+  X(bool, allow_unpaired, allow_unpaired,                                                          \
+    "evaluate: skip files present on one side only instead of failing.")                           \
+  X(bool, skip_unpredicted, confusion.skip_unpredicted,                                            \
+    "evaluate: leave out labeled ground-truth pixels the prediction has no class for, instead of " \
+    "counting them wrong.")
+
+EVALUATE_FLAGS(ROUGHLABEL_DEFINE_FLAG)
+DEFINE_string(subdir, kDefaults.gt_subdir.c_str(),
+              "evaluate: class-image subdirectory used when --gt/--pred is a label output "
+              "directory (e.g. labels_p2p).");
 DEFINE_string(gt_subdir, "", "evaluate: like --subdir, for --gt only.");
 DEFINE_string(pred_subdir, "", "evaluate: like --subdir, for --pred only.");
 DEFINE_string(json_file, "",
-              "evaluate: also write the JSON metrics to this file "
-              "(`--json F` does the same; `--json` alone prints JSON instead of the table).");
-DEFINE_bool(allow_unpaired, false,
-            "evaluate: skip files present on one side only instead of "
-            "failing.");
-DEFINE_bool(skip_unpredicted, false,
-            "evaluate: leave out labeled ground-truth pixels the "
-            "prediction has no class for, instead of counting them wrong.");
+              "evaluate: also write the JSON metrics to this file (`--json F` does the same; "
+              "`--json` alone prints JSON instead of the table).");
 
 namespace roughlabel::apps {
 
@@ -42,17 +52,14 @@ int RunEvaluate(const Args& args) {
     return Fail("evaluate", "unexpected argument '" + args[0] +
                                 "'; usage: roughlabel evaluate --gt DIR --pred DIR [--json [F]]");
   }
+  static const FieldFlags fields = {EVALUATE_FLAGS(ROUGHLABEL_FIELD_FLAG){"gt_subdir", "gt_subdir"},
+                                    {"pred_subdir", "pred_subdir"}};
   pipeline::EvaluateOptions options;
-  options.gt_dir = FLAGS_gt;
-  options.pred_dir = FLAGS_pred;
+  EVALUATE_FLAGS(ROUGHLABEL_SET_FIELD)
   options.gt_subdir = FLAGS_gt_subdir.empty() ? FLAGS_subdir : FLAGS_gt_subdir;
   options.pred_subdir = FLAGS_pred_subdir.empty() ? FLAGS_subdir : FLAGS_pred_subdir;
-  options.confusion.num_classes = FLAGS_num_classes;
-  options.confusion.ignore_value = FLAGS_ignore;
-  options.confusion.skip_unpredicted = FLAGS_skip_unpredicted;
-  options.allow_unpaired = FLAGS_allow_unpaired;
   const auto result = pipeline::EvaluateDirectories(options);
-  if (!result.ok()) return Fail("evaluate", result.status().message());
+  if (!result.ok()) return Fail("evaluate", WithFlagNames(result.status().message(), fields));
   const std::string json = pipeline::EvaluationToJson(*result);
   if (!json_file.empty()) {
     const Status written = io::WriteFileAtomic(json_file, json);

@@ -1,4 +1,5 @@
 // `roughlabel label`: flags -> pipeline::LabelOptions -> pipeline::LabelSession (SPEC §10).
+// Every default is LabelOptions' (option_flags.h).
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -6,49 +7,88 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "option_flags.h"
 #include "roughlabel/pipeline/label_session.h"
 
-DEFINE_string(calibration, "",
-              "Calibration YAML (rig keys): its cam_from_robot, imu_from_robot and "
-              "time_offset_s replace the rig's.");
-DEFINE_string(trajectory, "", "Trajectory CSV t,x,y,theta replacing dead reckoning (SPEC §4).");
-DEFINE_bool(no_images, false,
-            "IMU only: write metric.csv, path.csv and plots, read no camera (SPEC §3-4).");
-DEFINE_string(imu_filter, "mean_smooth", "sma_raw | sma_energy | mean_smooth | gaussian_smooth.");
-DEFINE_int32(imu_window, 0,
-             "Filter window in samples; 0 = the filter's default (100 sma_raw, 50 otherwise).");
-DEFINE_double(imu_gaussian_sigma, 0.0, "gaussian_smooth sigma in samples; 0 = window / 5.");
-DEFINE_string(imu_classes, "coarse", "coarse (Table 3.1) | fine (0-35) | continuous.");
-DEFINE_string(yaw_rate_source, "gyro", "Yaw rate for dead reckoning: gyro | odom.");
-DEFINE_string(sync, "stamp",
-              "stamp: startIndex = first path sample at t_cam + time_offset_s; index: the "
-              "thesis's round(k / f_cam * f_imu) (eq. 4.2-4.3).");
+namespace {
+const roughlabel::pipeline::LabelOptions kDefaults;
+}  // namespace
+
+// (gflags type, flag, LabelOptions field, help)
+#define LABEL_FLAGS(X)                                                                           \
+  X(string, calibration, calibration_path,                                                       \
+    "Calibration YAML (rig keys): its cam_from_robot, imu_from_robot and time_offset_s replace " \
+    "the rig's.")                                                                                \
+  X(string, trajectory, trajectory_path,                                                         \
+    "Trajectory CSV t,x,y,theta replacing dead reckoning (SPEC §4).")                            \
+  X(bool, no_images, no_images,                                                                  \
+    "IMU only: write metric.csv, path.csv and plots, read no camera (SPEC §3-4).")               \
+  X(int32, imu_window, metric.window_samples,                                                    \
+    "Filter window in samples; 0 = the filter's default (100 sma_raw, 50 otherwise).")           \
+  X(double, imu_gaussian_sigma, metric.gaussian_sigma_samples,                                   \
+    "gaussian_smooth sigma in samples; 0 = window / 5.")                                         \
+  X(double, sync_camera_rate_hz, sync.camera_rate_hz, "Nominal camera rate for --sync=index.")   \
+  X(double, sync_imu_rate_hz, sync.imu_rate_hz, "Nominal IMU rate for --sync=index.")            \
+  X(double, max_sync_gap_s, sync.max_gap_s,                                                      \
+    "A frame farther than this from every IMU sample gets no label (no_imu).")                   \
+  X(double, max_lookahead_s, projection.max_lookahead_s,                                         \
+    "Project path samples up to this far ahead (0 = all).")                                      \
+  X(int32, start_width_px, labeler.start_width_px, "Width of the first labeled row (SPEC §6).")  \
+  X(int32, shrink_px_per_point, labeler.shrink_px_per_point,                                     \
+    "Half-width decrease per path point (SPEC §6).")                                             \
+  X(int32, max_label_rows, labeler.max_label_rows,                                               \
+    "Keep labels only in the bottom N rows (0 = all).")                                          \
+  X(bool, fill_gaps, labeler.fill_gaps,                                                          \
+    "Interpolate unlabeled rows between labeled ones (SPEC §6).")                                \
+  X(double, min_speed_mps, min_speed_mps, "Mean speed below which a frame is 'robot_stopped'.")  \
+  X(bool, overlays, write_overlays, "Write overlays/NNNNNN.<overlay_format>.")                   \
+  X(string, overlay_format, overlay_format, "Overlay encoding: jpg | png.")                      \
+  X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                  \
+  X(int32, max_frames, max_frames, "Label at most this many frames (0 = all).")                  \
+  X(bool, progress, progress, "Progress on stderr (frames, frames/s, ETA).")                     \
+  X(bool, p2p, p2p, "Also write point-to-plane labels on the IMU mask (SPEC §7).")               \
+  X(double, p2p_radius_m, p2p_radius_m, "Point-to-plane kernel radius (m).")                     \
+  X(string, p2p_mode, p2p_mode, "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).")             \
+  X(bool, p2p_include_query, p2p_include_query,                                                  \
+    "Include the query point in its neighbourhood (eq. 3.6).")
+
+LABEL_FLAGS(ROUGHLABEL_DEFINE_FLAG)
+// Names of enum fields.
+DEFINE_string(imu_filter, roughlabel::imu::ImuFilterName(kDefaults.metric.filter).c_str(),
+              "sma_raw | sma_energy | mean_smooth | gaussian_smooth.");
+DEFINE_string(imu_classes, roughlabel::imu::ImuClassesName(kDefaults.classes).c_str(),
+              "coarse (Table 3.1) | fine (0-35) | continuous.");
+DEFINE_string(yaw_rate_source,
+              roughlabel::pipeline::YawRateSourceName(kDefaults.yaw_rate_source).c_str(),
+              "Yaw rate for dead reckoning: gyro | odom.");
+DEFINE_string(sync, roughlabel::trajectory::SyncModeName(kDefaults.sync.mode).c_str(),
+              "stamp: startIndex = first path sample at t_cam + time_offset_s; index: the thesis's "
+              "round(k / f_cam * f_imu) (eq. 4.2-4.3).");
+DEFINE_string(path_clip, roughlabel::labeling::PathClipName(kDefaults.projection.clip).c_str(),
+              "first_exit | thesis (keep every in-image point).");
+DEFINE_string(p2p_neighbors,
+              roughlabel::pipeline::P2PNeighborsName(kDefaults.p2p_neighbors).c_str(),
+              "labeled (thesis) | all_valid depth pixels.");
+// An optional field: empty = the rig's or the calibration's offset.
 DEFINE_string(time_offset_override_s, "",
               "Camera-IMU offset (t_imu = t_cam + offset) replacing the rig's; empty = rig.");
-DEFINE_double(sync_camera_rate_hz, 10.0, "Nominal camera rate for --sync=index.");
-DEFINE_double(sync_imu_rate_hz, 200.0, "Nominal IMU rate for --sync=index.");
-DEFINE_double(max_sync_gap_s, 0.1,
-              "A frame farther than this from every IMU sample gets no label (no_imu).");
-DEFINE_string(path_clip, "first_exit", "first_exit | thesis (keep every in-image point).");
-DEFINE_double(max_lookahead_s, 30.0, "Project path samples up to this far ahead (0 = all).");
-DEFINE_int32(start_width_px, 725, "Width of the first labeled row (SPEC §6).");
-DEFINE_int32(shrink_px_per_point, 1, "Half-width decrease per path point (SPEC §6).");
-DEFINE_int32(max_label_rows, 300, "Keep labels only in the bottom N rows (0 = all).");
-DEFINE_bool(fill_gaps, true, "Interpolate unlabeled rows between labeled ones (SPEC §6).");
-DEFINE_double(min_speed_mps, 0.3, "Mean speed below which a frame is 'robot_stopped'.");
-DEFINE_bool(overlays, true, "Write overlays/NNNNNN.<overlay_format>.");
-DEFINE_string(overlay_format, "jpg", "Overlay encoding: jpg | png.");
-DEFINE_bool(plots, true, "Write plots/imu_signal.png and plots/path.png.");
-DEFINE_int32(max_frames, 0, "Label at most this many frames (0 = all).");
-DEFINE_bool(progress, true, "Progress on stderr (frames, frames/s, ETA).");
-DEFINE_bool(p2p, false, "Also write point-to-plane labels on the IMU mask (SPEC §7).");
-DEFINE_double(p2p_radius_m, 0.2, "Point-to-plane kernel radius (m).");
-DEFINE_string(p2p_mode, "abs", "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).");
-DEFINE_bool(p2p_include_query, false, "Include the query point in its neighbourhood (eq. 3.6).");
-DEFINE_string(p2p_neighbors, "labeled", "labeled (thesis) | all_valid depth pixels.");
 
 namespace roughlabel::apps {
 namespace {
+
+const FieldFlags& LabelFieldFlags() {
+  static const FieldFlags fields = {LABEL_FLAGS(ROUGHLABEL_FIELD_FLAG){"bag_path", "bag"},
+                                    {"rig_path", "rig"},
+                                    {"out_dir", "out"},
+                                    {"metric.filter", "imu_filter"},
+                                    {"classes", "imu_classes"},
+                                    {"sync.mode", "sync"},
+                                    {"time_offset_override_s", "time_offset_override_s"},
+                                    {"projection.clip", "path_clip"},
+                                    {"p2p_neighbors", "p2p_neighbors"},
+                                    {"threads", "threads"}};
+  return fields;
+}
 
 // The flags of this command and the shared ones, for the manifest.
 std::map<std::string, std::string> ManifestFlags() {
@@ -64,6 +104,27 @@ std::map<std::string, std::string> ManifestFlags() {
   return out;
 }
 
+// The enum and optional fields, from their names. Returns the first bad name's message.
+Status ApplyNamedFlags(pipeline::LabelOptions& o) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.metric.filter, imu::ParseImuFilter(FLAGS_imu_filter));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.classes, imu::ParseImuClasses(FLAGS_imu_classes));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.yaw_rate_source,
+                              pipeline::ParseYawRateSource(FLAGS_yaw_rate_source));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.sync.mode, trajectory::ParseSyncMode(FLAGS_sync));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.projection.clip, labeling::ParsePathClip(FLAGS_path_clip));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.p2p_neighbors, pipeline::ParseP2PNeighbors(FLAGS_p2p_neighbors));
+  if (!FLAGS_time_offset_override_s.empty()) {
+    char* end = nullptr;
+    const double v = std::strtod(FLAGS_time_offset_override_s.c_str(), &end);
+    if (end == FLAGS_time_offset_override_s.c_str() || *end != '\0' || !std::isfinite(v)) {
+      return Status::Error("--time_offset_override_s '" + FLAGS_time_offset_override_s +
+                           "' is not a number of seconds");
+    }
+    o.time_offset_override_s = v;
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 int RunLabel(const Args& args) {
@@ -71,73 +132,25 @@ int RunLabel(const Args& args) {
   if (!args.empty()) {
     return Fail(cmd, "unexpected argument '" + args[0] + "' (use --bag B --rig R --out DIR)");
   }
-  pipeline::LabelOptions o;
-  o.bag_path = FLAGS_bag;
-  o.rig_path = FLAGS_rig;
-  o.calibration_path = FLAGS_calibration;
-  o.trajectory_path = FLAGS_trajectory;
-  o.out_dir = FLAGS_out;
-  o.topics_override = {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
-                       FLAGS_topic_camera_info};
-  auto filter = imu::ParseImuFilter(FLAGS_imu_filter);
-  if (!filter.ok()) return Fail(cmd, filter.status().message());
-  o.metric.filter = *filter;
-  o.metric.window_samples = FLAGS_imu_window;
-  o.metric.gaussian_sigma_samples = FLAGS_imu_gaussian_sigma;
-  auto classes = imu::ParseImuClasses(FLAGS_imu_classes);
-  if (!classes.ok()) return Fail(cmd, classes.status().message());
-  o.classes = *classes;
-  auto yaw = pipeline::ParseYawRateSource(FLAGS_yaw_rate_source);
-  if (!yaw.ok()) return Fail(cmd, yaw.status().message());
-  o.yaw_rate_source = *yaw;
-  auto sync = trajectory::ParseSyncMode(FLAGS_sync);
-  if (!sync.ok()) return Fail(cmd, sync.status().message());
-  o.sync.mode = *sync;
-  o.sync.camera_rate_hz = FLAGS_sync_camera_rate_hz;
-  o.sync.imu_rate_hz = FLAGS_sync_imu_rate_hz;
-  o.sync.max_gap_s = FLAGS_max_sync_gap_s;
-  if (!FLAGS_time_offset_override_s.empty()) {
-    char* end = nullptr;
-    const double v = std::strtod(FLAGS_time_offset_override_s.c_str(), &end);
-    if (end == FLAGS_time_offset_override_s.c_str() || *end != '\0' || !std::isfinite(v)) {
-      return Fail(cmd, "--time_offset_override_s '" + FLAGS_time_offset_override_s +
-                           "' is not a number of seconds");
-    }
-    o.time_offset_override_s = v;
+  pipeline::LabelOptions options;
+  options.bag_path = FLAGS_bag;
+  options.rig_path = FLAGS_rig;
+  options.out_dir = FLAGS_out;
+  options.topics_override = TopicOverrideFlags();
+  LABEL_FLAGS(ROUGHLABEL_SET_FIELD)
+  if (const Status named = ApplyNamedFlags(options); !named.ok()) {
+    return Fail(cmd, named.message());
   }
-  auto clip = labeling::ParsePathClip(FLAGS_path_clip);
-  if (!clip.ok()) return Fail(cmd, clip.status().message());
-  o.projection.clip = *clip;
-  o.projection.max_lookahead_s = FLAGS_max_lookahead_s;
-  o.labeler.start_width_px = FLAGS_start_width_px;
-  o.labeler.shrink_px_per_point = FLAGS_shrink_px_per_point;
-  o.labeler.max_label_rows = FLAGS_max_label_rows;
-  o.labeler.fill_gaps = FLAGS_fill_gaps;
-  o.min_speed_mps = FLAGS_min_speed_mps;
-  o.no_images = FLAGS_no_images;
-  o.write_overlays = FLAGS_overlays;
-  o.overlay_format = FLAGS_overlay_format;
-  o.write_plots = FLAGS_plots;
-  o.max_frames = FLAGS_max_frames;
-  o.progress = FLAGS_progress;
-  o.p2p = FLAGS_p2p;
-  o.p2p_radius_m = FLAGS_p2p_radius_m;
-  o.p2p_mode = FLAGS_p2p_mode;
-  o.p2p_include_query = FLAGS_p2p_include_query;
-  auto neighbours = pipeline::ParseP2PNeighbors(FLAGS_p2p_neighbors);
-  if (!neighbours.ok()) return Fail(cmd, neighbours.status().message());
-  o.p2p_neighbors = *neighbours;
-  o.threads = FLAGS_threads;
-  o.flags = ManifestFlags();
-  o.command_line = "roughlabel label";
-  for (const auto& [name, value] : o.flags) {
-    gflags::CommandLineFlagInfo info;
-    if (gflags::GetCommandLineFlagInfo(name.c_str(), &info) && !info.is_default) {
-      o.command_line += " --" + name + "=" + value;
-    }
+  options.threads = ThreadsFlag(options.threads);
+  options.flags = ManifestFlags();
+  options.command_line = "roughlabel label";
+  for (const auto& [name, value] : options.flags) {
+    if (FlagGiven(name.c_str())) options.command_line += " --" + name + "=" + value;
   }
-  auto summary = pipeline::LabelSession(o);
-  if (!summary.ok()) return Fail(cmd, summary.status().message());
+  auto summary = pipeline::LabelSession(options);
+  if (!summary.ok()) {
+    return Fail(cmd, WithFlagNames(summary.status().message(), LabelFieldFlags()));
+  }
   std::cout << pipeline::FormatLabelSummary(*summary) << "\n";
   return 0;
 }

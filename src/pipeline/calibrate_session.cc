@@ -12,6 +12,7 @@
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
+#include "roughlabel/io/session_inputs.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -23,10 +24,6 @@ double Since(std::chrono::steady_clock::time_point t) {
 std::string DirOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-void Override(std::string* value, const std::string& override_value) {
-  if (!override_value.empty()) *value = override_value;
 }
 
 // The front end's options as this session's solver needs them.
@@ -60,39 +57,8 @@ StatusOr<Rig> LoadNominalRig(const CalibrateSessionOptions& o) {
   auto rig_or = io::LoadRig(o.rig_path);
   if (!rig_or.ok()) return rig_or.status().WithContext("--rig " + o.rig_path);
   Rig rig = *rig_or;
-  Override(&rig.topics.imu, o.topics_override.imu);
-  Override(&rig.topics.odom, o.topics_override.odom);
-  Override(&rig.topics.image, o.topics_override.image);
-  Override(&rig.topics.depth, o.topics_override.depth);
-  Override(&rig.topics.camera_info, o.topics_override.camera_info);
+  io::ApplyTopicOverrides(o.topics_override, &rig.topics);
   return rig;
-}
-
-// The bag's CameraInfo, else the rig file's intrinsics.
-StatusOr<PinholeCamera> ResolveCamera(const std::optional<io::CameraInfoData>& info, const Rig& rig,
-                                      const std::string& bag_path) {
-  PinholeCamera cam;
-  if (info.has_value() && info->P(0, 0) > 0) {
-    cam.fx = info->P(0, 0);
-    cam.fy = info->P(1, 1);
-    cam.cx = info->P(0, 2);
-    cam.cy = info->P(1, 2);
-    cam.tx = info->P(0, 3);
-    cam.ty = info->P(1, 3);
-    cam.width = info->width;
-    cam.height = info->height;
-  } else if (rig.camera.valid()) {
-    cam.fx = rig.camera.fx;
-    cam.fy = rig.camera.fy;
-    cam.cx = rig.camera.cx;
-    cam.cy = rig.camera.cy;
-    cam.width = rig.camera.width;
-    cam.height = rig.camera.height;
-  } else {
-    return Status::Error(bag_path + ": no CameraInfo on " + rig.topics.camera_info +
-                         " and the rig's camera: fx..cy are 0; give the intrinsics in the rig");
-  }
-  return cam;
 }
 
 // Diagnostics: the image yaw increments against the gyro's at the rig's time offset.
@@ -121,7 +87,9 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(rig.topics.camera_info));
   in.rig = rig;
   if (const Status st = calibration::CheckSensorStreams(in); !st.ok()) return in_bag(st);
-  ROUGHLABEL_ASSIGN_OR_RETURN(in.camera, ResolveCamera(info, rig, o.bag_path));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::ResolvedCamera camera,
+                              io::ResolveCamera(info, rig, o.bag_path));
+  in.camera = camera.camera;
   auto created = calibration::SessionFrontEnd::Create(std::move(in), FrontEndOptionsFor(o));
   if (!created.ok()) return in_bag(created.status());
   calibration::SessionFrontEnd& front_end = *created;

@@ -438,6 +438,14 @@ Status LabelOptions::Check() const {
   return Status::Ok();
 }
 
+std::string YawRateSourceName(YawRateSource source) {
+  return source == YawRateSource::kOdom ? "odom" : "gyro";
+}
+
+std::string P2PNeighborsName(P2PNeighbors neighbors) {
+  return neighbors == P2PNeighbors::kAllValid ? "all_valid" : "labeled";
+}
+
 StatusOr<YawRateSource> ParseYawRateSource(const std::string& name) {
   if (name == "gyro") return YawRateSource::kGyro;
   if (name == "odom") return YawRateSource::kOdom;

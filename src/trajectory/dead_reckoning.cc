@@ -120,6 +120,8 @@ StatusOr<Path> ResampleTrajectory(const Path& trajectory, const std::vector<doub
   return out;
 }
 
+std::string SyncModeName(SyncMode mode) { return mode == SyncMode::kIndex ? "index" : "stamp"; }
+
 StatusOr<SyncMode> ParseSyncMode(const std::string& name) {
   if (name == "stamp") return SyncMode::kStamp;
   if (name == "index") return SyncMode::kIndex;

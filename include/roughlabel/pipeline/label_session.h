@@ -105,6 +105,8 @@ struct LabelSummary {
 // Parsers for the command-line spellings.
 StatusOr<YawRateSource> ParseYawRateSource(const std::string& name);  // gyro | odom
 StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name);    // labeled | all_valid
+std::string YawRateSourceName(YawRateSource source);
+std::string P2PNeighborsName(P2PNeighbors neighbors);
 
 // Runs the whole labeler. Frames that cannot be labeled get a reason in frames.csv and the
 // run goes on; bad inputs (missing files, topics, rig keys) are errors naming what and where.

@@ -36,6 +36,7 @@ StatusOr<Path> ResampleTrajectory(const Path& trajectory, const std::vector<doub
 
 enum class SyncMode { kStamp, kIndex };
 StatusOr<SyncMode> ParseSyncMode(const std::string& name);  // stamp, index
+std::string SyncModeName(SyncMode mode);
 
 struct SyncOptions {
   SyncMode mode = SyncMode::kStamp;
