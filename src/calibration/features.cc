@@ -10,6 +10,8 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "roughlabel/core/options_check.h"
+#include "roughlabel/core/parallel.h"
+#include "roughlabel/core/parallel.h"
 
 namespace roughlabel::calibration {
 
@@ -95,6 +97,8 @@ void Count(RefineOutcome o, FeatureTrackerStats* s) {
 
 Status FeatureTrackerOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(max_features >= 1, "max_features", ">= 1", max_features);
+  ROUGHLABEL_CHECK_FIELD(InRange(threads, 0, kMaxThreads), "threads", "in 0..256 (0 = all cores)",
+                         threads);
   ROUGHLABEL_CHECK_FIELD(quality_level > 0.0 && quality_level <= 1.0, "quality_level", "in (0, 1]",
                          quality_level);
   ROUGHLABEL_CHECK_FIELD(NonNegative(min_distance_px), "min_distance_px", ">= 0", min_distance_px);
@@ -195,8 +199,8 @@ void FeatureTracker::TrackPrevious(const cv::Mat& gray, const cv::Mat& gray_f,
     // Each feature's alignment is independent of the others: in parallel, then counted in
     // order (the same result for any thread count).
     std::vector<RefineOutcome> outcome(points->size());
-    cv::parallel_for_(cv::Range(0, static_cast<int>(points->size())), [&](const cv::Range& r) {
-      for (int j = r.start; j < r.end; ++j) {
+    ParallelFor(points->size(), options_.threads, 8, [&](int, size_t begin, size_t end) {
+      for (size_t j = begin; j < end; ++j) {
         outcome[j] = RefinePosition(gray_f, options_, &(*patches)[j], &(*points)[j]);
       }
     });

@@ -37,6 +37,8 @@ struct FeatureTrackerOptions {
   // A refined position further than this from the KLT one (which passed the checks above)
   // is not used: a correlating neighbour in repetitive texture is a different point (px).
   double affine_max_shift_px = 1.0;
+  // Threads for the affine alignments (0 = every core); the result does not depend on it.
+  int threads = 0;
   double ransac_threshold_px = 1.0;
   double ransac_confidence = 0.999;
   // Depth at a feature: the 3x3 neighbourhood must be valid and agree within this fraction.
