@@ -81,11 +81,14 @@ int RunDataset(const Args& args) {
     start = comma + 1;
   }
   options.out_dir = FLAGS_out;
-  options.num_classes = FLAGS_num_classes;
-  options.ignore_value = FLAGS_ignore;
+  // Shared with `evaluate` (whose defaults they print): applied only when given.
+  if (FlagGiven("num_classes")) options.num_classes = FLAGS_num_classes;
+  if (FlagGiven("ignore")) options.ignore_value = FLAGS_ignore;
   options.split.keep_runs_together = FLAGS_split_by == "run";
-  if (FLAGS_seed < 0) return Fail("dataset", "--seed must be >= 0");
-  options.split.seed = static_cast<uint64_t>(FLAGS_seed);
+  if (FlagGiven("seed")) {
+    if (FLAGS_seed < 0) return Fail("dataset", "--seed must be >= 0");
+    options.split.seed = static_cast<uint64_t>(FLAGS_seed);
+  }
   options.resized_size = cv::Size(FLAGS_resize_width, FLAGS_resize_height);
   const auto summary = pipeline::BuildDataset(options);
   if (!summary.ok()) return Fail("dataset", WithFlagNames(summary.status().message(), fields));

@@ -58,19 +58,6 @@ RigTopics TopicOverrideFlags() {
           FLAGS_topic_camera_info};
 }
 
-void ApplyTopicFlags(RigTopics* topics) {
-  const RigTopics o = TopicOverrideFlags();
-  const std::pair<std::string*, const std::string*> topic_flags[] = {
-      {&topics->imu, &o.imu},
-      {&topics->odom, &o.odom},
-      {&topics->image, &o.image},
-      {&topics->depth, &o.depth},
-      {&topics->camera_info, &o.camera_info}};
-  for (auto [value, given] : topic_flags) {
-    if (!given->empty()) *value = *given;
-  }
-}
-
 }  // namespace roughlabel::apps
 
 namespace roughlabel::apps {

@@ -24,7 +24,5 @@ RigTopics TopicOverrideFlags();
 // --threads for an Options field whose default is `struct_default`: the struct's value unless
 // the flag is given; 0 = every core (ResolveThreads). Refused below 0 by the flag validator.
 int ThreadsFlag(int struct_default);
-// Replaces each topic whose --topic_* flag is set.
-void ApplyTopicFlags(RigTopics* topics);
 
 }  // namespace roughlabel::apps

@@ -8,6 +8,7 @@
 #include "flags.h"
 #include "option_flags.h"
 #include "roughlabel/core/options_check.h"
+#include "roughlabel/io/session_inputs.h"
 #include "roughlabel/pipeline/simulate_session.h"
 
 namespace {
@@ -136,8 +137,8 @@ void ApplyConvertedFlags(pipeline::SimulationOptions& options) {
                     &w.patch_relief_m, &w.grass_relief_m}) {
     *a *= FLAGS_roughness_scale;
   }
-  options.sim.render.threads = ResolveThreads(FLAGS_threads);
-  ApplyTopicFlags(&options.topics);
+  options.sim.render.threads = ThreadsFlag(options.sim.render.threads);
+  io::ApplyTopicOverrides(TopicOverrideFlags(), &options.topics);
 }
 
 }  // namespace
@@ -150,10 +151,9 @@ int RunSimulate(const Args& args) {
   if (!NonNegative(FLAGS_roughness_scale)) {
     return Fail("simulate", "--roughness_scale must be >= 0");
   }
-  if (FLAGS_threads < 0) return Fail("simulate", "--threads must be >= 0 (0 = all cores)");
   pipeline::SimulationOptions options;
   options.out_dir = FLAGS_out;
-  options.sim.seed = static_cast<uint64_t>(FLAGS_seed);
+  if (FlagGiven("seed")) options.sim.seed = static_cast<uint64_t>(FLAGS_seed);
   SIMULATE_FLAGS(ROUGHLABEL_SET_FIELD)
   ApplyConvertedFlags(options);
   const auto summary = pipeline::SimulateSession(options);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "calibration_graph.h"
 #include "roughlabel/calibration/motion_model.h"
@@ -45,10 +46,6 @@ Status CheckSigmas(const CalibrationOptions& o) {
                          {"tilt_bias_sigma_radps", o.tilt_bias_sigma_radps},
                          {"gyro_min_sigma_rad", o.gyro_min_sigma_rad},
                          {"rest_bias_min_sigma_radps", o.rest_bias_min_sigma_radps},
-                         {"accel_noise_density", o.accel_noise_density},
-                         {"accel_min_sigma_velocity_mps", o.accel_min_sigma_velocity_mps},
-                         {"accel_min_sigma_position_m", o.accel_min_sigma_position_m},
-                         {"accel_bias_sigma_mps2", o.accel_bias_sigma_mps2},
                          {"inertial_tilt_prior_sigma_rad", o.inertial_tilt_prior_sigma_rad},
                          {"ground_normal_sigma", o.ground_normal_sigma},
                          {"ground_distance_sigma_m", o.ground_distance_sigma_m},
@@ -73,7 +70,6 @@ Status CheckNonNegative(const CalibrationOptions& o) {
                          {"gyro_rate_sigma_radps", o.gyro_rate_sigma_radps},
                          {"rest_max_speed_mps", o.rest_max_speed_mps},
                          {"rest_margin_s", o.rest_margin_s},
-                         {"accel_bias_rate_sigma_mps2", o.accel_bias_rate_sigma_mps2},
                          {"reanchor_threshold_s", o.reanchor_threshold_s},
                          {"outlier_threshold_px", o.outlier_threshold_px}}) {
     ROUGHLABEL_CHECK_FIELD(NonNegative(f.value), f.name, ">= 0", f.value);
@@ -87,8 +83,20 @@ Status CalibrationOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(CheckSigmas(*this));
   ROUGHLABEL_RETURN_IF_ERROR(CheckNonNegative(*this));
   ROUGHLABEL_CHECK_FIELD(rest_min_samples >= 1, "rest_min_samples", ">= 1", rest_min_samples);
-  ROUGHLABEL_CHECK_FIELD(InRange(gravity_mps2, 9.7, 9.9), "gravity_mps2",
-                         "Earth's gravity, 9.7-9.9 m/s^2", gravity_mps2);
+  if (accelerometer_factor) {
+    // Only the accelerometer factor uses these (as the command always validated them).
+    for (const auto& [name, value] :
+         {std::pair<const char*, double>{"accel_noise_density", accel_noise_density},
+          {"accel_min_sigma_velocity_mps", accel_min_sigma_velocity_mps},
+          {"accel_min_sigma_position_m", accel_min_sigma_position_m},
+          {"accel_bias_sigma_mps2", accel_bias_sigma_mps2}}) {
+      ROUGHLABEL_CHECK_FIELD(Positive(value), name, "> 0", value);
+    }
+    ROUGHLABEL_CHECK_FIELD(NonNegative(accel_bias_rate_sigma_mps2), "accel_bias_rate_sigma_mps2",
+                           ">= 0", accel_bias_rate_sigma_mps2);
+    ROUGHLABEL_CHECK_FIELD(gravity_mps2 > 9.7 && gravity_mps2 < 9.9, "gravity_mps2",
+                           "Earth's gravity, in (9.7, 9.9) m/s^2", gravity_mps2);
+  }
   if (accelerometer_factor && !estimate_body_tilt) {
     return Status::Error(
         "`accelerometer_factor` needs `estimate_body_tilt` (the accelerometer measures gravity "

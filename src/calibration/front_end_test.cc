@@ -12,20 +12,14 @@
 #include "roughlabel/calibration/keyframes.h"
 #include "roughlabel/calibration/synthetic.h"
 #include "roughlabel/calibration/time_offset_search.h"
+#include "test_texture.h"
 
 namespace roughlabel::calibration {
 namespace {
 
 cv::Mat Texture(int w, int h, uint64_t seed) {
-  cv::Mat small(h / 8, w / 8, CV_8UC1);
-  std::mt19937_64 gen(seed);
-  for (int v = 0; v < small.rows; ++v)
-    for (int u = 0; u < small.cols; ++u) small.at<uchar>(v, u) = static_cast<uchar>(gen() % 256);
-  cv::Mat big;
-  cv::resize(small, big, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
-  cv::GaussianBlur(big, big, cv::Size(5, 5), 1.5);
   cv::Mat rgb;
-  cv::cvtColor(big, rgb, cv::COLOR_GRAY2RGB);
+  cv::cvtColor(testing::RandomGreyTexture(w, h, seed), rgb, cv::COLOR_GRAY2RGB);
   return rgb;
 }
 

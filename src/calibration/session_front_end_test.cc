@@ -10,6 +10,8 @@
 #include <random>
 #include <string>
 
+#include "test_texture.h"
+
 namespace roughlabel::calibration {
 namespace {
 
@@ -38,16 +40,7 @@ SessionInputs StraightDrive(double duration_s, double speed_mps) {
   return in;
 }
 
-cv::Mat Texture(int w, int h, uint64_t seed) {
-  cv::Mat small(h / 8, w / 8, CV_8UC1);
-  std::mt19937_64 gen(seed);
-  for (int v = 0; v < small.rows; ++v)
-    for (int u = 0; u < small.cols; ++u) small.at<uchar>(v, u) = static_cast<uchar>(gen() % 256);
-  cv::Mat big;
-  cv::resize(small, big, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
-  cv::GaussianBlur(big, big, cv::Size(5, 5), 1.5);
-  return big;
-}
+cv::Mat Texture(int w, int h, uint64_t seed) { return testing::RandomGreyTexture(w, h, seed); }
 
 // Images at 10 Hz from kT0, the texture shifted by 1.5 px per image, depth 5 m.
 void FeedImages(SessionFrontEnd* front_end, int count, bool with_depth = true) {

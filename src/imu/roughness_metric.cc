@@ -137,13 +137,7 @@ std::vector<double> CentredGaussianMean(const std::vector<double>& x, int half, 
 
 StatusOr<std::vector<double>> RoughnessMetric(const std::vector<double>& a,
                                               const ImuMetricOptions& options) {
-  if (options.window_samples < 0) {
-    return Status::Error("--imu_window must be >= 1 sample (or 0 for the filter's default), got " +
-                         std::to_string(options.window_samples));
-  }
-  if (options.gaussian_sigma_samples < 0.0 || !std::isfinite(options.gaussian_sigma_samples)) {
-    return Status::Error("--imu_gaussian_sigma must be > 0 samples (or 0 for window/5)");
-  }
+  ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   const int window = EffectiveWindow(options);
   switch (options.filter) {
     case ImuFilter::kSmaRaw:

@@ -44,10 +44,10 @@ struct Session {
 
 // The options that can be refused before the bag is opened.
 Status CheckOptions(const LabelOptions& o) {
-  if (o.bag_path.empty()) return Status::Error("--bag is required (a ROS1 bag)");
-  if (o.out_dir.empty()) return Status::Error("--out is required (the output directory)");
+  if (o.bag_path.empty()) return Status::Error("`bag_path` is required (a ROS1 bag)");
+  if (o.out_dir.empty()) return Status::Error("`out_dir` is required (the output directory)");
   ROUGHLABEL_RETURN_IF_ERROR(o.Check());
-  if (o.p2p && o.no_images) return Status::Error("--p2p needs the camera; drop --no_images");
+  if (o.p2p && o.no_images) return Status::Error("`p2p` needs the camera; drop `no_images`");
   return Status::Ok();
 }
 
@@ -57,12 +57,12 @@ Status LoadRig(const LabelOptions& o, Rig* rig) {
     ROUGHLABEL_ASSIGN_OR_RETURN(*rig, io::LoadRig(o.rig_path));
   } else if (!o.no_images) {
     return Status::Error(
-        "--rig is required (a rig YAML, SPEC §2, e.g. configs/rig_sim.yaml); "
-        "only --no_images runs without one");
+        "`rig_path` is required (a rig YAML, SPEC §2, e.g. configs/rig_sim.yaml); "
+        "only `no_images` runs without one");
   }
   if (!o.calibration_path.empty()) {
     auto cal = io::LoadRig(o.calibration_path);
-    if (!cal.ok()) return cal.status().WithContext("--calibration");
+    if (!cal.ok()) return cal.status().WithContext("`calibration_path`");
     rig->cam_from_robot = cal->cam_from_robot;
     rig->imu_from_robot = cal->imu_from_robot;
     rig->time_offset_s = cal->time_offset_s;
@@ -95,14 +95,14 @@ Status ReadSignals(const LabelOptions& o, const io::BagReader& bag, Session* s,
 StatusOr<Path> ResampledTrajectory(const LabelOptions& o, const std::vector<double>& stamps,
                                    size_t* first) {
   auto traj = io::ReadTrajectoryCsv(o.trajectory_path);
-  if (!traj.ok()) return traj.status().WithContext("--trajectory");
+  if (!traj.ok()) return traj.status().WithContext("`trajectory_path`");
   int first_kept = -1;
   auto path = trajectory::ResampleTrajectory(*traj, stamps, &first_kept);
-  if (!path.ok()) return path.status().WithContext("--trajectory " + o.trajectory_path);
+  if (!path.ok()) return path.status().WithContext("`trajectory_path` " + o.trajectory_path);
   if (path->size() < 2) {
     return Status::Error(
-        "--trajectory " + o.trajectory_path + " spans " + std::to_string(traj->front().t_s) + ".." +
-        std::to_string(traj->back().t_s) + " s, which does not overlap the IMU stamps " +
+        "`trajectory_path` " + o.trajectory_path + " spans " + std::to_string(traj->front().t_s) +
+        ".." + std::to_string(traj->back().t_s) + " s, which does not overlap the IMU stamps " +
         std::to_string(stamps.front()) + ".." + std::to_string(stamps.back()) +
         " s (is it on the same clock?)");
   }
