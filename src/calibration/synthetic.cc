@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/core/random.h"
 
 namespace roughlabel::calibration {
@@ -10,6 +11,21 @@ namespace {
 constexpr double kGravity = 9.81;  // m/s², as CalibrationOptions::gravity_mps2
 
 }  // namespace
+
+Status SyntheticOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"duration_s", duration_s},
+                                          {"imu_rate_hz", imu_rate_hz},
+                                          {"camera_rate_hz", camera_rate_hz},
+                                          {"speed_scale", speed_scale}}));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllNonNegative({{"pixel_noise_px", pixel_noise_px},
+                      {"depth_noise_per_m2", depth_noise_per_m2},
+                      {"rotation_error_rad", rotation_error_rad},
+                      {"position_error_m", position_error_m},
+                      {"body_tilt_amplitude_rad", body_tilt_amplitude_rad}}));
+  ROUGHLABEL_CHECK_FIELD(num_landmarks >= 3, "num_landmarks", ">= 3", num_landmarks);
+  return Status::Ok();
+}
 
 PinholeCamera SyntheticCamera() {
   PinholeCamera c;

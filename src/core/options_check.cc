@@ -21,6 +21,20 @@ Status InField(const std::string& prefix, const Status& inner) {
   return Status::Error(out);
 }
 
+Status AllPositive(std::initializer_list<std::pair<const char*, double>> fields) {
+  for (const auto& [name, value] : fields) {
+    ROUGHLABEL_CHECK_FIELD(Positive(value), name, "> 0", value);
+  }
+  return Status::Ok();
+}
+
+Status AllNonNegative(std::initializer_list<std::pair<const char*, double>> fields) {
+  for (const auto& [name, value] : fields) {
+    ROUGHLABEL_CHECK_FIELD(NonNegative(value), name, ">= 0", value);
+  }
+  return Status::Ok();
+}
+
 int ResolveThreads(int requested) {
   if (requested > 0) return std::min(requested, kMaxThreads);
   const int cores = static_cast<int>(std::thread::hardware_concurrency());

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/rig_io.h"
@@ -51,7 +52,17 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
 
 }  // namespace
 
+Status DemoOptions::Check() const {
+  if (out_dir.empty()) return Status::Error("`out_dir` is required");
+  ROUGHLABEL_CHECK_FIELD(InRange(duration_s, 8.0, 3600.0), "duration_s", "in [8, 3600] s",
+                         duration_s);
+  ROUGHLABEL_CHECK_FIELD(InRange(threads, 1, kMaxThreads), "threads",
+                         "in 1.." + std::to_string(kMaxThreads), threads);
+  return Status::Ok();
+}
+
 StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
+  ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   DemoSummary summary;
   summary.out_dir = options.out_dir;
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(options.out_dir));

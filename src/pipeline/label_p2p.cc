@@ -12,8 +12,7 @@ StatusOr<P2PSettings> ParseP2PSettings(const LabelOptions& options) {
   s.roughness.mode = *mode;
   s.roughness.include_query = options.p2p_include_query;
   s.roughness.num_threads = options.threads;
-  const Status valid = pointcloud::ValidateRoughnessOptions(s.roughness);
-  if (!valid.ok()) return valid.WithContext("--p2p");
+  ROUGHLABEL_RETURN_IF_ERROR(s.roughness.Check());
   s.neighbors = options.p2p_neighbors;
   return s;
 }

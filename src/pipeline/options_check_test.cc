@@ -6,8 +6,10 @@
 #include <limits>
 
 #include "roughlabel/pipeline/build_dataset.h"
+#include "roughlabel/pipeline/demo.h"
 #include "roughlabel/pipeline/evaluate_dirs.h"
 #include "roughlabel/pipeline/label_session.h"
+#include "roughlabel/pipeline/roughness_file.h"
 #include "roughlabel/pointcloud/roughness.h"
 
 namespace roughlabel::pipeline {
@@ -149,6 +151,29 @@ TEST(EvaluateOptionsCheck, ConfusionFieldsAreNamed) {
   auto r = EvaluateDirectories(o);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("`confusion.ignore_value`"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace roughlabel::pipeline
+
+namespace roughlabel::pipeline {
+namespace {
+
+TEST(RoughnessFileAndDemoOptionsTest, CheckNamesTheField) {
+  RoughnessFileOptions r;
+  EXPECT_EQ(r.Check().message(), "no input cloud: pass `input_path` FILE");
+  r.input_path = "in.xyz";
+  r.output_path = "out.asc";
+  EXPECT_TRUE(r.Check().ok());
+  r.roughness.radius_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(r.Check().message(), "`roughness.radius_m` must be > 0 m (got nan)");
+  DemoOptions d;
+  EXPECT_TRUE(d.Check().ok());
+  d.duration_s = 5;
+  EXPECT_EQ(d.Check().message(), "`duration_s` must be in [8, 3600] s (got 5)");
+  d = DemoOptions();
+  d.threads = 0;
+  EXPECT_FALSE(d.Check().ok());
 }
 
 }  // namespace

@@ -4,14 +4,19 @@
 #include <chrono>
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/io/cloud_io.h"
 
 namespace roughlabel::pipeline {
 
+Status RoughnessFileOptions::Check() const {
+  if (input_path.empty()) return Status::Error("no input cloud: pass `input_path` FILE");
+  if (output_path.empty()) return Status::Error("no output file: pass `output_path` FILE");
+  return InField("roughness", roughness.Check());
+}
+
 StatusOr<RoughnessFileSummary> ComputeRoughnessFile(const RoughnessFileOptions& options) {
-  if (options.input_path.empty()) return Status::Error("no input cloud: pass --input FILE");
-  if (options.output_path.empty()) return Status::Error("no output file: pass --output FILE");
-  ROUGHLABEL_RETURN_IF_ERROR(pointcloud::ValidateRoughnessOptions(options.roughness));
+  ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> points,
                               io::ReadPointCloud(options.input_path));
   const auto t0 = std::chrono::steady_clock::now();

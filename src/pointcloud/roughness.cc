@@ -67,22 +67,10 @@ bool ValidDepth(float z) { return std::isfinite(z) && z > 0.0f; }
 
 }  // namespace
 
-Status ValidateRoughnessOptions(const RoughnessOptions& options) {
-  if (!std::isfinite(options.radius_m) || options.radius_m <= 0.0) {
-    return Status::Error("point-to-plane radius must be a finite number > 0 m, got " +
-                         std::to_string(options.radius_m) + " (set --radius / --p2p_radius_m)");
-  }
-  if (options.num_threads < 0) {
-    return Status::Error("number of threads must be >= 0 (0 = all cores), got " +
-                         std::to_string(options.num_threads));
-  }
-  return Status::Ok();
-}
-
 StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const PinholeCamera& K,
                                             const cv::Mat& query_mask, const cv::Mat& neighbor_mask,
                                             const RoughnessOptions& options) {
-  ROUGHLABEL_RETURN_IF_ERROR(ValidateRoughnessOptions(options));
+  ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   if (depth_m.empty() || depth_m.type() != CV_32FC1) {
     return Status::Error(
         "point-to-plane roughness needs a non-empty CV_32FC1 depth image (metres)");
@@ -176,7 +164,7 @@ StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const Pinhol
 std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
                                      const RoughnessOptions& options) {
   std::vector<double> out(points.size(), std::numeric_limits<double>::quiet_NaN());
-  if (!ValidateRoughnessOptions(options).ok()) return out;
+  if (!options.Check().ok()) return out;
   std::vector<uint32_t> finite;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
@@ -272,7 +260,8 @@ std::string P2PModeName(P2PMode mode) {
 
 Status RoughnessOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m", "> 0 m", radius_m);
-  ROUGHLABEL_CHECK_FIELD(num_threads >= 0, "num_threads", ">= 0 (0 = all cores)", num_threads);
+  ROUGHLABEL_CHECK_FIELD(InRange(num_threads, 0, kMaxThreads), "num_threads",
+                         "in 0..256 (0 = all cores)", num_threads);
   return Status::Ok();
 }
 

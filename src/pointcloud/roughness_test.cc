@@ -177,13 +177,13 @@ TEST(RoughnessTest, NonFinitePointsAreNotInTheCloud) {
 TEST(RoughnessTest, BadRadiusGivesNoValuesAndAnError) {
   RoughnessOptions o;
   o.radius_m = 0.0;
-  EXPECT_FALSE(ValidateRoughnessOptions(o).ok());
+  EXPECT_FALSE(o.Check().ok());
   for (double v : ComputeRoughness(Pyramid(), o)) EXPECT_TRUE(std::isnan(v));
   o.radius_m = kNaN;
-  EXPECT_FALSE(ValidateRoughnessOptions(o).ok());
+  EXPECT_FALSE(o.Check().ok());
   o.radius_m = 0.2;
   o.num_threads = -1;
-  EXPECT_FALSE(ValidateRoughnessOptions(o).ok());
+  EXPECT_FALSE(o.Check().ok());
 }
 
 TEST(RoughnessTest, Table32Classes) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/core/parallel.h"
 #include "roughlabel/sim/random.h"
 
@@ -154,6 +155,16 @@ void Renderer::RenderColumns(const Eigen::Isometry3d& world_from_cam, int u_begi
       depth = static_cast<float>(t_hit);
     }
   }
+}
+
+Status RenderOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(InRange(supersample, 1, 8), "supersample", "in 1..8", supersample);
+  ROUGHLABEL_CHECK_FIELD(InRange(threads, 1, kMaxThreads), "threads",
+                         "in 1.." + std::to_string(kMaxThreads), threads);
+  return AllPositive({{"max_range_m", max_range_m},
+                      {"step_relative", step_relative},
+                      {"min_step_m", min_step_m},
+                      {"haze_distance_m", haze_distance_m}});
 }
 
 }  // namespace roughlabel::sim

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::sim {
 namespace {
 
@@ -144,6 +146,45 @@ Path TruthPath(const VehicleTrajectory& tr, const std::vector<ImuSample>& imu) {
     path.push_back({s.t_s, tr.x_m[k], tr.y_m[k], tr.yaw_rad[k]});
   }
   return path;
+}
+
+Status ImuOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}, {"gravity_mps2", gravity_mps2}}));
+  return AllNonNegative({{"accel_noise_mps2", accel_noise_mps2},
+                         {"gyro_noise_radps", gyro_noise_radps},
+                         {"accel_bias_mps2", accel_bias_mps2},
+                         {"gyro_bias_radps", gyro_bias_radps},
+                         {"accel_bias_walk", accel_bias_walk},
+                         {"gyro_bias_walk", gyro_bias_walk}});
+}
+
+Status OdometryOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}}));
+  ROUGHLABEL_RETURN_IF_ERROR(AllNonNegative(
+      {{"speed_noise_mps", speed_noise_mps}, {"yaw_rate_noise_radps", yaw_rate_noise_radps}}));
+  ROUGHLABEL_CHECK_FIELD(InRange(scale_error, -0.5, 0.5), "scale_error", "in [-0.5, 0.5]",
+                         scale_error);
+  return Status::Ok();
+}
+
+Status CameraTimingOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}}));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllNonNegative({{"jitter_s", jitter_s}, {"first_capture_s", first_capture_s}}));
+  ROUGHLABEL_CHECK_FIELD(std::isfinite(time_offset_s) && std::abs(time_offset_s) <= 10.0,
+                         "time_offset_s", "finite, at most 10 s", time_offset_s);
+  ROUGHLABEL_CHECK_FIELD(drop_probability >= 0.0 && drop_probability < 1.0, "drop_probability",
+                         "in [0, 1)", drop_probability);
+  return Status::Ok();
+}
+
+Status DepthNoiseOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllPositive({{"baseline_m", baseline_m}, {"max_range_m", max_range_m}}));
+  return AllNonNegative({{"disparity_noise_px", disparity_noise_px},
+                         {"min_range_m", min_range_m},
+                         {"edge_jump", edge_jump},
+                         {"dropout_probability", dropout_probability}});
 }
 
 }  // namespace roughlabel::sim

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -349,6 +351,44 @@ TEST(ScenarioTest, SameSeedSameScenarioDifferentSeedDifferentWorld) {
     ASSERT_EQ(a->imu[i].gyro_radps, b->imu[i].gyro_radps);
   }
   EXPECT_NE(a->world.Height(5.0, 3.0), c->world.Height(5.0, 3.0));
+}
+
+}  // namespace
+}  // namespace roughlabel::sim
+
+namespace roughlabel::sim {
+namespace {
+
+TEST(SimulatorOptionsTest, EveryPartIsCheckedAndNamedByItsFieldPath) {
+  EXPECT_TRUE(SimulatorOptions().Check().ok());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto message = [](auto mutate) {
+    SimulatorOptions o;
+    mutate(o);
+    return o.Check().message();
+  };
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.drive.rest_s = -1; }),
+            "`drive.rest_s` must be in [0, 600] s (got -1)");
+  EXPECT_EQ(message([&](SimulatorOptions& o) { o.imu.gyro_noise_radps = nan; }),
+            "`imu.gyro_noise_radps` must be >= 0 (got nan)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.odometry.scale_error = 0.9; }),
+            "`odometry.scale_error` must be in [-0.5, 0.5] (got 0.9)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.camera_timing.drop_probability = 1; }),
+            "`camera_timing.drop_probability` must be in [0, 1) (got 1)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.depth.baseline_m = 0; }),
+            "`depth.baseline_m` must be > 0 (got 0)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.world.margin_m = 1e6; }),
+            "`world.margin_m` must be in [1, 1000] m (got 1e+06)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.vehicle.spring_npm = -5; }),
+            "`vehicle.spring_npm` must be > 0 (got -5)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.render.supersample = 9; }),
+            "`render.supersample` must be in 1..8 (got 9)");
+  EXPECT_EQ(message([&](SimulatorOptions& o) { o.camera_mount.pitch_down_deg = nan; }),
+            "`camera_mount.pitch_down_deg` must be in [-180, 180] deg (got nan)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.imu_mount.z_m = 20; }),
+            "`imu_mount.z_m` must be in [-10, 10] m (got 20)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.camera.fx = 0; }),
+            "`camera.fx` must be > 0 (got 0)");
 }
 
 }  // namespace

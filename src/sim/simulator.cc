@@ -37,88 +37,58 @@ Eigen::Isometry3d ImuMount::ImuFromRobot() const {
   return robot_from_imu.inverse();
 }
 
+namespace {
+
+Status CheckMount(double x_m, double y_m, double z_m, double roll_deg, double pitch_deg,
+                  double yaw_deg, const char* pitch_name) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"x_m", x_m}, {"y_m", y_m}, {"z_m", z_m}}) {
+    ROUGHLABEL_CHECK_FIELD(InRange(value, -10.0, 10.0), name, "in [-10, 10] m", value);
+  }
+  for (const auto& [name, value] : {std::pair<const char*, double>{"roll_deg", roll_deg},
+                                    {pitch_name, pitch_deg},
+                                    {"yaw_deg", yaw_deg}}) {
+    ROUGHLABEL_CHECK_FIELD(InRange(value, -180.0, 180.0), name, "in [-180, 180] deg", value);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status CameraMount::Check() const {
+  return CheckMount(x_m, y_m, z_m, roll_deg, pitch_down_deg, yaw_deg, "pitch_down_deg");
+}
+
+Status ImuMount::Check() const {
+  return CheckMount(x_m, y_m, z_m, roll_deg, pitch_deg, yaw_deg, "pitch_deg");
+}
+
 Status SimulatorOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(Positive(drive.duration_s) && drive.duration_s <= 3600.0,
-                         "drive.duration_s", "in (0, 3600] s (split longer drives)",
-                         drive.duration_s);
-  ROUGHLABEL_CHECK_FIELD(InRange(drive.rest_s, 0.0, 600.0), "drive.rest_s", "in [0, 600] s",
-                         drive.rest_s);
-  ROUGHLABEL_CHECK_FIELD(Positive(drive.min_speed_mps), "drive.min_speed_mps", "> 0",
-                         drive.min_speed_mps);
-  ROUGHLABEL_CHECK_FIELD(InRange(drive.max_speed_mps, drive.min_speed_mps, 30.0),
-                         "drive.max_speed_mps", "between the minimum speed and 30 m/s (108 km/h)",
-                         drive.max_speed_mps);
-  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
-           {drive.max_accel_mps2, "drive.max_accel_mps2"},
-           {drive.max_brake_mps2, "drive.max_brake_mps2"},
-           {drive.max_curvature_per_m, "drive.max_curvature_per_m"},
-           {imu.rate_hz, "imu.rate_hz"},
-           {odometry.rate_hz, "odometry.rate_hz"},
-           {camera_timing.rate_hz, "camera_timing.rate_hz"},
-           {truth_radius_m, "truth_radius_m"},
-           {world.cell_m, "world.cell_m"},
-           {world.margin_m, "world.margin_m"},
-           {depth.max_range_m, "depth.max_range_m"}}) {
-    ROUGHLABEL_CHECK_FIELD(Positive(value), field, "> 0", value);
-  }
-  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
-           {imu.accel_noise_mps2, "imu.accel_noise_mps2"},
-           {imu.gyro_noise_radps, "imu.gyro_noise_radps"},
-           {imu.accel_bias_mps2, "imu.accel_bias_mps2"},
-           {imu.gyro_bias_radps, "imu.gyro_bias_radps"},
-           {odometry.speed_noise_mps, "odometry.speed_noise_mps"},
-           {camera_timing.jitter_s, "camera_timing.jitter_s"},
-           {depth.disparity_noise_px, "depth.disparity_noise_px"},
-           {perturb_rotation_rad, "perturb_rotation_rad"},
-           {perturb_translation_m, "perturb_translation_m"},
-           {world.hill_amplitude_m, "world.hill_amplitude_m"}}) {
-    ROUGHLABEL_CHECK_FIELD(NonNegative(value), field, ">= 0", value);
-  }
+  ROUGHLABEL_RETURN_IF_ERROR(InField("drive", drive.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("imu", imu.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("odometry", odometry.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("camera_timing", camera_timing.Check()));
   if (imu.rate_hz * drive.step_s > 1.0 || odometry.rate_hz * drive.step_s > 1.0) {
     return Status::Error("sensor rates must be at most the simulation rate (1 kHz)");
   }
-  ROUGHLABEL_CHECK_FIELD(InRange(odometry.scale_error, -0.5, 0.5), "odometry.scale_error",
-                         "in [-0.5, 0.5]", odometry.scale_error);
-  ROUGHLABEL_CHECK_FIELD(
-      std::isfinite(camera_timing.time_offset_s) && std::abs(camera_timing.time_offset_s) <= 10.0,
-      "camera_timing.time_offset_s", "finite, at most 10 s", camera_timing.time_offset_s);
+  ROUGHLABEL_RETURN_IF_ERROR(InField("depth", depth.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("world", world.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("vehicle", vehicle.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("render", render.Check()));
   ROUGHLABEL_CHECK_FIELD(InRange(camera.width, 1, 8192), "camera.width", "in 1..8192 px",
                          camera.width);
   ROUGHLABEL_CHECK_FIELD(InRange(camera.height, 1, 8192), "camera.height", "in 1..8192 px",
                          camera.height);
-  ROUGHLABEL_CHECK_FIELD(Positive(camera.fx), "camera.fx", "> 0", camera.fx);
-  ROUGHLABEL_CHECK_FIELD(Positive(camera.fy), "camera.fy", "> 0", camera.fy);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      InField("camera", AllPositive({{"fx", camera.fx}, {"fy", camera.fy}})));
   ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cx), "camera.cx", "finite", camera.cx);
   ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cy), "camera.cy", "finite", camera.cy);
-  for (const auto& [value, field] :
-       std::vector<std::pair<double, const char*>>{{camera_mount.x_m, "camera_mount.x_m"},
-                                                   {camera_mount.y_m, "camera_mount.y_m"},
-                                                   {camera_mount.z_m, "camera_mount.z_m"},
-                                                   {imu_mount.x_m, "imu_mount.x_m"},
-                                                   {imu_mount.y_m, "imu_mount.y_m"},
-                                                   {imu_mount.z_m, "imu_mount.z_m"}}) {
-    ROUGHLABEL_CHECK_FIELD(InRange(value, -10.0, 10.0), field, "in [-10, 10] m", value);
-  }
-  for (const auto& [value, field] : std::vector<std::pair<double, const char*>>{
-           {camera_mount.roll_deg, "camera_mount.roll_deg"},
-           {camera_mount.pitch_down_deg, "camera_mount.pitch_down_deg"},
-           {camera_mount.yaw_deg, "camera_mount.yaw_deg"},
-           {imu_mount.roll_deg, "imu_mount.roll_deg"},
-           {imu_mount.pitch_deg, "imu_mount.pitch_deg"},
-           {imu_mount.yaw_deg, "imu_mount.yaw_deg"}}) {
-    ROUGHLABEL_CHECK_FIELD(InRange(value, -180.0, 180.0), field, "in [-180, 180] deg", value);
-  }
-  ROUGHLABEL_CHECK_FIELD(
-      camera_timing.drop_probability >= 0.0 && camera_timing.drop_probability < 1.0,
-      "camera_timing.drop_probability", "in [0, 1)", camera_timing.drop_probability);
+  ROUGHLABEL_RETURN_IF_ERROR(InField("camera_mount", camera_mount.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mount", imu_mount.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(AllNonNegative({{"perturb_rotation_rad", perturb_rotation_rad},
+                                             {"perturb_translation_m", perturb_translation_m}}));
   ROUGHLABEL_CHECK_FIELD(label_rows >= 0, "label_rows", ">= 0", label_rows);
-  ROUGHLABEL_CHECK_FIELD(world.cell_m <= 0.2, "world.cell_m", "at most 0.2 m", world.cell_m);
-  ROUGHLABEL_CHECK_FIELD(world.margin_m <= 1000.0, "world.margin_m", "at most 1000 m",
-                         world.margin_m);
-  ROUGHLABEL_CHECK_FIELD(InRange(render.supersample, 1, 8), "render.supersample", "in 1..8",
-                         render.supersample);
-  ROUGHLABEL_CHECK_FIELD(InRange(render.threads, 1, kMaxThreads), "render.threads",
-                         "in 1.." + std::to_string(kMaxThreads), render.threads);
+  ROUGHLABEL_CHECK_FIELD(Positive(truth_radius_m), "truth_radius_m", "> 0", truth_radius_m);
   return Status::Ok();
 }
 

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::sim {
 
 Eigen::Matrix3d RotationFromEuler(double yaw, double pitch, double roll) {
@@ -146,6 +148,22 @@ VehicleTrajectory SimulateVehicle(const World& world, const DrivePlan& plan,
     }
   }
   return out;
+}
+
+Status VehicleOptions::Check() const {
+  return AllPositive({{"wheelbase_m", wheelbase_m},
+                      {"track_m", track_m},
+                      {"path_height_m", path_height_m},
+                      {"sprung_mass_kg", sprung_mass_kg},
+                      {"unsprung_mass_kg", unsprung_mass_kg},
+                      {"roll_inertia_kgm2", roll_inertia_kgm2},
+                      {"pitch_inertia_kgm2", pitch_inertia_kgm2},
+                      {"spring_npm", spring_npm},
+                      {"damper_nspm", damper_nspm},
+                      {"tire_npm", tire_npm},
+                      {"wheel_radius_m", wheel_radius_m},
+                      {"travel_m", travel_m},
+                      {"gravity_mps2", gravity_mps2}});
 }
 
 }  // namespace roughlabel::sim

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/core/parallel.h"
 
 namespace roughlabel::sim {
@@ -600,6 +601,25 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
     return Status::Error("world: --world_cell_m must be positive and --world_margin_m >= 1");
   }
   return WorldBuilder(o, seed).Build(plan);
+}
+
+Status WorldOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(Positive(cell_m) && cell_m <= 0.2, "cell_m", "in (0, 0.2] m", cell_m);
+  ROUGHLABEL_CHECK_FIELD(InRange(margin_m, 1.0, 1000.0), "margin_m", "in [1, 1000] m", margin_m);
+  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"far_cell_m", far_cell_m},
+                                          {"far_margin_m", far_margin_m},
+                                          {"hill_wavelength_m", hill_wavelength_m},
+                                          {"trail_half_width_m", trail_half_width_m}}));
+  return AllNonNegative({{"hill_amplitude_m", hill_amplitude_m},
+                         {"trail_amplitude_m", trail_amplitude_m},
+                         {"gravel_amplitude_m", gravel_amplitude_m},
+                         {"ruts_amplitude_m", ruts_amplitude_m},
+                         {"rut_depth_m", rut_depth_m},
+                         {"rocks_amplitude_m", rocks_amplitude_m},
+                         {"grass_amplitude_m", grass_amplitude_m},
+                         {"trail_relief_m", trail_relief_m},
+                         {"patch_relief_m", patch_relief_m},
+                         {"grass_relief_m", grass_relief_m}});
 }
 
 }  // namespace roughlabel::sim

@@ -37,6 +37,9 @@ struct SyntheticOptions {
   // prior alone would fold it into the camera's roll and pitch.
   double body_lean_roll_rad = 0.0;
   double body_lean_pitch_rad = 0.0;
+
+  // Durations and rates > 0, noise levels >= 0, at least 3 landmarks.
+  Status Check() const;
 };
 
 struct SyntheticSession {

@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "roughlabel/core/status.h"
 
@@ -30,6 +32,10 @@ Status InField(const std::string& prefix, const Status& inner);
 inline bool Positive(double x) { return x > 0.0 && std::isfinite(x); }
 inline bool NonNegative(double x) { return x >= 0.0 && std::isfinite(x); }
 inline bool InRange(double x, double lo, double hi) { return x >= lo && x <= hi; }
+
+// The first of `fields` (name, value) that is not > 0 (>= 0), as a FieldError.
+Status AllPositive(std::initializer_list<std::pair<const char*, double>> fields);
+Status AllNonNegative(std::initializer_list<std::pair<const char*, double>> fields);
 
 // Returns the first error of a chain: ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m",
 // "> 0", radius_m).

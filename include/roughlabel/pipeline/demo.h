@@ -25,6 +25,9 @@ struct DemoOptions {
   // Quarter resolution (256x136 px, f = 150 px, 75 label rows, 181 px start width): the
   // same chain in seconds, for the end-to-end test.
   bool quick = false;
+
+  // out_dir given, duration in [8, 3600] s (the calibration refuses shorter), threads 1..256.
+  Status Check() const;
 };
 
 struct DemoRow {

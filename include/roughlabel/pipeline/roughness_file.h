@@ -12,6 +12,9 @@ struct RoughnessFileOptions {
   std::string input_path;   // .xyz/.asc/.txt, .pcd, .ply
   std::string output_path;  // .asc/.xyz/.txt ("x y z value" lines) or .pcd
   pointcloud::RoughnessOptions roughness;
+
+  // Both paths given; `roughness.` in range.
+  Status Check() const;
 };
 
 struct RoughnessFileSummary {

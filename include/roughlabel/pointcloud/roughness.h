@@ -53,12 +53,9 @@ StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const Pinhol
 
 // Unorganized cloud: one value per point, in input order, NaN where there is none (also for
 // non-finite input points, which are not part of the cloud). Every point is a query and a
-// neighbour. A radius that is not > 0 gives all NaN (use ValidateRoughnessOptions first).
+// neighbour. A radius that is not > 0 gives all NaN (use RoughnessOptions::Check first).
 std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
                                      const RoughnessOptions& options);
-
-// Checks radius_m (finite, > 0) and num_threads (>= 0).
-Status ValidateRoughnessOptions(const RoughnessOptions& options);
 
 // Table 3.2: [0, 0.04) -> 0, [0.04, 0.07) -> 1, [0.07, 0.09) -> 2, >= 0.09 -> 3 (metres).
 // NaN or negative -> -1 (no value; callers map it to their no-information class).

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "roughlabel/core/status.h"
 #include "roughlabel/sim/random.h"
 
 namespace roughlabel::sim {
@@ -28,6 +29,9 @@ struct DriveOptions {
   double turn_max_s = 5.0;
   double straight_probability = 0.3;  // chance that a curvature target is 0
   double curvature_lag_s = 0.8;
+
+  // Finite and in range (a drive of at most an hour, speeds up to 30 m/s).
+  Status Check() const;
 };
 
 // Samples k = 0 .. size()-1 at t = k * step_s (t = 0: start of the recorded session), pose of

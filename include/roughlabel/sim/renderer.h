@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "roughlabel/core/rig.h"
+#include "roughlabel/core/status.h"
 #include "roughlabel/sim/world.h"
 
 namespace roughlabel::sim {
@@ -27,6 +28,9 @@ struct RenderOptions {
   // (1: the pixel centre only, which aliases texture finer than a pixel). The sub-samples hit
   // the plane tangent to the ground at the centre ray's hit; the depth stays the centre's.
   int supersample = 1;
+
+  // Supersampling 1..8, threads 1..256, steps > 0.
+  Status Check() const;
 };
 
 struct RenderedFrame {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
 #include "roughlabel/sim/random.h"
 #include "roughlabel/sim/vehicle.h"
 
@@ -22,6 +23,9 @@ struct ImuOptions {
   double accel_bias_walk = 0.0005;  // bias random walk, per sqrt(s)
   double gyro_bias_walk = 0.00005;
   double gravity_mps2 = 9.81;
+
+  // Rates > 0, noise levels >= 0.
+  Status Check() const;
 };
 
 // IMU samples at t = n / rate_hz for t <= duration_s (t = 0: session start), in the IMU's
@@ -36,6 +40,9 @@ struct OdometryOptions {
   double speed_noise_mps = 0.05;
   double scale_error = 0.02;  // reported speed = (1 + scale_error) * true speed + noise
   double yaw_rate_noise_radps = 0.01;
+
+  // Rate > 0, noise >= 0, scale error within +-50 %.
+  Status Check() const;
 };
 std::vector<SpeedSample> SimulateOdometry(const VehicleTrajectory& trajectory,
                                           const OdometryOptions& options, double duration_s,
@@ -47,6 +54,9 @@ struct CameraTimingOptions {
   double jitter_s = 0.001;      // capture-interval jitter (1 sigma)
   double drop_probability = 0.01;
   double first_capture_s = 0.05;  // IMU-clock time of the first capture
+
+  // Rate > 0, jitter >= 0, drop probability in [0, 1), offset finite.
+  Status Check() const;
 };
 
 struct CameraFrameTime {
@@ -66,6 +76,9 @@ struct DepthNoiseOptions {
   double max_range_m = 40.0;
   double edge_jump = 0.06;  // invalid where a neighbour differs by this fraction of z
   double dropout_probability = 0.003;
+
+  // Noise >= 0, ranges > 0.
+  Status Check() const;
 };
 // Depth standard deviation at range z for focal length fx (px).
 double DepthSigma(double z_m, double fx_px, const DepthNoiseOptions& options);

@@ -30,6 +30,9 @@ struct CameraMount {
   double x_m = 0.3, y_m = 0.0, z_m = -0.1;
   double roll_deg = 0.0, pitch_down_deg = 12.0, yaw_deg = 0.0;
   Eigen::Isometry3d CamFromRobot() const;
+
+  // Within 10 m of the robot origin, angles within +-180 deg.
+  Status Check() const;
 };
 
 // Where the true IMU sits: position in the robot frame and its axes' ZYX Euler angles
@@ -38,6 +41,9 @@ struct ImuMount {
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;
   double roll_deg = 0.0, pitch_deg = 0.0, yaw_deg = 0.0;
   Eigen::Isometry3d ImuFromRobot() const;
+
+  // Within 10 m of the robot origin, angles within +-180 deg.
+  Status Check() const;
 };
 
 struct SimulatorOptions {

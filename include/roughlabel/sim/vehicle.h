@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "roughlabel/core/status.h"
 #include "roughlabel/sim/drive.h"
 #include "roughlabel/sim/world.h"
 
@@ -33,6 +34,9 @@ struct VehicleOptions {
   double cg_height_m = 0.45;  // above the roll/pitch axis (inertial torques)
   double gravity_mps2 = 9.81;
   double preroll_s = 2.0;  // settle at rest before t = 0
+
+  // Masses, springs, dampers and lengths > 0.
+  Status Check() const;
 };
 
 // The robot frame's 3D pose at every plan step (t = k * step_s): position of the origin and

@@ -55,6 +55,9 @@ struct WorldOptions {
   double offtrail_patches_per_ha = 25.0;  // gravel/rock blobs off the trail
   int64_t max_cells = 60000000;           // refuse worlds larger than this (memory)
   int threads = 1;                        // tiles are generated in parallel; same result
+
+  // Cell sizes and margins > 0 and bounded (memory), amplitudes >= 0.
+  Status Check() const;
 };
 
 class World {
