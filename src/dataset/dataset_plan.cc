@@ -1,5 +1,7 @@
 #include "roughlabel/dataset/dataset_plan.h"
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::dataset {
 namespace {
 
@@ -43,6 +45,12 @@ void AddFrequencies(const ClassFrequencies& from, ClassFrequencies* to) {
     to->images[c] += from.images[c];
   }
   to->total_images += from.total_images;
+}
+
+Status PlanOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(InRange(num_classes, 1, 255), "num_classes", "in 1..255", num_classes);
+  ROUGHLABEL_RETURN_IF_ERROR(InField("split", split.Check()));
+  return InField("bracket_options", bracket_options.Check());
 }
 
 StatusOr<DatasetPlan> PlanDataset(const std::vector<PlanFrame>& frames,

@@ -101,5 +101,15 @@ TEST(DatasetPlan, BadSplitFractionsAreErrors) {
   EXPECT_FALSE(PlanDataset(Frames(), o).ok());
 }
 
+TEST(DatasetPlan, CheckNamesTheField) {
+  PlanOptions o = Options();
+  EXPECT_TRUE(o.Check().ok());
+  o.num_classes = 0;
+  EXPECT_EQ(o.Check().message(), "`num_classes` must be in 1..255 (got 0)");
+  o = Options();
+  o.split.train_fraction = std::nan("");
+  EXPECT_EQ(o.Check().message().substr(0, 23), "`split.train_fraction` ");
+}
+
 }  // namespace
 }  // namespace roughlabel::dataset

@@ -1,6 +1,15 @@
 #include "roughlabel/labeling/frame_labeler.h"
 
+#include "roughlabel/core/options_check.h"
+
 namespace roughlabel::labeling {
+
+Status FrameLabelerOptions::Check() const {
+  ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
+  ROUGHLABEL_CHECK_FIELD(NonNegative(min_speed_mps), "min_speed_mps", ">= 0 m/s", min_speed_mps);
+  return Status::Ok();
+}
 
 FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
                       const std::vector<double>& speed_mps, int start_index,

@@ -30,6 +30,9 @@ struct PlanOptions {
   bool brackets = true;  // plan per-speed-bracket sets (needs speeds)
   SpeedBracketOptions bracket_options;
   bool has_speed = true;  // the frames carry speeds (a frames.csv was there)
+
+  // num_classes in 1..255, `split.` and `bracket_options.` in range.
+  Status Check() const;
 };
 
 // Class weights (eq. 5.3) over the training frames of a set, or over all of it when it has

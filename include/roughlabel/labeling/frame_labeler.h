@@ -10,6 +10,7 @@
 
 #include "roughlabel/core/camera.h"
 #include "roughlabel/core/sensor_data.h"
+#include "roughlabel/core/status.h"
 #include "roughlabel/labeling/path_projection.h"
 #include "roughlabel/labeling/perspective_labeler.h"
 
@@ -27,6 +28,9 @@ struct FrameLabelerOptions {
   LabelerOptions labeler;
   // A frame whose mean speed over the labeled path is below this gets no label.
   double min_speed_mps = 0.3;
+
+  // `projection.`, `labeler.` and min_speed_mps (>= 0).
+  Status Check() const;
 };
 
 struct FrameLabel {
