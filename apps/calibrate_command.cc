@@ -6,22 +6,11 @@
 #include "commands.h"
 #include "flags.h"
 #include "option_flags.h"
+#include "roughlabel/core/options_check.h"
 #include "roughlabel/pipeline/calibrate_session.h"
 
 namespace {
 const roughlabel::pipeline::CalibrateSessionOptions kDefaults;
-
-const char* LossName(roughlabel::calibration::RobustLoss loss) {
-  switch (loss) {
-    case roughlabel::calibration::RobustLoss::kHuber:
-      return "huber";
-    case roughlabel::calibration::RobustLoss::kCauchy:
-      return "cauchy";
-    case roughlabel::calibration::RobustLoss::kNone:
-      break;
-  }
-  return "none";
-}
 }  // namespace
 
 // (gflags type, flag, CalibrateSessionOptions field, help)
@@ -138,7 +127,7 @@ const char* LossName(roughlabel::calibration::RobustLoss loss) {
     "calibrate: write image vs gyro yaw increments (diagnostics) to this CSV.")
 
 CALIBRATE_FLAGS(ROUGHLABEL_DEFINE_FLAG)
-DEFINE_string(calib_loss, LossName(kDefaults.solver.loss),
+DEFINE_string(calib_loss, roughlabel::calibration::RobustLossName(kDefaults.solver.loss).c_str(),
               "calibrate: robust loss on visual factors: huber|cauchy|none.");
 DEFINE_double(calib_search_range_s, kDefaults.front_end.search.max_offset_s,
               "calibrate: coarse time-offset search over nominal +- this (s).");
@@ -167,16 +156,12 @@ int RunCalibrate(const Args& args) {
   options.out_path = FLAGS_out;
   options.topics_override = TopicOverrideFlags();
   CALIBRATE_FLAGS(ROUGHLABEL_SET_FIELD)
-  if (FLAGS_calib_loss == "huber") {
-    options.solver.loss = calibration::RobustLoss::kHuber;
-  } else if (FLAGS_calib_loss == "cauchy") {
-    options.solver.loss = calibration::RobustLoss::kCauchy;
-  } else if (FLAGS_calib_loss == "none") {
-    options.solver.loss = calibration::RobustLoss::kNone;
-  } else {
+  const auto loss = calibration::ParseRobustLoss(FLAGS_calib_loss);
+  if (!loss.ok()) {
     return Fail("calibrate",
-                "--calib_loss must be huber, cauchy or none, not '" + FLAGS_calib_loss + "'");
+                WithFlagNames(InField("solver", loss.status()).message(), CalibrateFieldFlags()));
   }
+  options.solver.loss = *loss;
   if (FlagGiven("calib_search_range_s")) {
     options.front_end.search.min_offset_s = -FLAGS_calib_search_range_s;
     options.front_end.search.max_offset_s = FLAGS_calib_search_range_s;

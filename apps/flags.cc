@@ -28,10 +28,6 @@ int Fail(const std::string& command, const std::string& message) {
   return 1;
 }
 
-}  // namespace roughlabel::apps
-
-namespace roughlabel::apps {
-
 std::string WithFlagNames(const std::string& message, const FieldFlags& fields) {
   std::string out = message;
   for (const auto& [field, flag] : fields) {
@@ -49,18 +45,10 @@ bool FlagGiven(const char* name) {
   return gflags::GetCommandLineFlagInfo(name, &info) && !info.is_default;
 }
 
-}  // namespace roughlabel::apps
-
-namespace roughlabel::apps {
-
 RigTopics TopicOverrideFlags() {
   return {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
           FLAGS_topic_camera_info};
 }
-
-}  // namespace roughlabel::apps
-
-namespace roughlabel::apps {
 
 int ThreadsFlag(int struct_default) {
   return FlagGiven("threads") ? ResolveThreads(FLAGS_threads) : struct_default;

@@ -60,5 +60,15 @@ TEST(CalibrationOptionsTest, CalibrateRefusesBadOptionsBeforeLookingAtTheProblem
       << r.status().message();
 }
 
+TEST(CalibrationOptionsTest, RobustLossNamesRoundTrip) {
+  for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    const auto parsed = ParseRobustLoss(RobustLossName(loss));
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, loss);
+  }
+  EXPECT_EQ(ParseRobustLoss("tukey").status().message(),
+            "`loss` must be huber, cauchy or none, not 'tukey'");
+}
+
 }  // namespace
 }  // namespace roughlabel::calibration

@@ -79,6 +79,25 @@ Status CheckNonNegative(const CalibrationOptions& o) {
 
 }  // namespace
 
+StatusOr<RobustLoss> ParseRobustLoss(const std::string& name) {
+  if (name == "huber") return RobustLoss::kHuber;
+  if (name == "cauchy") return RobustLoss::kCauchy;
+  if (name == "none") return RobustLoss::kNone;
+  return Status::Error("`loss` must be huber, cauchy or none, not '" + name + "'");
+}
+
+std::string RobustLossName(RobustLoss loss) {
+  switch (loss) {
+    case RobustLoss::kHuber:
+      return "huber";
+    case RobustLoss::kCauchy:
+      return "cauchy";
+    case RobustLoss::kNone:
+      break;
+  }
+  return "none";
+}
+
 Status CalibrationOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(CheckSigmas(*this));
   ROUGHLABEL_RETURN_IF_ERROR(CheckNonNegative(*this));

@@ -5,12 +5,10 @@
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "roughlabel/core/options_check.h"
-#include "roughlabel/core/parallel.h"
 #include "roughlabel/core/parallel.h"
 
 namespace roughlabel::calibration {

@@ -5,19 +5,13 @@
 #include <cmath>
 
 #include "roughlabel/core/rig.h"
+#include "test_camera.h"
 
 namespace roughlabel::labeling {
 namespace {
 
-// A camera at the robot origin looking ahead, 2 m above the ground: ground point x m ahead
-// is at row v = 272 + 500 * 2 / x, column 512.
-Eigen::Isometry3d ForwardCamera() {
-  Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();
-  cam_from_robot.linear() = RobotFromOpticalRotation().transpose();
-  return cam_from_robot;
-}
-
-const PinholeCamera kCamera{1024, 544, 500, 500, 512, 272};
+using testing::ForwardCamera;
+using testing::kCamera;
 
 // Straight ahead, 0.5 m per sample: samples 0..7 (x < 3.68 m) are below the image, sample 8
 // (x = 4 m) is the first in view at v = 522, sample 100 (50 m) at v = 292.

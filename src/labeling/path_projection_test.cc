@@ -5,17 +5,13 @@
 #include <cmath>
 
 #include "roughlabel/core/rig.h"
+#include "test_camera.h"
 
 namespace roughlabel::labeling {
 namespace {
 
-Eigen::Isometry3d ForwardCamera() {
-  Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();
-  cam_from_robot.linear() = RobotFromOpticalRotation().transpose();
-  return cam_from_robot;
-}
-
-const PinholeCamera kCamera{1024, 544, 500, 500, 512, 272};
+using testing::ForwardCamera;
+using testing::kCamera;
 
 TEST(PathProjection, GroundPointInTheStartPosesFrame) {
   // Start pose at (1, 1) facing +y; a point at (1, 11) is 10 m straight ahead.

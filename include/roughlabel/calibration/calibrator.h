@@ -22,6 +22,8 @@
 namespace roughlabel::calibration {
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
+StatusOr<RobustLoss> ParseRobustLoss(const std::string& name);  // huber | cauchy | none
+std::string RobustLossName(RobustLoss loss);
 
 // SPARSE_SCHUR with SuiteSparse, at most 100 iterations, function tolerance 1e-8, gradient and
 // parameter tolerance 1e-14 (the parameter tolerance is relative to the norm of all parameters,
