@@ -87,17 +87,27 @@ std::vector<double> Square(const std::vector<double>& x) {
 
 namespace {
 
-// Mean of x over [i - before, i + after] clamped to the signal, for every i (O(n)).
+// Mean of x over [i - before, i + after] clamped to the signal, for every i (O(n)). A
+// non-finite value is left out of every window it falls in (the running sums never see it,
+// so one bad sample cannot poison the rest of the signal); a window with no finite value
+// gives NaN.
 std::vector<double> WindowMean(const std::vector<double>& x, int before, int after) {
   const long n = static_cast<long>(x.size());
   std::vector<double> y(x.size());
   // Prefix sums in long double: no visible rounding drift over millions of samples.
   std::vector<long double> prefix(x.size() + 1, 0.0L);
-  for (long i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  std::vector<long> count(x.size() + 1, 0);
+  for (long i = 0; i < n; ++i) {
+    const bool finite = std::isfinite(x[i]);
+    prefix[i + 1] = prefix[i] + (finite ? x[i] : 0.0);
+    count[i + 1] = count[i] + (finite ? 1 : 0);
+  }
   for (long i = 0; i < n; ++i) {
     const long lo = std::max(0L, i - before);
     const long hi = std::min(n - 1, i + after);
-    y[i] = static_cast<double>((prefix[hi + 1] - prefix[lo]) / (hi - lo + 1));
+    const long used = count[hi + 1] - count[lo];
+    y[i] = used > 0 ? static_cast<double>((prefix[hi + 1] - prefix[lo]) / used)
+                    : std::numeric_limits<double>::quiet_NaN();
   }
   return y;
 }
@@ -126,11 +136,12 @@ std::vector<double> CentredGaussianMean(const std::vector<double>& x, int half, 
     const long hi = std::min(n - 1, i + half);
     double sum = 0.0, weight = 0.0;
     for (long j = lo; j <= hi; ++j) {
+      if (!std::isfinite(x[j])) continue;  // left out, as in WindowMean
       const double wj = w[j - i + half];
       sum += wj * x[j];
       weight += wj;
     }
-    y[i] = sum / weight;
+    y[i] = weight > 0.0 ? sum / weight : std::numeric_limits<double>::quiet_NaN();
   }
   return y;
 }

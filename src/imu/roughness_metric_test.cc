@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 namespace roughlabel::imu {
 namespace {
@@ -125,6 +126,41 @@ TEST(ImuMetric, FineAndContinuousLabels) {
   EXPECT_EQ(NoInformationValue(ImuClasses::kFine), 36.0f);
   EXPECT_TRUE(std::isnan(NoInformationValue(ImuClasses::kContinuous)));
   EXPECT_EQ(LabelValue(std::nan(""), ImuClasses::kCoarse), 4.0f);
+}
+
+TEST(ImuMetric, ANonFiniteSampleStaysInsideItsWindows) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Trailing mean over 2: [1], [1, nan] -> 1, [nan, 3] -> 3, [3, 5] -> 4, [5, 7] -> 6.
+  const auto t = TrailingMean({1, nan, 3, 5, 7}, 2);
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_DOUBLE_EQ(t[0], 1.0);
+  EXPECT_DOUBLE_EQ(t[1], 1.0);
+  EXPECT_DOUBLE_EQ(t[2], 3.0);
+  EXPECT_DOUBLE_EQ(t[3], 4.0);
+  EXPECT_DOUBLE_EQ(t[4], 6.0);  // the prefix sums did not carry the NaN
+  // Centred, half 1: [1, inf] -> 1, [1, inf, 3] -> 2, [inf, 3, 5] -> 4, [3, 5, 7] -> 5.
+  const auto c = CentredMean({1, inf, 3, 5, 7}, 1);
+  EXPECT_DOUBLE_EQ(c[0], 1.0);
+  EXPECT_DOUBLE_EQ(c[1], 2.0);
+  EXPECT_DOUBLE_EQ(c[2], 4.0);
+  EXPECT_DOUBLE_EQ(c[3], 5.0);
+  EXPECT_DOUBLE_EQ(c[4], 6.0);
+  // A window with nothing finite: NaN (no information), not a number made up.
+  EXPECT_TRUE(std::isnan(TrailingMean({nan, nan, 2}, 2)[1]));
+  EXPECT_DOUBLE_EQ(TrailingMean({nan, nan, 2}, 2)[2], 2.0);
+  // Gaussian, half 1, sigma 1: at i = 1 the weights e^-0.5, 1, e^-0.5 over [2, nan, 4] ->
+  // (2 + 4) e^-0.5 / (2 e^-0.5) = 3; at i = 3 over [4, 6]: (4 e^-0.5 + 6) / (e^-0.5 + 1).
+  const auto g = CentredGaussianMean({2, nan, 4, 6}, 1, 1.0);
+  const double w = std::exp(-0.5);
+  EXPECT_NEAR(g[1], 3.0, 1e-12);
+  EXPECT_NEAR(g[3], (4 * w + 6) / (w + 1), 1e-12);
+  EXPECT_NEAR(g[0], 2.0, 1e-12);
+  // Squaring 1e300 overflows to inf: left out too.
+  const auto m =
+      RoughnessMetric({1e300, 1.0, 1.0, 1.0}, ImuMetricOptions{ImuFilter::kSmaEnergy, 2});
+  ASSERT_TRUE(m.ok());
+  EXPECT_DOUBLE_EQ((*m)[3], 1.0);
 }
 
 }  // namespace

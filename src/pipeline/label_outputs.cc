@@ -185,6 +185,14 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   counts["imu_stamps"] = stamps(s.imu_stamps);
   counts["odom_stamps"] = stamps(s.odom_stamps);
   counts["image_stamps"] = stamps(s.image_stamps);
+  // Samples dropped by the stream check (trajectory/stream_check.h) and the largest gaps.
+  counts["non_finite_dropped"] = {{"imu", s.imu_health.non_finite_dropped},
+                                  {"odom", s.odom_health.non_finite_dropped}};
+  counts["largest_gap_s"] = {{"imu", s.imu_health.largest_gap_s},
+                             {"odom", s.odom_health.largest_gap_s}};
+  if (std::isfinite(s.imu_gravity.angle_from_up_deg)) {
+    counts["imu_gravity_angle_from_robot_up_deg"] = s.imu_gravity.angle_from_up_deg;
+  }
   j["counts"] = counts;
   return j.dump(2) + "\n";
 }

@@ -16,6 +16,7 @@
 #include "label_p2p.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/bag_reader.h"
+#include "roughlabel/io/calibration_verdict.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/rig_io.h"
@@ -51,6 +52,30 @@ Status CheckOptions(const LabelOptions& o) {
   return Status::Ok();
 }
 
+// A calibration `label` may use: not one `calibrate` marked failed, with finite values and
+// standard deviations.
+Status CheckCalibrationUsable(const std::string& path, const Rig& cal) {
+  const std::string where = "`calibration_path` " + path;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::CalibrationVerdict v, io::ReadCalibrationVerdict(path));
+  if (!v.verdict.empty() && v.verdict != io::kCalibrationUsable) {
+    return Status::Error(where + " is not usable (calibrate's verdict: " + v.verdict +
+                         "); fix the cause and run `roughlabel calibrate` again, or label "
+                         "with the nominal rig alone");
+  }
+  if (!v.non_finite_std_devs.empty()) {
+    return Status::Error(where + " has a non-finite standard deviation for " +
+                         v.non_finite_std_devs.front() +
+                         ": the solve did not determine it; run `roughlabel calibrate` again");
+  }
+  if (!std::isfinite(cal.time_offset_s) || !cal.cam_from_robot.matrix().allFinite() ||
+      !cal.imu_from_robot.matrix().allFinite()) {
+    return Status::Error(where +
+                         " has a NaN or infinite time_offset_s, cam_from_robot or "
+                         "imu_from_robot; run `roughlabel calibrate` again");
+  }
+  return Status::Ok();
+}
+
 // The rig file, the calibration's extrinsics and time offset over it, the topic overrides.
 Status LoadRig(const LabelOptions& o, Rig* rig) {
   if (!o.rig_path.empty()) {
@@ -63,6 +88,7 @@ Status LoadRig(const LabelOptions& o, Rig* rig) {
   if (!o.calibration_path.empty()) {
     auto cal = io::LoadRig(o.calibration_path);
     if (!cal.ok()) return cal.status().WithContext("`calibration_path`");
+    ROUGHLABEL_RETURN_IF_ERROR(CheckCalibrationUsable(o.calibration_path, *cal));
     rig->cam_from_robot = cal->cam_from_robot;
     rig->imu_from_robot = cal->imu_from_robot;
     rig->time_offset_s = cal->time_offset_s;
@@ -71,16 +97,36 @@ Status LoadRig(const LabelOptions& o, Rig* rig) {
   return Status::Ok();
 }
 
+// Drops the non-finite samples (counted in the summary) and refuses a stream with too many,
+// a stamp jump, stamps that do not advance, or an IMU whose gravity the rig does not put on
+// robot +z.
+Status CheckStreams(const LabelOptions& o, Session* s, LabelSummary* summary) {
+  const RigTopics& t = s->rig.topics;
+  summary->imu_health = trajectory::DropNonFiniteImu(&s->imu);
+  summary->odom_health = trajectory::DropNonFiniteSpeed(&s->odom);
+  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
+      summary->imu_health, "IMU topic " + t.imu + " in " + o.bag_path, true, o.streams));
+  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
+      summary->odom_health, "odometry topic " + t.odom + " in " + o.bag_path, true, o.streams));
+  summary->imu_gravity =
+      imu::MeasureGravityDirection(s->imu, s->rig.imu_from_robot.linear().transpose());
+  return imu::CheckImuMounting(summary->imu_gravity,
+                               "IMU topic " + t.imu + " in " + o.bag_path + " with rig " +
+                                   (o.calibration_path.empty() ? o.rig_path : o.calibration_path),
+                               o.imu_mounting);
+}
+
 Status ReadSignals(const LabelOptions& o, const io::BagReader& bag, Session* s,
                    LabelSummary* summary) {
   const RigTopics& t = s->rig.topics;
   ROUGHLABEL_ASSIGN_OR_RETURN(s->imu, bag.ReadImu(t.imu, &summary->imu_stamps));
+  ROUGHLABEL_ASSIGN_OR_RETURN(s->odom, bag.ReadSpeed(t.odom, &summary->odom_stamps));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckStreams(o, s, summary));
   if (s->imu.size() < 2) {
     return Status::Error("IMU topic " + t.imu + " in " + o.bag_path + " has " +
                          std::to_string(s->imu.size()) +
                          " messages; labeling needs at least 2 (check --topic_imu)");
   }
-  ROUGHLABEL_ASSIGN_OR_RETURN(s->odom, bag.ReadSpeed(t.odom, &summary->odom_stamps));
   if (s->odom.empty()) {
     return Status::Error("odometry topic " + t.odom + " in " + o.bag_path +
                          " has no messages; the forward speed comes from it (check --topic_odom)");
@@ -219,6 +265,12 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   summary->used_camera_info = f.camera.from_camera_info();
   f.sync = o.sync;
   f.sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
+  if (!std::isfinite(f.sync.time_offset_s)) {
+    return Status::Error("the camera-IMU time offset is " + std::to_string(f.sync.time_offset_s) +
+                         " (from " +
+                         (o.calibration_path.empty() ? o.rig_path : o.calibration_path) +
+                         "); set a finite time_offset_s there");
+  }
   f.labeler.projection = o.projection;
   f.labeler.projection.path_height_m = s.rig.path_height_m;
   f.labeler.labeler = o.labeler;
@@ -391,6 +443,8 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
   auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
     if (o.max_frames > 0 && summary->frames >= o.max_frames) return Status::Ok();
     ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(f, frame, depth));
+    if (summary->frames == 0) summary->first_frame_stamp_s = frame.stamp_s;
+    summary->last_frame_stamp_s = frame.stamp_s;
     ++summary->frames;
     rows.emplace_back();
     labeling::FrameLabel label = DecideFrame(f, frame, &rows.back());
@@ -416,6 +470,41 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
   return rows;
 }
 
+std::string Seconds(double t) {
+  std::ostringstream s;
+  s.precision(12);
+  s << t;
+  return s.str();
+}
+
+// Refuses a run that labeled fewer than min_labeled_fraction of its frames, with the reasons'
+// counts and, when the camera stamps miss the path, both time ranges.
+Status CheckLabeledFraction(const FrameSetup& f, const LabelSummary& summary) {
+  if (summary.frames == 0 || summary.frames_labeled >= f.o.min_labeled_fraction * summary.frames) {
+    return Status::Ok();
+  }
+  std::string reasons;
+  for (const auto& [reason, count] : summary.reasons) {
+    reasons += (reasons.empty() ? "" : ", ") + std::to_string(count) + " " + reason;
+  }
+  std::string m = "labeled only " + std::to_string(summary.frames_labeled) + " of " +
+                  std::to_string(summary.frames) + " frames (" + reasons + ")";
+  const double offset = f.sync.time_offset_s;
+  const double cam0 = summary.first_frame_stamp_s + offset;
+  const double cam1 = summary.last_frame_stamp_s + offset;
+  const double path0 = f.s.path.front().t_s, path1 = f.s.path.back().t_s;
+  if (f.sync.mode == trajectory::SyncMode::kStamp && (cam1 < path0 || cam0 > path1)) {
+    m += ": the camera stamps " + Seconds(summary.first_frame_stamp_s) + ".." +
+         Seconds(summary.last_frame_stamp_s) + " s (+ time offset " + Seconds(offset) +
+         " s) do not overlap the IMU stamps " + Seconds(path0) + ".." + Seconds(path1) +
+         " s; are the camera and the IMU on the same clock (check time_offset_s)?";
+  } else {
+    m += "; see frames.csv for each frame's reason (the sync, time offset, rig extrinsics or "
+         "--min_speed_mps may be wrong for this bag)";
+  }
+  return Status::Error(m);
+}
+
 }  // namespace
 
 Status LabelOptions::Check() const {
@@ -432,6 +521,10 @@ Status LabelOptions::Check() const {
                          "jpg or png", "'" + overlay_format + "'");
   ROUGHLABEL_CHECK_FIELD(max_frames >= 0, "max_frames", ">= 0 (0 = all)", max_frames);
   ROUGHLABEL_CHECK_FIELD(threads >= 0, "threads", ">= 0 (0 = all cores)", threads);
+  ROUGHLABEL_RETURN_IF_ERROR(InField("streams", streams.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mounting", imu_mounting.Check()));
+  ROUGHLABEL_CHECK_FIELD(InRange(min_labeled_fraction, 0.0, 1.0), "min_labeled_fraction",
+                         "in [0, 1]", min_labeled_fraction);
   if (p2p) {
     ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m), "p2p_radius_m", "> 0 m", p2p_radius_m);
   }
@@ -482,6 +575,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
                                 LabelFrames(frames, *bag, &summary));
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(frames, summary));
   }
   ROUGHLABEL_RETURN_IF_ERROR(
       io::WriteFileAtomic(out.Path(io::kManifestJson), ManifestJson(o, s.rig, summary)));

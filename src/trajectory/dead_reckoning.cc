@@ -66,18 +66,27 @@ StatusOr<Path> DeadReckon(const std::vector<double>& t, const std::vector<double
   PathSample p;
   p.t_s = t[0];
   path.push_back(p);
+  // A non-finite speed or yaw rate is replaced by the last finite one (0 before the first),
+  // so that it cannot carry NaN through the rest of the path.
+  double v = 0.0, w = 0.0;
   for (size_t i = 0; i + 1 < t.size(); ++i) {
     const double dt = t[i + 1] - t[i];
+    if (!std::isfinite(dt)) {
+      return Status::Error("dead reckoning: stamp " + std::to_string(i + 1) +
+                           " is not finite; drop the sample before dead reckoning");
+    }
+    if (std::isfinite(speed_mps[i])) v = speed_mps[i];
+    if (std::isfinite(yaw_rate_radps[i])) w = yaw_rate_radps[i];
     if (dt < 0.0) {
       return Status::Error("dead reckoning: stamps go backwards at sample " + std::to_string(i) +
                            " (" + std::to_string(t[i]) + " s -> " + std::to_string(t[i + 1]) +
                            " s); sort the IMU samples by stamp");
     }
     // Eq. 4.1: half the rotation, the translation along the midpoint heading, the other half.
-    p.theta_rad += yaw_rate_radps[i] * dt / 2.0;
-    p.x_m += speed_mps[i] * std::cos(p.theta_rad) * dt;
-    p.y_m += speed_mps[i] * std::sin(p.theta_rad) * dt;
-    p.theta_rad += yaw_rate_radps[i] * dt / 2.0;
+    p.theta_rad += w * dt / 2.0;
+    p.x_m += v * std::cos(p.theta_rad) * dt;
+    p.y_m += v * std::sin(p.theta_rad) * dt;
+    p.theta_rad += w * dt / 2.0;
     p.t_s = t[i + 1];
     path.push_back(p);
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace roughlabel::trajectory {
 namespace {
@@ -121,6 +122,31 @@ TEST(Sync, ThesisIndexSync) {
   EXPECT_EQ(StartIndex(path, 49, 0.0, o), 980);
   EXPECT_EQ(StartIndex(path, 50, 0.0, o), -1);
   EXPECT_FALSE(ParseSyncMode("nearest").ok());
+}
+
+TEST(DeadReckoning, ANonFiniteInputIsHeldNotCarried) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // t = 0, 1, 2, 3, 4; v = 1, NaN, 1, inf, 1 (held at 1); w = 0, NaN at 2 (held at 0).
+  const auto path = DeadReckon({0, 1, 2, 3, 4}, {1, nan, 1, INFINITY, 1}, {0, 0, nan, 0, 0});
+  ASSERT_TRUE(path.ok());
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_DOUBLE_EQ((*path)[i].x_m, i);
+    EXPECT_DOUBLE_EQ((*path)[i].y_m, 0.0);
+    EXPECT_DOUBLE_EQ((*path)[i].theta_rad, 0.0);
+  }
+  // A rate of 0.5 rad/s held across a NaN: theta = 0.5 per second throughout.
+  const auto turn = DeadReckon({0, 1, 2, 3}, {0, 0, 0, 0}, {0.5, nan, 0.5, 0.5});
+  ASSERT_TRUE(turn.ok());
+  EXPECT_DOUBLE_EQ((*turn)[3].theta_rad, 1.5);
+  // Before the first finite speed: 0.
+  const auto start = DeadReckon({0, 1, 2}, {nan, 2, 2}, {0, 0, 0});
+  ASSERT_TRUE(start.ok());
+  EXPECT_DOUBLE_EQ((*start)[1].x_m, 0.0);
+  EXPECT_DOUBLE_EQ((*start)[2].x_m, 2.0);
+  // A non-finite stamp is an error, not a NaN path.
+  const auto bad = DeadReckon({0, nan, 2}, {1, 1, 1}, {0, 0, 0});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("not finite"), std::string::npos);
 }
 
 }  // namespace

@@ -52,6 +52,9 @@ std::vector<double> RobotYawRate(const std::vector<ImuSample>& samples,
                                  const Eigen::Matrix3d& robot_from_imu_rotation);
 
 // Element-wise square.
+// The three means leave non-finite x_j out of every window ("that exist" below means finite
+// too); a window without a finite value gives NaN. One NaN or inf sample never spreads
+// beyond the windows that contain it.
 std::vector<double> Square(const std::vector<double>& x);
 // y_i = mean(x_j, j in [i-n+1, i] that exist); n >= 1.
 std::vector<double> TrailingMean(const std::vector<double>& x, int n);

@@ -19,10 +19,12 @@
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/imu/mounting_check.h"
 #include "roughlabel/imu/roughness_metric.h"
 #include "roughlabel/labeling/path_projection.h"
 #include "roughlabel/labeling/perspective_labeler.h"
 #include "roughlabel/trajectory/dead_reckoning.h"
+#include "roughlabel/trajectory/stream_check.h"
 
 namespace roughlabel::pipeline {
 
@@ -61,6 +63,15 @@ struct LabelOptions {
   // stopped"): its footprint would be the robot's own position smeared over the image.
   double min_speed_mps = 0.3;
 
+  // Sensor streams (trajectory/stream_check.h): non-finite samples dropped and counted, a
+  // stream with too many of them, a stamp jump or stamps that do not advance refused; the
+  // IMU's mean specific force must lie near robot +z under the rig (imu/mounting_check.h).
+  trajectory::StreamCheckOptions streams;
+  imu::ImuMountingOptions imu_mounting;
+  // A run that labels fewer than this fraction of the frames it saw fails with the reasons'
+  // counts (a wrong clock, offset or sync setting labels nothing and must not look fine).
+  double min_labeled_fraction = 0.01;
+
   // Output.
   bool no_images = false;              // IMU-only: metric, path and plots; frames are not read
   bool write_overlays = true;          // overlays/NNNNNN.<overlay_format>
@@ -97,6 +108,9 @@ struct LabelSummary {
   int frames_already_done = 0;         // skipped because their files existed (rerun)
   std::map<std::string, int> reasons;  // why frames got no label, with counts
   StampStats imu_stamps, odom_stamps, image_stamps;
+  trajectory::StreamHealth imu_health, odom_health;            // non-finite samples dropped, gaps
+  imu::GravityDirection imu_gravity;                           // mean specific force, robot frame
+  double first_frame_stamp_s = 0.0, last_frame_stamp_s = 0.0;  // camera clock
   uint64_t bag_bytes = 0;
   double seconds = 0.0;           // wall time of LabelSession
   bool used_camera_info = false;  // P from CameraInfo (else from the rig's camera:)

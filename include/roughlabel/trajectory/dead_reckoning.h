@@ -23,7 +23,8 @@ std::vector<double> InterpolateYawRate(const std::vector<SpeedSample>& odom,
 // Eq. 4.1 from (0, 0, 0) at t[0]: for each step i -> i+1, dt = t[i+1] - t[i],
 // theta += w_i dt / 2; x += v_i cos(theta) dt; y += v_i sin(theta) dt; theta += w_i dt / 2,
 // with the speed and yaw rate of sample i (the sample that starts the step).
-// Errors: sizes differ, stamps not ascending (dt < 0).
+// A non-finite speed or yaw rate is replaced by the sample's last finite one (0 before the
+// first). Errors: sizes differ, a stamp not finite, stamps not ascending (dt < 0).
 StatusOr<Path> DeadReckon(const std::vector<double>& t, const std::vector<double>& speed_mps,
                           const std::vector<double>& yaw_rate_radps);
 
