@@ -15,6 +15,9 @@ DEFINE_int32(threads, 1,
              "Worker threads (0 = all cores); without the flag, each command's own default.");
 DEFINE_validator(threads, [](const char*, int32_t value) { return value >= 0; });
 DEFINE_int32(seed, 1, "Seed for every random choice.");
+DEFINE_bool(overwrite, false,
+            "Replace the outputs of an earlier run in --out (only files the tool wrote there; "
+            "every other file is kept).");
 DEFINE_string(topic_imu, "", "Override the rig's IMU topic.");
 DEFINE_string(topic_odom, "", "Override the rig's odometry (or TwistStamped) topic.");
 DEFINE_string(topic_image, "", "Override the rig's RGB image topic.");

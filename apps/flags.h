@@ -11,6 +11,7 @@ DECLARE_string(out);
 DECLARE_bool(json);
 DECLARE_int32(threads);
 DECLARE_int32(seed);
+DECLARE_bool(overwrite);
 DECLARE_string(topic_imu);
 DECLARE_string(topic_odom);
 DECLARE_string(topic_image);

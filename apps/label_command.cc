@@ -96,6 +96,8 @@ std::map<std::string, std::string> ManifestFlags() {
   std::vector<gflags::CommandLineFlagInfo> all;
   gflags::GetAllFlags(&all);
   for (const auto& f : all) {
+    // --overwrite changes no output byte: a replaced folder equals a clean run's.
+    if (f.name == "overwrite") continue;
     if (f.filename.find("label_command.cc") != std::string::npos ||
         f.filename.find("apps/flags.cc") != std::string::npos) {
       out[f.name] = f.current_value;
@@ -142,6 +144,7 @@ int RunLabel(const Args& args) {
     return Fail(cmd, named.message());
   }
   options.threads = ThreadsFlag(options.threads);
+  options.overwrite = FLAGS_overwrite;
   options.flags = ManifestFlags();
   options.command_line = "roughlabel label";
   for (const auto& [name, value] : options.flags) {

@@ -85,8 +85,7 @@ const roughlabel::pipeline::SimulationOptions kDefaults;
   X(string, truth_p2p_source, truth_p2p_source,                                                   \
     "simulate: true p2p roughness from the noise-free 'heightmap' (fast) or from each frame's "   \
     "noise-free 'depth' (SPEC §7 as label --p2p would; slow).")                                   \
-  X(double, start_time_s, start_time_s, "simulate: IMU-clock time of the session start (s).")     \
-  X(bool, overwrite, overwrite, "simulate: replace an existing DIR/session.bag.")
+  X(double, start_time_s, start_time_s, "simulate: IMU-clock time of the session start (s).")
 
 SIMULATE_FLAGS(ROUGHLABEL_DEFINE_FLAG)
 // Flags in other units than their fields: applied only when given, so that their printed
@@ -155,6 +154,7 @@ int RunSimulate(const Args& args) {
   options.out_dir = FLAGS_out;
   if (FlagGiven("seed")) options.sim.seed = static_cast<uint64_t>(FLAGS_seed);
   SIMULATE_FLAGS(ROUGHLABEL_SET_FIELD)
+  options.overwrite = FLAGS_overwrite;
   ApplyConvertedFlags(options);
   const auto summary = pipeline::SimulateSession(options);
   if (!summary.ok()) {

@@ -112,6 +112,23 @@ StatusOr<FrameRow> ParseRow(const std::vector<std::string>& f, const std::vector
 
 }  // namespace
 
+OutputLayout LabelDirLayout() {
+  OutputLayout layout;
+  for (const char* file : {kFramesCsv, kPathCsv, kMetricCsv, kManifestJson}) layout.File(file);
+  for (const char* plot : {kImuSignalPlot, kPathPlot}) {
+    layout.File(std::string(kPlotsDir) + "/" + plot);
+  }
+  layout.FrameFiles(kImagesDir, ".png")
+      .FrameFiles(kLabelsImuDir, ".png")
+      .FrameFiles(kLabelsImuValueDir, ".tiff")
+      .FrameFiles(kVelocityMaskDir, ".tiff")
+      .FrameFiles(kLabelsP2PDir, ".png")
+      .FrameFiles(kP2PDistanceDir, ".tiff")
+      .FrameFiles(kOverlaysDir, ".jpg")
+      .FrameFiles(kOverlaysDir, ".png");
+  return layout;
+}
+
 std::string FrameStem(int64_t index) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%06lld", static_cast<long long>(index));

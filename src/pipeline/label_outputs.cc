@@ -118,10 +118,12 @@ StatusOr<std::pair<std::string, std::string>> BagChecksum(const std::string& pat
   return std::make_pair(std::string("fnv1a64-sampled"), hex.str());
 }
 
-std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSummary& s) {
+std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSummary& s,
+                         const nlohmann::ordered_json& run_identity) {
   nlohmann::ordered_json j;
   j["tool"] = "roughlabel label";
   j["version"] = kVersion;
+  j["complete"] = true;
   j["command_line"] = o.command_line;
   nlohmann::ordered_json flags = nlohmann::ordered_json::object();
   for (const auto& [k, v] : o.flags) flags[k] = v;
@@ -194,6 +196,7 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
     counts["imu_gravity_angle_from_robot_up_deg"] = s.imu_gravity.angle_from_up_deg;
   }
   j["counts"] = counts;
+  j["run_identity"] = run_identity;
   return j.dump(2) + "\n";
 }
 

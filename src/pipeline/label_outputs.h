@@ -2,6 +2,7 @@
 // manifest.json (frames.csv is io/label_layout.h's). Internal to the label pipeline.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -22,9 +23,11 @@ cv::Mat SignalPlot(const Path& path, const std::vector<double>& a,
                    const std::vector<double>& metric, const std::vector<double>& speed,
                    const imu::ImuMetricOptions& metric_options, imu::ImuClasses classes);
 
-// manifest.json: version, command line, flags, rig and calibration, input size and
-// checksum, counts. Contains nothing that changes between identical runs (no times).
-std::string ManifestJson(const LabelOptions& options, const Rig& rig, const LabelSummary& summary);
+// manifest.json of a finished run: version, "complete": true, command line, flags, rig and
+// calibration, input size and checksum, counts, and the run's identity (label_out_folder.h).
+// Contains nothing that changes between identical runs (no times).
+std::string ManifestJson(const LabelOptions& options, const Rig& rig, const LabelSummary& summary,
+                         const nlohmann::ordered_json& run_identity);
 
 // FNV-1a 64 of the file; files over 1 GiB are hashed on their first, middle and last 64 MiB
 // plus their size (reported as "fnv1a64-sampled") so that a manifest does not cost a second

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "label_job_pool.h"
+#include "label_out_folder.h"
 #include "label_outputs.h"
 #include "label_p2p.h"
 #include "roughlabel/core/options_check.h"
@@ -189,7 +190,6 @@ Status ComputePath(const LabelOptions& o, Session* s, LabelSummary* summary) {
 
 Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
                   LabelSummary* summary) {
-  ROUGHLABEL_RETURN_IF_ERROR(LoadRig(o, &s->rig));
   ROUGHLABEL_RETURN_IF_ERROR(ReadSignals(o, bag, s, summary));
   return ComputePath(o, s, summary);
 }
@@ -319,6 +319,27 @@ Status CheckFrameSizes(const FrameSetup& f, const io::ImageFrame& frame,
   return Status::Ok();
 }
 
+// Decodes the first frame (and its depth with --p2p) and checks its size, so that a bag
+// without images or with wrong camera topics fails before anything is written.
+Status ProbeFirstFrame(const FrameSetup& f, const io::BagReader& bag) {
+  const RigTopics& t = f.s.rig.topics;
+  ROUGHLABEL_RETURN_IF_ERROR(
+      bag.RequireTopic(t.image, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
+  if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(bag.RequireTopic(t.depth, {"sensor_msgs/Image"}));
+  bool seen = false;
+  const Status read =
+      bag.ForEachFrame(t.image, f.p2p ? t.depth : "",
+                       [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
+                         ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(f, frame, depth));
+                         seen = true;
+                         return Status::Error("first frame checked");  // stops the reading
+                       });
+  if (seen) return Status::Ok();
+  if (!read.ok()) return read;
+  return Status::Error("image topic " + t.image + " in " + f.o.bag_path +
+                       " has no frames to label (check --topic_image)");
+}
+
 // The frame's row of frames.csv and its label (labeling::LabelFrame).
 labeling::FrameLabel DecideFrame(const FrameSetup& f, const io::ImageFrame& frame,
                                  io::FrameRow* row) {
@@ -378,7 +399,13 @@ Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files
     return Status::Ok();
   }
   if (files->Exists(io::kLabelsP2PDir, ".png") && files->Exists(io::kP2PDistanceDir, ".tiff")) {
-    job.row->p2p_pixels = -2;  // already done: count unknown without recomputing
+    // Done by an earlier (killed) run: its count, from its classes, as a clean run writes it.
+    const auto classes = io::ReadImage(files->Path(io::kLabelsP2PDir, ".png"));
+    if (!classes.ok()) {
+      return classes.status().WithContext("frame " + std::to_string(job.index) +
+                                          " of an earlier run (delete the file and rerun)");
+    }
+    job.row->p2p_pixels = cv::countNonZero(*classes != f.p2p_no_information);
     return Status::Ok();
   }
   const cv::Mat mask = job.labels->metric == job.labels->metric;  // not NaN -> 255
@@ -562,23 +589,31 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   LabelSummary summary;
   summary.out_dir = o.out_dir;
   const io::LabelLayout out(o.out_dir);
+  Session s;
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto bag, io::BagReader::Open(o.bag_path));
   summary.bag_bytes = bag->size_bytes();
-  Session s;
+  ROUGHLABEL_RETURN_IF_ERROR(LoadRig(o, &s.rig));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const OutFolderPlan folder, PlanOutFolder(o));
   ROUGHLABEL_RETURN_IF_ERROR(LoadInputs(o, *bag, &s, &summary));
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(out.dir()));
-  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
+  std::optional<FrameSetup> frames;
   if (!o.no_images) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(const FrameSetup frames, SetUpFrames(o, *bag, s, p2p, &summary));
-    ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(frames));
+    ROUGHLABEL_ASSIGN_OR_RETURN(FrameSetup setup, SetUpFrames(o, *bag, s, p2p, &summary));
+    ROUGHLABEL_RETURN_IF_ERROR(ProbeFirstFrame(setup, *bag));
+    frames.emplace(std::move(setup));
+  }
+  // Every input is checked: only now is the folder touched.
+  ROUGHLABEL_RETURN_IF_ERROR(PrepareOutFolder(o, folder));
+  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
+  if (frames) {
+    ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(*frames));
     ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
-                                LabelFrames(frames, *bag, &summary));
+                                LabelFrames(*frames, *bag, &summary));
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
     ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(frames, summary));
   }
-  ROUGHLABEL_RETURN_IF_ERROR(
-      io::WriteFileAtomic(out.Path(io::kManifestJson), ManifestJson(o, s.rig, summary)));
+  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(out.Path(io::kManifestJson),
+                                                 ManifestJson(o, s.rig, summary, folder.identity)));
   summary.seconds = SecondsSince(t0);
   return summary;
 }

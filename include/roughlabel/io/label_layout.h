@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/io/output_dir.h"
 
 namespace roughlabel::io {
 
@@ -33,6 +34,10 @@ inline constexpr char kMetricCsv[] = "metric.csv";
 inline constexpr char kManifestJson[] = "manifest.json";
 inline constexpr char kImuSignalPlot[] = "imu_signal.png";  // in plots/
 inline constexpr char kPathPlot[] = "path.png";             // in plots/
+
+// Every file `roughlabel label` writes in its folder (the lists above; overlays .jpg and
+// .png): what `--overwrite` may remove and what counts as the tool's own in a reused folder.
+OutputLayout LabelDirLayout();
 
 // "000042" for frame 42 (at least six digits).
 std::string FrameStem(int64_t index);
@@ -66,8 +71,7 @@ struct FrameRow {
   double mean_speed_mps = std::numeric_limits<double>::quiet_NaN();  // NaN: none
   int64_t labeled_pixels = 0;
   std::string reason;       // empty when labeled
-  int64_t p2p_pixels = -1;  // with --p2p: pixels with a point-to-plane value (-1: none,
-                            // -2: from a rerun, not recomputed)
+  int64_t p2p_pixels = -1;  // with --p2p: pixels with a point-to-plane value (-1: none)
   std::string p2p_note;
 };
 

@@ -79,6 +79,10 @@ struct LabelOptions {
   bool write_plots = true;             // plots/imu_signal.png, plots/path.png
   int max_frames = 0;                  // stop after this many frames (0 = all)
   bool progress = true;                // frames done, frames/s, ETA on stderr every ~2 s
+  // An out_dir holding another run's outputs (other bag, rig, calibration, trajectory or
+  // settings) is refused unless this is set; then the tool's own files there are removed
+  // first (never any other file). The same run's outputs are resumed either way.
+  bool overwrite = false;
 
   // Point-to-plane labels on the IMU mask (SPEC §7).
   bool p2p = false;

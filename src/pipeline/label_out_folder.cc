@@ -1,0 +1,234 @@
+#include "label_out_folder.h"
+
+#include <set>
+#include <vector>
+
+#include "roughlabel/core/version.h"
+#include "roughlabel/io/files.h"
+#include "roughlabel/io/fingerprint.h"
+#include "roughlabel/io/label_layout.h"
+#include "roughlabel/io/output_dir.h"
+
+namespace roughlabel::pipeline {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr char kTool[] = "roughlabel label";
+// Flags that never change an output byte, and the input paths (compared by content instead).
+const std::set<std::string> kFlagsNotInIdentity = {
+    "threads", "progress",    "overwrite",  "bag",  "rig",
+    "out",     "calibration", "trajectory", "json", "seed"};
+
+Json FileIdentity(const std::string& path) {
+  if (path.empty()) return nullptr;
+  Json j;
+  j["path"] = path;
+  const auto sum = io::FileChecksum(path);
+  j["fnv1a64"] = sum.ok() ? *sum : "unreadable";
+  return j;
+}
+
+// Every LabelOptions field that can change an output (library callers have no flags).
+Json Settings(const LabelOptions& o) {
+  Json s;
+  s["imu_filter"] = imu::ImuFilterName(o.metric.filter);
+  s["imu_window_samples"] = o.metric.window_samples;
+  s["imu_gaussian_sigma_samples"] = o.metric.gaussian_sigma_samples;
+  s["imu_classes"] = imu::ImuClassesName(o.classes);
+  s["yaw_rate_source"] = YawRateSourceName(o.yaw_rate_source);
+  s["sync"] = trajectory::SyncModeName(o.sync.mode);
+  s["sync_max_gap_s"] = o.sync.max_gap_s;
+  s["sync_camera_rate_hz"] = o.sync.camera_rate_hz;
+  s["sync_imu_rate_hz"] = o.sync.imu_rate_hz;
+  s["time_offset_override_s"] =
+      o.time_offset_override_s ? Json(*o.time_offset_override_s) : Json(nullptr);
+  s["path_clip"] = labeling::PathClipName(o.projection.clip);
+  s["max_lookahead_s"] = o.projection.max_lookahead_s;
+  s["start_width_px"] = o.labeler.start_width_px;
+  s["shrink_px_per_point"] = o.labeler.shrink_px_per_point;
+  s["max_label_rows"] = o.labeler.max_label_rows;
+  s["fill_gaps"] = o.labeler.fill_gaps;
+  s["min_speed_mps"] = o.min_speed_mps;
+  s["topics_override"] = {o.topics_override.imu, o.topics_override.odom, o.topics_override.image,
+                          o.topics_override.depth, o.topics_override.camera_info};
+  s["no_images"] = o.no_images;
+  s["overlays"] = o.write_overlays;
+  s["overlay_format"] = o.overlay_format;
+  s["plots"] = o.write_plots;
+  s["max_frames"] = o.max_frames;
+  s["p2p"] = o.p2p;
+  s["p2p_radius_m"] = o.p2p_radius_m;
+  s["p2p_mode"] = o.p2p_mode;
+  s["p2p_include_query"] = o.p2p_include_query;
+  s["p2p_neighbors"] = P2PNeighborsName(o.p2p_neighbors);
+  return s;
+}
+
+std::string Shown(const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+std::string BagText(const Json& bag) {
+  if (!bag.is_object()) return "an unknown bag";
+  return Shown(bag.value("path", Json("?"))) + " (" + Shown(bag.value("size_bytes", Json("?"))) +
+         " bytes, fingerprint " + Shown(bag.value("fingerprint", Json("?"))) + ")";
+}
+
+std::string FileText(const Json& f, const char* what) {
+  if (!f.is_object()) return std::string("no ") + what;
+  return std::string(what) + " " + Shown(f.value("path", Json("?"))) + " (fnv1a64 " +
+         Shown(f.value("fnv1a64", Json("?"))) + ")";
+}
+
+// What differs between the folder's identity and this run's, for people; empty if nothing.
+std::vector<std::string> Differences(const Json& was, const Json& now) {
+  std::vector<std::string> out;
+  const Json& wb = was.contains("bag") ? was["bag"] : Json();
+  const Json& nb = now["bag"];
+  if (!wb.is_object() || wb.value("size_bytes", Json()) != nb["size_bytes"] ||
+      wb.value("fingerprint", Json()) != nb["fingerprint"]) {
+    out.push_back("was made from bag " + BagText(wb) + ", this run reads bag " + BagText(nb));
+  }
+  for (const char* key : {"rig", "calibration", "trajectory"}) {
+    const Json w = was.value(key, Json());
+    const Json& n = now[key];
+    const Json wsum = w.is_object() ? w.value("fnv1a64", Json()) : Json();
+    const Json nsum = n.is_object() ? n.value("fnv1a64", Json()) : Json();
+    if (wsum != nsum) {
+      out.push_back("was made with " + FileText(w, key) + ", this run has " + FileText(n, key));
+    }
+  }
+  const size_t before_flags = out.size();
+  for (const char* group : {"flags", "settings"}) {
+    // The flags name what differs for people; the settings only when no flag differs
+    // (library callers, or a setting without a flag).
+    if (std::string(group) == "settings" && out.size() > before_flags) break;
+    const Json w = was.value(group, Json::object());
+    const Json& n = now[group];
+    std::set<std::string> keys;
+    for (const auto& [k, v] : w.items()) keys.insert(k);
+    for (const auto& [k, v] : n.items()) keys.insert(k);
+    const std::string dash = std::string(group) == "flags" ? "--" : "";
+    for (const std::string& k : keys) {
+      const Json wv = w.value(k, Json("(none)"));
+      const Json nv = n.value(k, Json("(none)"));
+      if (wv == nv) continue;
+      out.push_back("was made with " + dash + k + "=" + Shown(wv) + ", this run has " + dash + k +
+                    "=" + Shown(nv));
+    }
+  }
+  return out;
+}
+
+std::string Joined(const std::vector<std::string>& parts, size_t most) {
+  std::string s;
+  for (size_t i = 0; i < parts.size() && i < most; ++i) s += (i ? "; " : "") + parts[i];
+  if (parts.size() > most) s += "; and " + std::to_string(parts.size() - most) + " more";
+  return s;
+}
+
+std::string Listed(const std::vector<std::string>& files) {
+  std::string s;
+  for (size_t i = 0; i < files.size() && i < 3; ++i) s += (i ? ", " : "") + files[i];
+  if (files.size() > 3) s += ", ... (" + std::to_string(files.size()) + " files)";
+  return s;
+}
+
+// The folder's manifest.json when it is a roughlabel label manifest; null otherwise.
+Json ReadOwnManifest(const std::string& dir) {
+  const auto text = io::ReadFile(io::LabelLayout(dir).Path(io::kManifestJson));
+  if (!text.ok()) return nullptr;
+  const Json j = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || j.value("tool", Json()) != kTool) return nullptr;
+  return j;
+}
+
+}  // namespace
+
+StatusOr<Json> LabelRunIdentity(const LabelOptions& o) {
+  Json id;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::FileFingerprint bag, io::FingerprintFile(o.bag_path));
+  id["bag"] = {
+      {"path", o.bag_path}, {"size_bytes", bag.size_bytes}, {"fingerprint", bag.sampled_fnv1a64}};
+  id["rig"] = FileIdentity(o.rig_path);
+  id["calibration"] = FileIdentity(o.calibration_path);
+  id["trajectory"] = FileIdentity(o.trajectory_path);
+  id["settings"] = Settings(o);
+  Json flags = Json::object();
+  for (const auto& [k, v] : o.flags) {
+    if (kFlagsNotInIdentity.count(k) == 0) flags[k] = v;
+  }
+  id["flags"] = flags;
+  return id;
+}
+
+StatusOr<OutFolderPlan> PlanOutFolder(const LabelOptions& o) {
+  OutFolderPlan plan;
+  ROUGHLABEL_ASSIGN_OR_RETURN(plan.identity, LabelRunIdentity(o));
+  const io::OutputLayout layout = io::LabelDirLayout();
+  ROUGHLABEL_RETURN_IF_ERROR(
+      io::CheckOutputDirIsNotInput({"`out_dir`", o.out_dir}, layout,
+                                   {{"`bag_path`", o.bag_path},
+                                    {"`rig_path`", o.rig_path},
+                                    {"`calibration_path`", o.calibration_path},
+                                    {"`trajectory_path`", o.trajectory_path}}));
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableDirectory(o.out_dir, "`out_dir`"));
+  const std::string where = "`out_dir` " + o.out_dir;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::OutputDirScan scan, io::ScanOutputDir(o.out_dir, layout));
+  if (scan.empty()) return plan;  // kStart
+  const Json manifest = ReadOwnManifest(o.out_dir);
+  if (manifest.is_null()) {
+    if (!scan.foreign.empty()) {
+      return Status::Error(where + " is not empty and is not a `roughlabel label` folder (no " +
+                           "roughlabel manifest.json; it holds " + Listed(scan.foreign) +
+                           "); choose a new or empty folder");
+    }
+    if (!o.overwrite) {
+      return Status::Error(where + " holds label outputs (" + Listed(scan.owned) +
+                           ") but no manifest.json, so what made them is unknown; pass "
+                           "--overwrite to replace them or choose another folder");
+    }
+    plan.action = OutFolderAction::kOverwrite;
+    return plan;
+  }
+  std::vector<std::string> differences;
+  if (!manifest.contains("run_identity")) {
+    differences.push_back("was made by roughlabel " + Shown(manifest.value("version", Json("?"))) +
+                          ", which did not record what its outputs were made from");
+  } else {
+    differences = Differences(manifest["run_identity"], plan.identity);
+  }
+  if (differences.empty()) {
+    plan.action = OutFolderAction::kResume;
+    return plan;
+  }
+  if (!o.overwrite) {
+    return Status::Error(where + " " + Joined(differences, 3) +
+                         "; use another --out, or --overwrite to replace its outputs");
+  }
+  plan.action = OutFolderAction::kOverwrite;
+  return plan;
+}
+
+std::string IncompleteManifestJson(const Json& identity) {
+  Json j;
+  j["tool"] = kTool;
+  j["version"] = kVersion;
+  j["complete"] = false;
+  j["run_identity"] = identity;
+  return j.dump(2) + "\n";
+}
+
+Status PrepareOutFolder(const LabelOptions& o, const OutFolderPlan& plan) {
+  const io::OutputLayout layout = io::LabelDirLayout();
+  if (plan.action == OutFolderAction::kOverwrite) {
+    ROUGHLABEL_RETURN_IF_ERROR(io::RemoveOwnedOutputs(o.out_dir, layout));
+  }
+  if (plan.action == OutFolderAction::kResume) {
+    ROUGHLABEL_RETURN_IF_ERROR(io::RemoveStaleTemporaries(o.out_dir, layout).status());
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir));
+  return io::WriteFileAtomic(io::LabelLayout(o.out_dir).Path(io::kManifestJson),
+                             IncompleteManifestJson(plan.identity));
+}
+
+}  // namespace roughlabel::pipeline
