@@ -156,7 +156,10 @@ TEST(StreamsE2E, CameraAnHourOffTheImuIsRefusedWithBothRanges) {
   EXPECT_TRUE(Has(run.stderr_text, "labeled only 0 of 25 frames (25 no_imu)")) << run.stderr_text;
   EXPECT_TRUE(Has(run.stderr_text, "the camera stamps 3700.001..3704.801 s")) << run.stderr_text;
   EXPECT_TRUE(Has(run.stderr_text, "IMU stamps 100..105.995 s")) << run.stderr_text;
-  EXPECT_FALSE(io::FileExists(s.out + "/manifest.json"));
+  // Refused after the frames: the run is not marked finished ("complete": false), frames.csv
+  // stays for the reasons.
+  EXPECT_EQ(io::ReadFile(s.out + "/manifest.json").value().find("\"complete\": true"),
+            std::string::npos);
 }
 
 TEST(StreamsE2E, ASyncSettingThatLabelsNothingFails) {
@@ -175,8 +178,7 @@ TEST(StreamsE2E, UpsideDownImuIsRefusedWithTheFix) {
   const auto run = Label(s);
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(Has(run.stderr_text, "along robot -z")) << run.stderr_text;
-  EXPECT_TRUE(Has(run.stderr_text, "180 deg rotation about the robot's x axis"))
-      << run.stderr_text;
+  EXPECT_TRUE(Has(run.stderr_text, "180 deg rotation about the robot's x axis")) << run.stderr_text;
   // With the rotation in the rig (Rx(180): y -> -y, z -> -z) it labels.
   ASSERT_TRUE(io::WriteFileAtomic(s.rig, RigYaml("1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0")).ok());
   const auto fixed = Label(s);

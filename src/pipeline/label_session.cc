@@ -532,6 +532,24 @@ Status CheckLabeledFraction(const FrameSetup& f, const LabelSummary& summary) {
   return Status::Error(m);
 }
 
+// Everything after PrepareOutFolder: signals, frames, frames.csv, the finished manifest.
+Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Session& s,
+                    const std::optional<FrameSetup>& frames, const io::BagReader& bag,
+                    LabelSummary* summary) {
+  const io::LabelLayout out(o.out_dir);
+  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
+  if (frames) {
+    ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(*frames));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
+                                LabelFrames(*frames, bag, summary));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(*frames, *summary));
+  }
+  return io::WriteFileAtomic(out.Path(io::kManifestJson),
+                             ManifestJson(o, s.rig, *summary, folder.identity));
+}
+
 }  // namespace
 
 Status LabelOptions::Check() const {
@@ -588,7 +606,6 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
 
   LabelSummary summary;
   summary.out_dir = o.out_dir;
-  const io::LabelLayout out(o.out_dir);
   Session s;
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto bag, io::BagReader::Open(o.bag_path));
   summary.bag_bytes = bag->size_bytes();
@@ -603,17 +620,8 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   }
   // Every input is checked: only now is the folder touched.
   ROUGHLABEL_RETURN_IF_ERROR(PrepareOutFolder(o, folder));
-  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
-  if (frames) {
-    ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(*frames));
-    ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
-                                LabelFrames(*frames, *bag, &summary));
-    ROUGHLABEL_RETURN_IF_ERROR(
-        io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
-    ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(frames, summary));
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(out.Path(io::kManifestJson),
-                                                 ManifestJson(o, s.rig, summary, folder.identity)));
+  // A failure from here on leaves the incomplete manifest: the next run resumes.
+  ROUGHLABEL_RETURN_IF_ERROR(WriteOutputs(o, folder, s, frames, *bag, &summary));
   summary.seconds = SecondsSince(t0);
   return summary;
 }
