@@ -21,7 +21,10 @@ struct Command {
 const std::map<std::string, Command>& Commands() {
   using namespace roughlabel::apps;
   static const std::map<std::string, Command> commands = {
-      {"inspect", {RunInspect, "inspect BAG [--json]: topics, counts, rates, stamp problems"}},
+      {"inspect",
+       {RunInspect,
+        "inspect BAG [--rig R] [--json]: topics, counts, rates, stamp problems; "
+        "with --rig the IMU's gravity direction in the robot frame"}},
       {"label", {RunLabel, "label --bag B --rig R --out DIR: roughness labels for every frame"}},
       {"roughness", {RunRoughness, "roughness --input F --output G: point-to-plane roughness"}},
       {"simulate", {RunSimulate, "simulate --out DIR: a synthetic session with ground truth"}},

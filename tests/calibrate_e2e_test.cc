@@ -130,6 +130,42 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
                          truth->cam_from_robot.inverse().translation().z();
   EXPECT_TRUE(yaml->find("camera_z_m: prior") != std::string::npos || std::abs(z_error) < 0.02)
       << "camera z error " << z_error << " m reported as data-determined";
+  EXPECT_NE(yaml->find("verdict: \"usable\""), std::string::npos);
+  EXPECT_EQ(j["verdict"], "usable");
+
+  // Issue 15: a solve stopped before convergence exits 1 with the reason; the report says
+  // why, and there is no C.yaml (or trajectory) that `label` could take.
+  const auto stopped =
+      RunRoughlabel("calibrate --bag " + dir + "/sim/session.bag --rig " + dir +
+                    "/sim/rig_nominal.yaml --out " + dir + "/cal0/C.yaml --calib_max_iterations 0");
+  EXPECT_EQ(stopped.exit_code, 1);
+  EXPECT_NE(stopped.stderr_text.find("did not converge (NO_CONVERGENCE"), std::string::npos)
+      << stopped.stderr_text;
+  EXPECT_FALSE(io::FileExists(dir + "/cal0/C.yaml"));
+  EXPECT_FALSE(io::FileExists(dir + "/cal0/trajectory.csv"));
+  const auto failed_report = io::ReadFile(dir + "/cal0/calibration_report.txt");
+  ASSERT_TRUE(failed_report.ok());
+  EXPECT_NE(failed_report->find("verdict        failed: the solve did not converge"),
+            std::string::npos);
+
+  // A rig whose imu_from_robot turns the IMU upside down (Rx(180 deg)) is refused before any
+  // work, with the rotation that fixes it.
+  auto rig_text = io::ReadFile(dir + "/sim/rig_nominal.yaml");
+  ASSERT_TRUE(rig_text.ok());
+  const size_t at = rig_text->find("imu_from_robot:");
+  ASSERT_NE(at, std::string::npos);
+  const size_t end = rig_text->find(']', at) + 1;  // the 16 numbers span several lines
+  rig_text->replace(at, end - at,
+                    "imu_from_robot: [1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1]");
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/rig_upside_down.yaml", *rig_text).ok());
+  const auto upside_down =
+      RunRoughlabel("calibrate --bag " + dir + "/sim/session.bag --rig " + dir +
+                    "/rig_upside_down.yaml --out " + dir + "/cal1/C.yaml");
+  EXPECT_EQ(upside_down.exit_code, 1);
+  EXPECT_NE(upside_down.stderr_text.find("180 deg rotation about the robot's x axis"),
+            std::string::npos)
+      << upside_down.stderr_text;
+  EXPECT_FALSE(io::FileExists(dir + "/cal1/C.yaml"));
 }
 
 TEST(Calibrate, RefusesATooShortSessionWithAReason) {

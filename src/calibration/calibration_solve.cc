@@ -141,6 +141,7 @@ Status CalibrationGraph::Finish() {
   result_.termination = ceres::TerminationTypeToString(summary_.termination_type) +
                         std::string(": ") + summary_.message;
   result_.brief_report = summary_.BriefReport();
+  result_.converged = summary_.termination_type == ceres::CONVERGENCE;
   if (summary_.termination_type == ceres::FAILURE || !summary_.IsSolutionUsable()) {
     return Status::Error("the calibration solve failed (" + result_.termination +
                          "): check the rig's initial extrinsics and the session's data");

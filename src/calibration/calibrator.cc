@@ -153,6 +153,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
     // Keep the first pass's answer rather than none, and say so.
     CalibrationResult kept = *first;
     kept.termination += " (the re-anchored second pass failed: " + out.status().message() + ")";
+    kept.converged = false;
     return kept;
   }
   out->reanchored = true;

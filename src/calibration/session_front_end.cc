@@ -53,6 +53,12 @@ Status CheckSensorStreams(const SessionInputs& in) {
 StatusOr<SessionFrontEnd> SessionFrontEnd::Create(SessionInputs in, const FrontEndOptions& o) {
   ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   ROUGHLABEL_RETURN_IF_ERROR(CheckSensorStreams(in));
+  if (!std::isfinite(in.rig.time_offset_s) || !in.rig.cam_from_robot.matrix().allFinite() ||
+      !in.rig.imu_from_robot.matrix().allFinite()) {
+    return Status::Error(
+        "the nominal rig's time_offset_s, cam_from_robot or imu_from_robot is "
+        "NaN or infinite; calibration starts from them: set finite values");
+  }
   const std::vector<ImuSample>& imu = in.imu;
   const std::vector<SpeedSample>& speed = in.speed;
   const double duration =
@@ -169,9 +175,16 @@ StatusOr<CalibrationProblem> SessionFrontEnd::BuildProblem() {
   keyframes_ = SelectKeyframes(stamps, dr_, offset0_s, options_.keyframes);
   summary_.keyframes = static_cast<int>(keyframes_.size());
   if (summary_.keyframes < options_.min_keyframes) {
+    // A keyframe is taken at least every max_interval_s: few keyframes means few images or
+    // images over a short time.
+    const double span = stamps.back() - stamps.front();
     return Status::Error("only " + std::to_string(summary_.keyframes) + " keyframes (need " +
-                         std::to_string(options_.min_keyframes) +
-                         "): the session is too short or the vehicle hardly moves");
+                         std::to_string(options_.min_keyframes) + ") from " +
+                         std::to_string(stamps.size()) + " images on " + in_.rig.topics.image +
+                         " spanning " + Num(span, 4) +
+                         " s: calibration needs images over at least " +
+                         Num(options_.min_keyframes * options_.keyframes.max_interval_s, 4) +
+                         " s of driving (check frame_step / max_frames and the image topic)");
   }
   CalibrationProblem problem;
   problem.camera = in_.camera;

@@ -54,6 +54,33 @@ void BestOffset(const std::vector<ImageYawIncrement>& samples, const DeadReckoni
   }
 }
 
+// Why too few image pairs were usable, by the cause that removed most of them.
+std::string TooFewPairsMessage(const std::vector<ImageYawIncrement>& image_yaw,
+                               const DeadReckoningTable& dr, const TimeOffsetSearchOptions& o,
+                               int used, int not_increasing, int too_fast, int outside) {
+  std::ostringstream m;
+  m << "time-offset search: only " << used << " of " << image_yaw.size()
+    << " image pairs with a rotation estimate are usable (need " << o.min_samples << "; " << outside
+    << " outside the IMU data, " << too_fast << " turning faster than " << o.max_yaw_rate_radps
+    << " rad/s, " << not_increasing << " with stamps not increasing): ";
+  const int lost = static_cast<int>(image_yaw.size()) - used;
+  if (static_cast<int>(image_yaw.size()) < o.min_samples) {
+    m << "too few consecutive images could be related by their tracked features; check that "
+         "the images have texture and are in focus, and the image topic";
+  } else if (outside > 0 && outside * 2 >= lost) {
+    m << "the camera stamps " << image_yaw.front().t0_s << ".." << image_yaw.back().t1_s
+      << " s do not overlap the IMU's " << dr.start_s() << ".." << dr.end_s()
+      << " s (both relative to the first IMU stamp, search range " << o.min_offset_s << ".."
+      << o.max_offset_s << " s); are the camera and the IMU on the same clock?";
+  } else if (too_fast * 2 >= lost) {
+    m << "the rotations measured from the images are implausibly fast; check the camera "
+         "intrinsics (CameraInfo or the rig's camera) and the depth topic";
+  } else {
+    m << "the image stamps do not increase; check the image topic's header stamps";
+  }
+  return m.str();
+}
+
 }  // namespace
 
 Status TimeOffsetSearchOptions::Check() const {
@@ -80,22 +107,30 @@ StatusOr<TimeOffsetSearchResult> CoarseTimeOffsetSearch(
   // Only intervals inside the IMU data for every candidate offset.
   std::vector<ImageYawIncrement> used;
   std::vector<double> rate;
+  int not_increasing = 0, too_fast = 0, outside = 0;
   for (const ImageYawIncrement& s : image_yaw) {
-    if (!(s.t1_s > s.t0_s)) continue;
-    if (std::abs(s.dyaw_rad) > options.max_yaw_rate_radps * (s.t1_s - s.t0_s)) continue;
-    if (s.t0_s + options.min_offset_s < dr.start_s() || s.t1_s + options.max_offset_s > dr.end_s())
+    if (!(s.t1_s > s.t0_s)) {
+      ++not_increasing;
       continue;
+    }
+    if (!std::isfinite(s.dyaw_rad) ||
+        std::abs(s.dyaw_rad) > options.max_yaw_rate_radps * (s.t1_s - s.t0_s)) {
+      ++too_fast;
+      continue;
+    }
+    if (s.t0_s + options.min_offset_s < dr.start_s() ||
+        s.t1_s + options.max_offset_s > dr.end_s()) {
+      ++outside;
+      continue;
+    }
     used.push_back(s);
     rate.push_back(s.dyaw_rad / (s.t1_s - s.t0_s));
   }
   TimeOffsetSearchResult r;
   r.num_samples = static_cast<int>(used.size());
   if (r.num_samples < options.min_samples) {
-    std::ostringstream m;
-    m << "time-offset search: only " << r.num_samples << " image pairs with a rotation estimate "
-      << "overlap the IMU data (need " << options.min_samples
-      << "): the session is too short or the images have too few tracked features";
-    return Status::Error(m.str());
+    return Status::Error(TooFewPairsMessage(image_yaw, dr, options, r.num_samples, not_increasing,
+                                            too_fast, outside));
   }
   double mean = 0, var = 0;
   for (double x : rate) mean += x;

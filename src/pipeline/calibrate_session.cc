@@ -10,6 +10,7 @@
 #include "roughlabel/calibration/session_front_end.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/bag_reader.h"
+#include "roughlabel/io/calibration_verdict.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/io/session_inputs.h"
@@ -74,6 +75,23 @@ std::string ImageYawCsv(const std::vector<calibration::ImageYawIncrement>& yaw,
   return csv.str();
 }
 
+// Drops the non-finite samples (counted in the report) and refuses broken streams, stamp
+// jumps and an IMU whose gravity the rig does not put on robot +z, as `label` does.
+Status CheckStreams(const CalibrateSessionOptions& o, const Rig& rig,
+                    calibration::SessionInputs* in, CalibrateSessionSummary* s) {
+  s->imu_health = trajectory::DropNonFiniteImu(&in->imu);
+  s->odom_health = trajectory::DropNonFiniteSpeed(&in->speed);
+  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
+      s->imu_health, "IMU topic " + rig.topics.imu + " in " + o.bag_path, true, o.streams));
+  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
+      s->odom_health, "odometry topic " + rig.topics.odom + " in " + o.bag_path, true, o.streams));
+  s->imu_gravity = imu::MeasureGravityDirection(in->imu, rig.imu_from_robot.linear().transpose());
+  return imu::CheckImuMounting(
+      s->imu_gravity,
+      "IMU topic " + rig.topics.imu + " in " + o.bag_path + " with rig " + o.rig_path,
+      o.imu_mounting);
+}
+
 // Reads the sensors, feeds every image to the front end and builds the problem (stamps
 // relative to *t_base_s). The front end, with its tracked frames, is gone before the solve.
 StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOptions& o,
@@ -84,6 +102,7 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
   calibration::SessionInputs in;
   ROUGHLABEL_ASSIGN_OR_RETURN(in.imu, bag.ReadImu(rig.topics.imu));
   ROUGHLABEL_ASSIGN_OR_RETURN(in.speed, bag.ReadSpeed(rig.topics.odom));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckStreams(o, rig, &in, s));
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(rig.topics.camera_info));
   in.rig = rig;
   if (const Status st = calibration::CheckSensorStreams(in); !st.ok()) return in_bag(st);
@@ -130,10 +149,18 @@ Status WriteOutputs(const std::vector<calibration::MotionSample>& motion, double
       motion_abs, s->result.keyframe_poses, s->result.speed_scale, s->result.gyro_bias_radps);
   s->trajectory_samples = static_cast<int>(trajectory.size());
   s->total_time_s = Since(t_start);
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(s->trajectory_path, trajectory));
+  const bool usable = s->verdict == io::kCalibrationUsable;
+  if (usable) ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(s->trajectory_path, trajectory));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s->report_txt_path, FormatCalibrationReport(*s)));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s->report_json_path, CalibrationReportJson(*s)));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s->keyframes_path, KeyframeStatesCsv(s->result)));
+  if (!usable) {
+    return Status::Error(
+        "the calibration of " + s->bag_path + " is not usable (" + s->verdict + "); " +
+        s->out_path + " was not written" +
+        (io::FileExists(s->out_path) ? " (the one there is an earlier run's)" : "") +
+        ", the report is " + s->report_txt_path);
+  }
   ROUGHLABEL_RETURN_IF_ERROR(io::SaveRig(s->calibrated_rig, s->out_path, CalibrationExtraYaml(*s)));
   return Status::Ok();
 }
@@ -145,6 +172,9 @@ Status CalibrateSessionOptions::Check() const {
   if (rig_path.empty()) return Status::Error("`rig_path` is required (the nominal rig YAML)");
   if (out_path.empty()) return Status::Error("`out_path` is required (the calibration YAML)");
   ROUGHLABEL_RETURN_IF_ERROR(InField("front_end", front_end.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("streams", streams.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mounting", imu_mounting.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("verdict", verdict.Check()));
   return InField("solver", solver.Check());
 }
 
@@ -166,6 +196,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   s.calibrated_rig = rig;
   s.calibrated_rig.cam_from_robot = s.result.cam_from_robot;
   s.calibrated_rig.time_offset_s = s.result.time_offset_s;
+  s.verdict = CalibrationVerdict(s, o.verdict);
   ROUGHLABEL_RETURN_IF_ERROR(WriteOutputs(problem.motion, t_base_s, t_start, &s));
   return s;
 }

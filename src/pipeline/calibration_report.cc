@@ -1,9 +1,12 @@
 #include "roughlabel/pipeline/calibration_report.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "roughlabel/core/options_check.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -14,11 +17,72 @@ std::string Num(double x, int precision = 9) {
   return s.str();
 }
 
+// Inside a double-quoted YAML scalar: no quote or backslash.
+std::string YamlQuoted(std::string text) {
+  for (char& c : text) {
+    if (c == '"') c = '\'';
+    if (c == '\\') c = '/';
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string ParameterVerdict(const calibration::ParameterEstimate& p) {
   if (!std::isfinite(p.posterior_sigma)) return "unknown";
   return p.data_determined ? "data" : "prior";
+}
+
+Status CalibrationVerdictOptions::Check() const {
+  return AllPositive({{"max_rotation_prior_sigmas", max_rotation_prior_sigmas},
+                      {"max_translation_prior_sigmas", max_translation_prior_sigmas},
+                      {"max_reprojection_rms_px", max_reprojection_rms_px}});
+}
+
+std::string CalibrationVerdict(const CalibrateSessionSummary& s,
+                               const CalibrationVerdictOptions& o) {
+  const calibration::CalibrationResult& r = s.result;
+  const std::string again =
+      "; see the report, fix the cause (rig's initial extrinsics, --calib_max_iterations, the "
+      "session) and run calibrate again";
+  if (!r.converged) {
+    return "failed: the solve did not converge (" + r.termination + ")" + again;
+  }
+  if (!std::isfinite(r.time_offset_s) || !r.cam_from_robot.matrix().allFinite() ||
+      !std::isfinite(r.speed_scale) || !std::isfinite(r.gyro_bias_radps)) {
+    return "failed: a solved value is not finite" + again;
+  }
+  if (!r.covariance_ok) {
+    return "failed: no standard deviations (" + r.covariance_message + ")" + again;
+  }
+  for (const auto& p : r.parameters) {
+    if (!std::isfinite(p.posterior_sigma) || !std::isfinite(p.value)) {
+      return "failed: the standard deviation of " + p.name + " is not finite" + again;
+    }
+  }
+  const Eigen::Isometry3d delta = s.initial_rig.cam_from_robot * r.cam_from_robot.inverse();
+  const double rotation_rad = Eigen::AngleAxisd(delta.rotation()).angle();
+  const double rotation_limit = o.max_rotation_prior_sigmas * s.initial_rig.sigmas.rotation_rad;
+  if (rotation_rad > rotation_limit) {
+    return "failed: the camera rotation moved " + Num(rotation_rad * 180.0 / M_PI, 4) +
+           " deg from the nominal rig, more than " + Num(o.max_rotation_prior_sigmas, 3) +
+           " prior sigmas (" + Num(rotation_limit * 180.0 / M_PI, 4) + " deg)" + again;
+  }
+  const Eigen::Vector3d p0 = s.initial_rig.cam_from_robot.inverse().translation();
+  const Eigen::Vector3d p1 = r.cam_from_robot.inverse().translation();
+  const double moved_m = (p1 - p0).norm();
+  const double move_limit = o.max_translation_prior_sigmas * s.initial_rig.sigmas.translation_m;
+  if (moved_m > move_limit) {
+    return "failed: the camera position moved " + Num(moved_m, 4) +
+           " m from the nominal rig, more than " + Num(o.max_translation_prior_sigmas, 3) +
+           " prior sigmas (" + Num(move_limit, 4) + " m)" + again;
+  }
+  if (!(r.final_reprojection_rms_px <= o.max_reprojection_rms_px)) {
+    return "failed: the reprojection RMS after the solve is " +
+           Num(r.final_reprojection_rms_px, 4) + " px (more than " +
+           Num(o.max_reprojection_rms_px, 3) + " px)" + again;
+  }
+  return "usable";
 }
 
 std::string KeyframeStatesCsv(const calibration::CalibrationResult& r) {
@@ -53,6 +117,7 @@ std::string CalibrationExtraYaml(const CalibrateSessionSummary& s) {
     y << "  " << p.name << ": " << ParameterVerdict(p) << "\n";
   }
   y << "calibration:\n"
+    << "  verdict: \"" << YamlQuoted(s.verdict) << "\"\n"
     << "  bag: \"" << s.bag_path << "\"\n"
     << "  nominal_rig: \"" << s.rig_path << "\"\n"
     << "  trajectory: \"" << s.trajectory_path << "\"\n"
@@ -73,6 +138,12 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
   std::ostringstream t;
   t << std::setprecision(6);
   t << "roughlabel calibrate: " << s.bag_path << "\n"
+    << "  verdict        " << s.verdict << "\n"
+    << "  sensor streams IMU " << s.imu_health.samples_read << " samples ("
+    << s.imu_health.non_finite_dropped << " non-finite dropped, largest gap "
+    << s.imu_health.largest_gap_s << " s), odometry " << s.odom_health.samples_read << " ("
+    << s.odom_health.non_finite_dropped << " dropped, largest gap " << s.odom_health.largest_gap_s
+    << " s); gravity " << s.imu_gravity.angle_from_up_deg << " deg from robot +z\n"
     << "  session        " << f.duration_s << " s, " << f.frames << " images ("
     << f.frames_with_depth << " with depth), " << f.keyframes << " keyframes\n"
     << "  front end      " << f.tracks << " tracks started, " << f.tracks_used
@@ -136,7 +207,14 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   const calibration::FrontEndSummary& f = s.front_end;
   const calibration::FeatureTrackerStats& ft = f.tracker;
   nlohmann::json j;
+  j["verdict"] = s.verdict;
   j["bag"] = s.bag_path;
+  j["non_finite_dropped"] = {{"imu", s.imu_health.non_finite_dropped},
+                             {"odom", s.odom_health.non_finite_dropped}};
+  j["largest_gap_s"] = {{"imu", s.imu_health.largest_gap_s}, {"odom", s.odom_health.largest_gap_s}};
+  j["imu_gravity_angle_from_robot_up_deg"] = std::isfinite(s.imu_gravity.angle_from_up_deg)
+                                                 ? nlohmann::json(s.imu_gravity.angle_from_up_deg)
+                                                 : nlohmann::json(nullptr);
   j["rig"] = s.rig_path;
   j["out"] = s.out_path;
   j["trajectory"] = s.trajectory_path;

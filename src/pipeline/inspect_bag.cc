@@ -1,9 +1,12 @@
 #include "roughlabel/pipeline/inspect_bag.h"
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "roughlabel/io/rig_io.h"
 
 namespace roughlabel::pipeline {
 
@@ -78,6 +81,44 @@ std::string BagSummaryToJson(const io::BagSummary& s) {
     j["topics"].push_back(tj);
   }
   return j.dump(2) + "\n";
+}
+
+StatusOr<RigGravity> InspectRigGravity(const std::string& rig_path, const std::string& bag_path) {
+  auto rig = io::LoadRig(rig_path);
+  if (!rig.ok()) return rig.status().WithContext("--rig");
+  RigGravity g;
+  g.rig_path = rig_path;
+  g.imu_topic = rig->topics.imu;
+  const Eigen::Matrix3d robot_from_imu = rig->imu_from_robot.linear().transpose();
+  g.expected_specific_force_imu = imu::ExpectedSpecificForceImu(robot_from_imu);
+  if (bag_path.empty()) return g;
+  ROUGHLABEL_ASSIGN_OR_RETURN(auto reader, io::BagReader::Open(bag_path));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto samples, reader->ReadImu(rig->topics.imu));
+  g.measured = imu::MeasureGravityDirection(samples, robot_from_imu);
+  g.mounting =
+      imu::CheckImuMounting(*g.measured, "IMU topic " + g.imu_topic, imu::ImuMountingOptions());
+  return g;
+}
+
+std::string FormatRigGravity(const RigGravity& g) {
+  const Eigen::Vector3d& e = g.expected_specific_force_imu;
+  std::string out = Printf(
+      "imu gravity: rig %s puts robot +z (up) along imu (%.3f, %.3f, %.3f), i.e. imu %s: a level "
+      "IMU at rest should read +g there\n",
+      g.rig_path.c_str(), e.x(), e.y(), e.z(), imu::NearestAxisName(e).c_str());
+  if (!g.measured) return out;
+  const imu::GravityDirection& m = *g.measured;
+  if (m.samples == 0 || !std::isfinite(m.angle_from_up_deg)) {
+    return out + "imu gravity: no finite IMU samples on " + g.imu_topic + " to measure\n";
+  }
+  const Eigen::Vector3d& f = m.mean_specific_force_robot_mps2;
+  out += Printf(
+      "imu gravity: measured mean specific force on %s in the robot frame (%.3f, %.3f, %.3f) "
+      "m/s^2, robot %s, %.1f deg from +z (%d samples): %s\n",
+      g.imu_topic.c_str(), f.x(), f.y(), f.z(), imu::NearestAxisName(f).c_str(),
+      m.angle_from_up_deg, m.samples, g.mounting.ok() ? "ok" : "WRONG");
+  if (!g.mounting.ok()) out += "imu gravity: " + g.mounting.message() + "\n";
+  return out;
 }
 
 }  // namespace roughlabel::pipeline

@@ -176,6 +176,9 @@ struct CalibrationResult {
   double solve_time_s = 0.0;
   double covariance_time_s = 0.0;
   std::string termination;  // Ceres's termination type and message
+  // Ceres reported CONVERGENCE (of the pass returned; false when a re-anchored second pass
+  // failed and the first pass's answer is kept).
+  bool converged = false;
   std::string brief_report;
 };
 

@@ -30,6 +30,11 @@ struct CalibrateSessionOptions {
   // only the gyro rotation factors (solver.gyro_rotation_factor with the body tilt).
   calibration::FrontEndOptions front_end;
   calibration::CalibrationOptions solver;
+  // Sensor streams and IMU mounting, as for `label` (trajectory/stream_check.h,
+  // imu/mounting_check.h); when the solved calibration is refused (calibration_report.h).
+  trajectory::StreamCheckOptions streams;
+  imu::ImuMountingOptions imu_mounting;
+  CalibrationVerdictOptions verdict;
   // Diagnostics: image vs gyro yaw increments at the nominal offset (t0,t1,image,gyro).
   std::string debug_yaw_csv_path;
 
@@ -37,6 +42,9 @@ struct CalibrateSessionOptions {
   Status Check() const;
 };
 
+// A calibration whose verdict is not "usable" is an error naming the reason; the reports
+// (text, JSON, keyframes) are still written so the user can see why, but neither the
+// calibration YAML nor the trajectory is.
 StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions& options);
 
 }  // namespace roughlabel::pipeline

@@ -8,6 +8,9 @@
 #include "roughlabel/calibration/calibrator.h"
 #include "roughlabel/calibration/session_front_end.h"
 #include "roughlabel/core/rig.h"
+#include "roughlabel/core/status.h"
+#include "roughlabel/imu/mounting_check.h"
+#include "roughlabel/trajectory/stream_check.h"
 
 namespace roughlabel::pipeline {
 
@@ -18,6 +21,11 @@ struct CalibrateSessionSummary {
   Rig calibrated_rig;
   calibration::FrontEndSummary front_end;  // images, tracks, keyframes, coarse offset, noise
   calibration::CalibrationResult result;   // keyframe poses on the bag's clock
+  trajectory::StreamHealth imu_health, odom_health;  // non-finite samples dropped, gaps
+  imu::GravityDirection imu_gravity;                 // mean specific force, robot frame
+  // "usable", or "failed: <why>; <what to do>" (CalibrationVerdict); C.yaml is written only
+  // when usable.
+  std::string verdict;
   int trajectory_samples = 0;
   double front_end_time_s = 0.0;
   double total_time_s = 0.0;
@@ -27,6 +35,27 @@ struct CalibrateSessionSummary {
 // "prior" (only the prior did) or "unknown" (no posterior sigma): the one verdict of the
 // text, JSON and YAML reports.
 std::string ParameterVerdict(const calibration::ParameterEstimate& parameter);
+
+// When a solved calibration is not used (docs/decisions.md, "Reliability: sensor streams and
+// calibration verdicts").
+struct CalibrationVerdictOptions {
+  // The camera rotation / position moved from the nominal rig by more than this many of the
+  // rig's prior sigmas (sigmas.rotation_rad, sigmas.translation_m): implausible.
+  double max_rotation_prior_sigmas = 5.0;
+  double max_translation_prior_sigmas = 5.0;
+  // Reprojection RMS after the solve above this: the model does not fit the images.
+  double max_reprojection_rms_px = 3.0;
+
+  // All > 0 and finite.
+  Status Check() const;
+};
+
+// "usable" unless the solve did not converge (Ceres's termination is not CONVERGENCE, e.g.
+// NO_CONVERGENCE at the iteration limit), a value or standard deviation is not finite, the
+// covariance failed, or the result is implausible (CalibrationVerdictOptions); then
+// "failed: <reason>".
+std::string CalibrationVerdict(const CalibrateSessionSummary& summary,
+                               const CalibrationVerdictOptions& options);
 
 std::string FormatCalibrationReport(const CalibrateSessionSummary& summary);
 std::string CalibrationReportJson(const CalibrateSessionSummary& summary);

@@ -1,9 +1,12 @@
 // `roughlabel inspect`: what is in a bag, and what is wrong with its stamps (SPEC §9).
 #pragma once
 
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/imu/mounting_check.h"
 #include "roughlabel/io/bag_reader.h"
 
 namespace roughlabel::pipeline {
@@ -15,5 +18,18 @@ std::string FormatBagSummary(const io::BagSummary& summary);
 // JSON with the keys of SPEC §9 ("duration_s", "start_s", "end_s", "topics": [{"name",
 // "type", "count", "rate_hz"}]) plus the other figures of the table.
 std::string BagSummaryToJson(const io::BagSummary& summary);
+
+// `inspect --rig R [BAG]`: the IMU's gravity direction under the rig (imu/mounting_check.h).
+struct RigGravity {
+  std::string rig_path;
+  std::string imu_topic;
+  // Where a level IMU at rest reads +g, in the IMU's axes (robot +z under the rig).
+  Eigen::Vector3d expected_specific_force_imu = Eigen::Vector3d::UnitZ();
+  // With a bag: the mean specific force of its IMU topic in the robot frame.
+  std::optional<imu::GravityDirection> measured;
+  Status mounting = Status::Ok();  // CheckImuMounting's verdict on `measured`
+};
+StatusOr<RigGravity> InspectRigGravity(const std::string& rig_path, const std::string& bag_path);
+std::string FormatRigGravity(const RigGravity& gravity);
 
 }  // namespace roughlabel::pipeline
