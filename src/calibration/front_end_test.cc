@@ -168,9 +168,27 @@ TEST(TimeOffsetSearchTest, RefusesASessionWithoutTurns) {
   const auto r = CoarseTimeOffsetSearch(yaw, dr, {});
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("no turns"), std::string::npos);
+  // Each cause of too few usable pairs has its own message (issue 15).
   const auto few = CoarseTimeOffsetSearch({}, dr, {});
   ASSERT_FALSE(few.ok());
-  EXPECT_NE(few.status().message().find("too short"), std::string::npos);
+  EXPECT_NE(few.status().message().find("too few consecutive images could be related"),
+            std::string::npos)
+      << few.status().message();
+  std::vector<ImageYawIncrement> late;  // the camera an hour after the IMU
+  for (int i = 0; i < 170; ++i) late.push_back({3601.0 + 0.1 * i, 3601.1 + 0.1 * i, 0.01});
+  const auto off = CoarseTimeOffsetSearch(late, dr, {});
+  ASSERT_FALSE(off.ok());
+  EXPECT_NE(off.status().message().find("0 of 170 image pairs"), std::string::npos)
+      << off.status().message();
+  EXPECT_NE(off.status().message().find("170 outside the IMU data"), std::string::npos);
+  EXPECT_NE(off.status().message().find("the camera stamps 3601..3618"), std::string::npos)
+      << off.status().message();
+  std::vector<ImageYawIncrement> fast;  // 1 rad in 0.1 s: PnP failures
+  for (double t = 1.0; t < 18.0; t += 0.1) fast.push_back({t, t + 0.1, 1.0});
+  const auto flipped = CoarseTimeOffsetSearch(fast, dr, {});
+  ASSERT_FALSE(flipped.ok());
+  EXPECT_NE(flipped.status().message().find("implausibly fast"), std::string::npos)
+      << flipped.status().message();
 }
 
 TEST(KeyframeTest, SpacingAndCap) {

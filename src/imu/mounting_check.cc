@@ -51,7 +51,16 @@ Eigen::Vector3d ExpectedSpecificForceImu(const Eigen::Matrix3d& robot_from_imu) 
 }
 
 std::string FixingRotation(const Eigen::Vector3d& direction_robot) {
-  const Eigen::Vector3d d = direction_robot.normalized();
+  Eigen::Vector3d d = direction_robot.normalized();
+  // Within 15 deg of a signed axis: the mounting mistake is a quarter or half turn (the rest
+  // is the vehicle's tilt), so the rotation is the one for that axis.
+  Eigen::Index axis_index = 0;
+  d.cwiseAbs().maxCoeff(&axis_index);
+  if (std::abs(d[axis_index]) >= std::cos(15.0 * M_PI / 180.0)) {
+    const double sign = d[axis_index] < 0 ? -1.0 : 1.0;
+    d = Eigen::Vector3d::Zero();
+    d[axis_index] = sign;
+  }
   Eigen::Vector3d axis = d.cross(Eigen::Vector3d::UnitZ());
   const double angle = std::atan2(axis.norm(), d.z());
   if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitX();  // along -z: about x

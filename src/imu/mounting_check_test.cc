@@ -50,6 +50,13 @@ TEST(ImuMounting, GravityOnYNeedsA90DegRotationAboutX) {
   EXPECT_EQ(FixingRotation({0, -9.81, 0}), "a -90 deg rotation about the robot's x axis");
   // Ry(-90 deg) takes +x to +z: (cos, 0, -sin(-90)) = (0, 0, 1).
   EXPECT_EQ(FixingRotation({1, 0, 0}), "a -90 deg rotation about the robot's y axis");
+  // Near an axis (the vehicle's own tilt on top): the quarter or half turn for that axis.
+  EXPECT_EQ(FixingRotation({0.133, 0.152, -9.8}), "a 180 deg rotation about the robot's x axis");
+  EXPECT_EQ(FixingRotation({0.5, 9.8, 0.3}), "a 90 deg rotation about the robot's x axis");
+  // Far from every axis: the shortest rotation, about the axis d x z.
+  EXPECT_EQ(FixingRotation({0, 1, 1}), "a 45 deg rotation about the robot's x axis");
+  EXPECT_EQ(FixingRotation({1, 1, 0}),
+            "a 90 deg rotation about the robot-frame axis (0.707, -0.707, 0)");
   const GravityDirection g =
       MeasureGravityDirection(AtRest({0, 9.81, 0}), Eigen::Matrix3d::Identity());
   EXPECT_NEAR(g.angle_from_up_deg, 90.0, 1e-9);
