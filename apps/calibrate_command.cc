@@ -121,6 +121,18 @@ const roughlabel::pipeline::CalibrateSessionOptions kDefaults;
     "calibrate: Ceres function tolerance.")                                                        \
   X(int32, calib_max_iterations, solver.ceres.max_num_iterations,                                  \
     "calibrate: Ceres iteration cap per solve.")                                                   \
+  X(double, calib_max_stamp_gap_s, streams.max_gap_s,                                              \
+    "calibrate: refuse an IMU or odometry stamp gap longer than this (s).")                        \
+  X(double, calib_max_non_finite_fraction, streams.max_non_finite_fraction,                        \
+    "calibrate: refuse a stream with more than this fraction of NaN/inf samples.")                 \
+  X(double, calib_max_imu_tilt_deg, imu_mounting.max_angle_deg,                                    \
+    "calibrate: refuse when the IMU's mean specific force is further than this from robot +z.")    \
+  X(double, calib_max_rotation_prior_sigmas, verdict.max_rotation_prior_sigmas,                    \
+    "calibrate: fail when the camera rotation moves more than this many rig prior sigmas.")        \
+  X(double, calib_max_translation_prior_sigmas, verdict.max_translation_prior_sigmas,              \
+    "calibrate: fail when the camera position moves more than this many rig prior sigmas.")        \
+  X(double, calib_max_reprojection_rms_px, verdict.max_reprojection_rms_px,                        \
+    "calibrate: fail when the reprojection RMS after the solve exceeds this (px).")                \
   X(bool, calib_verbose, solver.ceres.minimizer_progress_to_stdout,                                \
     "calibrate: print the solver's progress.")                                                     \
   X(string, calib_debug_yaw_csv, debug_yaw_csv_path,                                               \

@@ -41,6 +41,14 @@ const roughlabel::pipeline::LabelOptions kDefaults;
   X(bool, fill_gaps, labeler.fill_gaps,                                                          \
     "Interpolate unlabeled rows between labeled ones (SPEC §6).")                                \
   X(double, min_speed_mps, min_speed_mps, "Mean speed below which a frame is 'robot_stopped'.")  \
+  X(double, max_stamp_gap_s, streams.max_gap_s,                                                  \
+    "Refuse an IMU or odometry stamp gap longer than this (s); split the bag there instead.")    \
+  X(double, max_non_finite_fraction, streams.max_non_finite_fraction,                            \
+    "Refuse a stream with more than this fraction of NaN/inf samples (fewer are dropped).")      \
+  X(double, max_imu_tilt_deg, imu_mounting.max_angle_deg,                                        \
+    "Refuse when the IMU's mean specific force is further than this from robot +z (deg).")       \
+  X(double, min_labeled_fraction, min_labeled_fraction,                                          \
+    "Fail when fewer than this fraction of the frames get a label.")                             \
   X(bool, overlays, write_overlays, "Write overlays/NNNNNN.<overlay_format>.")                   \
   X(string, overlay_format, overlay_format, "Overlay encoding: jpg | png.")                      \
   X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                  \

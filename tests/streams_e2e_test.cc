@@ -226,5 +226,15 @@ TEST(StreamsE2E, LabelRefusesAFailedOrNaNCalibration) {
   EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
 }
 
+TEST(StreamsE2E, ANaNTimeOffsetInTheRigIsRefused) {
+  std::string rig = RigYaml();
+  rig.replace(rig.find("time_offset_s: 0.0"), 18, "time_offset_s: .nan");
+  const Session s = Make("nan_offset_rig", DriveBag(), rig);
+  const auto run = Label(s);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(Has(run.stderr_text, "time_offset_s")) << run.stderr_text;
+  EXPECT_FALSE(io::FileExists(s.out + "/frames.csv"));
+}
+
 }  // namespace
 }  // namespace roughlabel
