@@ -112,6 +112,8 @@ TEST(StreamsE2E, OneNaNImuSampleIsDroppedAndCounted) {
   // Labeled like the clean drive: every frame that sees the path.
   const int labeled = j["counts"]["frames_labeled"];
   EXPECT_GE(labeled, 20) << run.stdout_text;
+  EXPECT_TRUE(Has(run.stdout_text, "(1 IMU and 0 odometry samples with NaN/inf dropped)"))
+      << run.stdout_text;
 }
 
 TEST(StreamsE2E, ManyNaNSamplesAreRefused) {
@@ -234,6 +236,28 @@ TEST(StreamsE2E, ANaNTimeOffsetInTheRigIsRefused) {
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(Has(run.stderr_text, "time_offset_s")) << run.stderr_text;
   EXPECT_FALSE(io::FileExists(s.out + "/frames.csv"));
+}
+
+TEST(StreamsE2E, CalibrateRefusesBrokenStreamsBeforeAnyWork) {
+  DriveBag d;
+  d.edit_imu = [](int i, ImuSample* s) {
+    if (i % 50 == 7) s->accel_mps2.x() = kNaN;  // 2 %
+  };
+  const Session s = Make("calibrate_nan", d);
+  auto run = RunRoughlabel("calibrate --bag " + s.bag + " --rig " + s.rig + " --out " + s.dir +
+                           "/cal/C.yaml");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(Has(run.stderr_text, "has 24 of 1200 samples with a NaN")) << run.stderr_text;
+  DriveBag jump;
+  jump.edit_imu = [](int i, ImuSample* s) {
+    if (i >= 600) s->t_s += 7200.0;
+  };
+  const Session j = Make("calibrate_jump", jump);
+  run = RunRoughlabel("calibrate --bag " + j.bag + " --rig " + j.rig + " --out " + j.dir +
+                      "/cal/C.yaml");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(Has(run.stderr_text, "jumps by 7200")) << run.stderr_text;
+  EXPECT_FALSE(io::FileExists(j.dir + "/cal/C.yaml"));
 }
 
 }  // namespace

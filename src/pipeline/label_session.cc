@@ -631,6 +631,11 @@ std::string FormatLabelSummary(const LabelSummary& s) {
   out.precision(3);
   out << "IMU " << s.imu_samples << " samples over " << s.duration_s << " s, path "
       << s.path_length_m << " m";
+  const int dropped = s.imu_health.non_finite_dropped + s.odom_health.non_finite_dropped;
+  if (dropped > 0) {
+    out << " (" << s.imu_health.non_finite_dropped << " IMU and "
+        << s.odom_health.non_finite_dropped << " odometry samples with NaN/inf dropped)";
+  }
   if (s.frames > 0) {
     out << "; labeled " << s.frames_labeled << " of " << s.frames << " frames";
     if (!s.reasons.empty()) {
