@@ -260,5 +260,22 @@ TEST(StreamsE2E, CalibrateRefusesBrokenStreamsBeforeAnyWork) {
   EXPECT_FALSE(io::FileExists(j.dir + "/cal/C.yaml"));
 }
 
+TEST(StreamsE2E, InspectPrintsTheImuGravityDirection) {
+  // The rig rolls the IMU by +90 deg about x (imu_from_robot = Rx(-90)): robot +z is imu +y.
+  const Session s =
+      Make("inspect_gravity", DriveBag(), RigYaml("1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0"));
+  const auto rig_only = RunRoughlabel("inspect --rig " + s.rig);
+  EXPECT_EQ(rig_only.exit_code, 0) << rig_only.stderr_text;
+  EXPECT_TRUE(Has(rig_only.stdout_text, "along imu (0.000, 1.000, 0.000), i.e. imu +y"))
+      << rig_only.stdout_text;
+  // The bag's IMU reads +g on its own z: under this rig that is robot -y.
+  const auto with_bag = RunRoughlabel("inspect " + s.bag + " --rig " + s.rig);
+  EXPECT_EQ(with_bag.exit_code, 0) << with_bag.stderr_text;
+  EXPECT_TRUE(Has(with_bag.stdout_text, "robot -y, 90.0 deg from +z (1200 samples): WRONG"))
+      << with_bag.stdout_text;
+  EXPECT_TRUE(Has(with_bag.stdout_text, "-90 deg rotation about the robot's x axis"))
+      << with_bag.stdout_text;
+}
+
 }  // namespace
 }  // namespace roughlabel
