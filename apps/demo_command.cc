@@ -35,6 +35,7 @@ int RunDemo(const Args& args) {
     options.seed = static_cast<uint64_t>(FLAGS_seed);
   }
   options.threads = ThreadsFlag(options.threads);
+  options.overwrite = FLAGS_overwrite;
   const auto summary = pipeline::RunDemo(options);
   if (!summary.ok()) return Fail("demo", WithFlagNames(summary.status().message(), fields));
   std::cout << summary->report;

@@ -24,6 +24,29 @@ TEST(Demo, RunsTheWholeChainAndReportsEachLabelSet) {
   auto nominal = io::ListFiles(dir + "/labels_nominal/labels_imu", ".png");
   ASSERT_TRUE(nominal.ok());
   EXPECT_GT(nominal->size(), 50u);
+
+  // Again into the same folder: refused (its session.bag and labels are kept) unless
+  // --overwrite, which replaces the demo's files and keeps the user's.
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/notes.txt", "mine").ok());
+  ASSERT_TRUE(io::WriteFileAtomic(dir + "/session/my.bag", "my bag").ok());
+  const std::string bag = io::FileChecksum(dir + "/session/session.bag").value();
+  auto again = testing_util::RunRoughlabel(
+      "demo --demo_quick --demo_duration_s 9 --seed 2 "
+      "--demo_calibrate=false --out " +
+      dir);
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.stderr_text.find("holds an earlier demo"), std::string::npos)
+      << again.stderr_text;
+  EXPECT_EQ(io::FileChecksum(dir + "/session/session.bag").value(), bag);
+  again = testing_util::RunRoughlabel(
+      "demo --demo_quick --demo_duration_s 9 --seed 2 "
+      "--demo_calibrate=false --overwrite --out " +
+      dir);
+  ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
+  EXPECT_NE(io::FileChecksum(dir + "/session/session.bag").value(), bag);
+  EXPECT_EQ(io::ReadFile(dir + "/notes.txt").value(), "mine");
+  EXPECT_EQ(io::ReadFile(dir + "/session/my.bag").value(), "my bag");
+  EXPECT_FALSE(io::FileExists(dir + "/labels_calibrated"));  // not run this time
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -128,6 +129,24 @@ TEST(RoughnessE2eTest, BadInputsExitOneWithAReasonAndNoOutput) {
   const auto r = RunRoughlabel("roughness --input " + dir + "/in.xyz --output " + dir + "/o.las");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_FALSE(io::FileExists(dir + "/o.las"));
+}
+
+TEST(RoughnessE2eTest, OutputEqualToTheInputIsRefusedAndTheInputKept) {
+  const std::string dir = MakeTempDir("same");
+  WriteCloudText(dir + "/in.xyz", TestCloud());
+  std::filesystem::create_symlink(dir + "/in.xyz", dir + "/link.xyz");
+  const std::string before = io::FileChecksum(dir + "/in.xyz").value();
+  for (const char* out : {"/in.xyz", "/./in.xyz", "/link.xyz"}) {
+    const auto r = RunRoughlabel("roughness --input " + dir + "/in.xyz --output " + dir + out);
+    EXPECT_EQ(r.exit_code, 1) << out;
+    EXPECT_NE(r.stderr_text.find("is the input --input"), std::string::npos) << r.stderr_text;
+  }
+  EXPECT_EQ(io::FileChecksum(dir + "/in.xyz").value(), before);
+  // An output in a folder that is a file: a clean error before the computation.
+  const auto r =
+      RunRoughlabel("roughness --input " + dir + "/in.xyz --output " + dir + "/in.xyz/out.asc");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.stderr_text.find("is not a directory"), std::string::npos) << r.stderr_text;
 }
 
 }  // namespace

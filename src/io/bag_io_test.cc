@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -285,9 +286,63 @@ TEST(BagReader, StreamsImagesInBoundedMemory) {
                   .ok());
   EXPECT_EQ(frames, kFrames);
   const long grown_kb = PeakRssKb() - before_kb;
-  EXPECT_LT(grown_kb, bag_kb / 3) << "peak memory grew by " << grown_kb << " kB for a "
-                                  << bag_kb << " kB bag";
+  EXPECT_LT(grown_kb, bag_kb / 3) << "peak memory grew by " << grown_kb << " kB for a " << bag_kb
+                                  << " kB bag";
   fs::remove(path);
+}
+
+}  // namespace
+}  // namespace roughlabel::io
+
+namespace roughlabel::io {
+namespace {
+
+// Writes images until something fails; the status of the first failure (Create included).
+Status WriteUntilFull(const std::string& path, bool close_explicitly) {
+  auto writer = BagWriter::Create(path);
+  if (!writer.ok()) return writer.status();
+  const cv::Mat image(400, 400, CV_8UC3, cv::Scalar(1, 2, 3));
+  Status status = Status::Ok();
+  for (int i = 0; i < 20 && status.ok(); ++i) {
+    status = (*writer)->WriteImage("/image", 10.0 + i, image, "rgb8");
+  }
+  if (status.ok() && close_explicitly) status = (*writer)->Close();
+  writer->reset();  // the destructor must not throw either (it used to abort)
+  return status;
+}
+
+// A full disk, two ways: the temporary bag is /dev/full (fails on the header), or a file-size
+// limit of 1 MB (fails in the middle of the bag, then on close). Before, rosbag::Bag's
+// destructor closed again, threw and aborted.
+TEST(BagWriter, FullDiskIsAnErrorAndLeavesNoBag) {
+  const std::string path = TempPath("full.bag");
+  const std::string temp = path + ".tmp." + std::to_string(getpid());
+  fs::remove(temp);
+  fs::create_symlink("/dev/full", temp);
+  Status status = WriteUntilFull(path, true);
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("disk full?"), std::string::npos) << status.message();
+  EXPECT_FALSE(fs::exists(fs::symlink_status(temp)));
+  EXPECT_FALSE(fs::exists(path));
+
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 1 << 20;
+  auto* previous = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  for (const bool close_explicitly : {true, false}) {
+    status = WriteUntilFull(path, close_explicitly);
+    if (close_explicitly) {
+      EXPECT_FALSE(status.ok());
+      EXPECT_NE(status.message().find("disk full?"), std::string::npos) << status.message();
+      EXPECT_NE(status.message().find(path), std::string::npos) << status.message();
+    }
+    EXPECT_FALSE(fs::exists(temp));
+    EXPECT_FALSE(fs::exists(path));
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, previous);
 }
 
 }  // namespace

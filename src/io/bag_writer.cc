@@ -9,6 +9,7 @@
 #include <sensor_msgs/Imu.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
@@ -22,11 +23,21 @@ namespace roughlabel::io {
 using internal::ToRosTime;
 
 struct BagWriter::Impl {
-  rosbag::Bag bag;
+  // On the heap: after a failed write or close, rosbag::Bag's destructor would close() again
+  // and throw out of a destructor (std::terminate). A failed bag is abandoned instead (its
+  // memory and file handle leak, once, on an error path) and the temporary file removed.
+  std::unique_ptr<rosbag::Bag> bag = std::make_unique<rosbag::Bag>();
   std::string path;
   std::string temp_path;
   bool open = false;
   uint32_t seq = 0;
+
+  // After an exception from rosbag: the bag cannot be finished; drop it and its file.
+  void Abandon() {
+    open = false;
+    (void)bag.release();  // NOLINT: intentionally leaked, see above
+    std::remove(temp_path.c_str());
+  }
 
   template <typename Msg>
   Status Write(const std::string& topic, double stamp_s, double receive_s, Msg* msg,
@@ -37,9 +48,11 @@ struct BagWriter::Impl {
     msg->header.frame_id = frame_id;
     msg->header.seq = seq++;
     try {
-      bag.write(topic, ToRosTime(receive_s < 0.0 ? stamp_s : receive_s), *msg);
+      bag->write(topic, ToRosTime(receive_s < 0.0 ? stamp_s : receive_s), *msg);
     } catch (const std::exception& e) {
-      return Status::Error("writing " + topic + " to " + path + ": " + e.what());
+      Abandon();
+      return Status::Error("cannot write " + topic + " to " + path + ": " + e.what() +
+                           " (disk full?); the partial bag was removed");
     }
     return Status::Ok();
   }
@@ -50,10 +63,11 @@ BagWriter::BagWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 BagWriter::~BagWriter() {
   if (impl_ && impl_->open) {
     try {
-      impl_->bag.close();
+      impl_->bag->close();
+      std::remove(impl_->temp_path.c_str());
     } catch (...) {
+      impl_->Abandon();
     }
-    std::remove(impl_->temp_path.c_str());
   }
 }
 
@@ -63,21 +77,22 @@ StatusOr<std::unique_ptr<BagWriter>> BagWriter::Create(const std::string& path,
   impl->path = path;
   impl->temp_path = path + ".tmp." + std::to_string(getpid());
   try {
-    impl->bag.open(impl->temp_path, rosbag::bagmode::Write);
+    impl->bag->open(impl->temp_path, rosbag::bagmode::Write);
     switch (compression) {
       case BagCompression::kNone:
-        impl->bag.setCompression(rosbag::compression::Uncompressed);
+        impl->bag->setCompression(rosbag::compression::Uncompressed);
         break;
       case BagCompression::kBz2:
-        impl->bag.setCompression(rosbag::compression::BZ2);
+        impl->bag->setCompression(rosbag::compression::BZ2);
         break;
       case BagCompression::kLz4:
-        impl->bag.setCompression(rosbag::compression::LZ4);
+        impl->bag->setCompression(rosbag::compression::LZ4);
         break;
     }
   } catch (const std::exception& e) {
+    impl->Abandon();
     return Status::Error("cannot create bag " + path + ": " + e.what() +
-                         " (does the directory exist and is it writable?)");
+                         " (does the directory exist, is it writable, is the disk full?)");
   }
   impl->open = true;
   return std::unique_ptr<BagWriter>(new BagWriter(std::move(impl)));
@@ -187,16 +202,18 @@ Status BagWriter::WriteCameraInfo(const std::string& topic, double stamp_s, int 
 Status BagWriter::Close() {
   if (!impl_->open) return Status::Error("bag " + impl_->path + " is already closed");
   try {
-    impl_->bag.close();
+    impl_->bag->close();
   } catch (const std::exception& e) {
-    impl_->open = false;
-    std::remove(impl_->temp_path.c_str());
-    return Status::Error("closing bag " + impl_->path + ": " + e.what());
+    impl_->Abandon();
+    return Status::Error("cannot finish bag " + impl_->path + ": " + e.what() +
+                         " (disk full?); the partial bag was removed");
   }
   impl_->open = false;
   if (std::rename(impl_->temp_path.c_str(), impl_->path.c_str()) != 0) {
+    const int error = errno;
     std::remove(impl_->temp_path.c_str());
-    return Status::Error("cannot rename the finished bag to " + impl_->path);
+    return Status::Error("cannot rename the finished bag to " + impl_->path + ": " +
+                         std::strerror(error));
   }
   return Status::Ok();
 }

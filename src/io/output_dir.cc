@@ -207,6 +207,27 @@ StatusOr<int> RemoveStaleTemporaries(const std::string& dir, const OutputLayout&
   return removed;
 }
 
+Status MoveFilesInto(const std::string& from, const std::string& to) {
+  std::error_code ec;
+  std::vector<fs::path> files;
+  for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_directory()) files.push_back(it->path());
+  }
+  if (ec) return Status::Error("cannot list " + from + ": " + ec.message());
+  for (const fs::path& file : files) {
+    const fs::path target = fs::path(to) / file.lexically_relative(from);
+    fs::create_directories(target.parent_path(), ec);
+    if (ec)
+      return Status::Error("cannot create " + target.parent_path().string() + ": " + ec.message());
+    fs::rename(file, target, ec);
+    if (ec) {
+      return Status::Error("cannot move " + file.string() + " to " + target.string() + ": " +
+                           ec.message());
+    }
+  }
+  return Status::Ok();
+}
+
 Status CheckWritableDirectory(const std::string& path, const std::string& flag) {
   std::error_code ec;
   const fs::path existing = NearestExisting(path);

@@ -12,6 +12,7 @@
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/calibration_verdict.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/output_dir.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/io/session_inputs.h"
 
@@ -51,6 +52,21 @@ CalibrateSessionSummary SummaryWithPaths(const CalibrateSessionOptions& o) {
   s.report_json_path = prefix + ".json";
   s.keyframes_path = prefix + "_keyframes.csv";
   return s;
+}
+
+// No output is an input, every output's folder is writable: checked before any work.
+Status CheckOutputPaths(const CalibrateSessionOptions& o, const CalibrateSessionSummary& s) {
+  const std::vector<io::NamedPath> inputs = {{"`bag_path`", o.bag_path},
+                                             {"`rig_path`", o.rig_path}};
+  for (const std::string& path :
+       {s.out_path, s.trajectory_path, s.report_txt_path, s.report_json_path, s.keyframes_path}) {
+    const std::string flag = path == s.out_path          ? "`out_path`"
+                             : path == s.trajectory_path ? "`trajectory_out_path`"
+                                                         : "report";
+    ROUGHLABEL_RETURN_IF_ERROR(io::CheckOutputFileIsNotInput({flag, path}, inputs));
+    ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableFile(path, flag));
+  }
+  return Status::Ok();
 }
 
 // The nominal rig with the topic overrides.
@@ -182,6 +198,7 @@ StatusOr<CalibrateSessionSummary> CalibrateSession(const CalibrateSessionOptions
   const auto t_start = std::chrono::steady_clock::now();
   ROUGHLABEL_RETURN_IF_ERROR(o.Check());
   CalibrateSessionSummary s = SummaryWithPaths(o);
+  ROUGHLABEL_RETURN_IF_ERROR(CheckOutputPaths(o, s));
   ROUGHLABEL_ASSIGN_OR_RETURN(const Rig rig, LoadNominalRig(o));
   s.initial_rig = rig;
   ROUGHLABEL_ASSIGN_OR_RETURN(auto bag, io::BagReader::Open(o.bag_path));

@@ -9,6 +9,7 @@
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/label_layout.h"
+#include "roughlabel/io/output_dir.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/pipeline/calibrate_session.h"
 #include "roughlabel/pipeline/compare_labels.h"
@@ -50,7 +51,40 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
   return row;
 }
 
+// An earlier demo's files are replaced only with --overwrite, and only they: the session is
+// simulated anew, so its label folders would not resume. Every other file in DIR is kept.
+Status PrepareDemoFolder(const DemoOptions& options) {
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableDirectory(options.out_dir, "`out_dir`"));
+  const io::OutputLayout layout = DemoLayout();
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::OutputDirScan scan,
+                              io::ScanOutputDir(options.out_dir, layout));
+  if (!scan.owned.empty()) {
+    if (!options.overwrite) {
+      return Status::Error("`out_dir` " + options.out_dir + " holds an earlier demo (" +
+                           scan.owned.front() + (scan.owned.size() > 1 ? ", ..." : "") +
+                           "); choose another --out or pass --overwrite (replaces only the "
+                           "demo's own files)");
+    }
+    ROUGHLABEL_RETURN_IF_ERROR(io::RemoveOwnedOutputs(options.out_dir, layout));
+  }
+  return io::MakeDirectories(options.out_dir);
+}
+
 }  // namespace
+
+io::OutputLayout DemoLayout() {
+  io::OutputLayout layout;
+  layout.Nested("session", SimulationLayout());
+  for (const char* labels : {"labels_nominal", "labels_calibrated", "labels_truth"}) {
+    layout.Nested(labels, io::LabelDirLayout());
+  }
+  for (const char* file :
+       {"calibration.yaml", "calibrated_trajectory.csv", "calibration_report.txt",
+        "calibration_report.json", "calibration_report_keyframes.csv", "report.txt"}) {
+    layout.File(file);
+  }
+  return layout;
+}
 
 Status DemoOptions::Check() const {
   if (out_dir.empty()) return Status::Error("`out_dir` is required");
@@ -65,13 +99,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   ROUGHLABEL_RETURN_IF_ERROR(options.Check());
   DemoSummary summary;
   summary.out_dir = options.out_dir;
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(options.out_dir));
-  // Label outputs of an earlier demo run would be reused frame by frame (label skips
-  // finished frames), but the session is simulated anew: start them clean.
-  for (const char* dir : {"labels_nominal", "labels_calibrated", "labels_truth"}) {
-    std::error_code ec;
-    std::filesystem::remove_all(options.out_dir + "/" + dir, ec);
-  }
+  ROUGHLABEL_RETURN_IF_ERROR(PrepareDemoFolder(options));
   const std::string session = options.out_dir + "/session";
 
   std::cerr << "demo: simulating a " << options.duration_s << " s drive (seed " << options.seed
@@ -80,7 +108,6 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   sim.out_dir = session;
   sim.sim.seed = options.seed;
   sim.sim.drive.duration_s = options.duration_s;
-  sim.overwrite = true;
   if (options.quick) {
     sim.sim.camera = PinholeCamera{256, 136, 150.0, 150.0, 127.5, 67.5};
     sim.sim.label_rows = 75;

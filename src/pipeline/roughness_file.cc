@@ -6,6 +6,7 @@
 
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/cloud_io.h"
+#include "roughlabel/io/output_dir.h"
 
 namespace roughlabel::pipeline {
 
@@ -17,6 +18,9 @@ Status RoughnessFileOptions::Check() const {
 
 StatusOr<RoughnessFileSummary> ComputeRoughnessFile(const RoughnessFileOptions& options) {
   ROUGHLABEL_RETURN_IF_ERROR(options.Check());
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckOutputFileIsNotInput({"`output_path`", options.output_path},
+                                                           {{"`input_path`", options.input_path}}));
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableFile(options.output_path, "`output_path`"));
   ROUGHLABEL_ASSIGN_OR_RETURN(const std::vector<Eigen::Vector3d> points,
                               io::ReadPointCloud(options.input_path));
   const auto t0 = std::chrono::steady_clock::now();

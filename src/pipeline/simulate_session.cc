@@ -1,5 +1,7 @@
 #include "roughlabel/pipeline/simulate_session.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +14,7 @@
 #include "roughlabel/io/bag_writer.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/label_layout.h"
+#include "roughlabel/io/output_dir.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/pointcloud/roughness.h"
 
@@ -56,9 +59,9 @@ StatusOr<cv::Mat> DepthTruthClass(const cv::Mat& true_depth, const sim::Simulato
 
 Status SimulationOptions::Check() const {
   if (out_dir.empty()) return Status::Error("`out_dir` is required: the session's directory");
-  ROUGHLABEL_CHECK_FIELD(image_encoding == "rgb8" || image_encoding == "jpeg" ||
-                             image_encoding == "png",
-                         "image_encoding", "rgb8, jpeg or png", "'" + image_encoding + "'");
+  ROUGHLABEL_CHECK_FIELD(
+      image_encoding == "rgb8" || image_encoding == "jpeg" || image_encoding == "png",
+      "image_encoding", "rgb8, jpeg or png", "'" + image_encoding + "'");
   ROUGHLABEL_CHECK_FIELD(truth_p2p_source == "heightmap" || truth_p2p_source == "depth",
                          "truth_p2p_source", "heightmap or depth", "'" + truth_p2p_source + "'");
   ROUGHLABEL_CHECK_FIELD(std::isfinite(start_time_s) && start_time_s >= 0.0 && start_time_s < 4e9,
@@ -68,16 +71,14 @@ Status SimulationOptions::Check() const {
   return InField("sim", sim.Check());
 }
 
-StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
-  const auto t_start = std::chrono::steady_clock::now();
-  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
-  const std::string bag_path = o.out_dir + "/session.bag";
-  if (!o.overwrite && io::FileExists(bag_path)) {
-    return Status::Error(bag_path + " exists; choose another --out or pass --overwrite");
-  }
-  SimulationSummary summary;
-  summary.out_dir = o.out_dir;
-  summary.bag_path = bag_path;
+namespace {
+
+constexpr char kSessionBag[] = "session.bag";
+
+// Simulates into `dir` (the staging folder); fills `summary` but its paths.
+Status WriteSession(const SimulationOptions& o, const std::string& dir,
+                    std::chrono::steady_clock::time_point t_start, SimulationSummary& summary) {
+  const std::string bag_path = dir + "/" + kSessionBag;
   summary.seed = o.sim.seed;
   summary.duration_s = o.sim.drive.duration_s;
   summary.time_offset_s = o.sim.camera_timing.time_offset_s;
@@ -88,7 +89,7 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   summary.world_cells = scenario.world.num_cells();
   summary.build_s = Seconds(t_start);
 
-  const std::string truth_dir = o.out_dir + "/truth";
+  const std::string truth_dir = dir + "/truth";
   const std::string class_dir = truth_dir + "/terrain_p2p_class";
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(class_dir));
 
@@ -198,13 +199,62 @@ StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
   ROUGHLABEL_RETURN_IF_ERROR(
       io::SaveRig(scenario.true_rig, truth_dir + "/rig.yaml", Comment(o, "True rig")));
   ROUGHLABEL_RETURN_IF_ERROR(io::SaveRig(
-      scenario.nominal_rig, o.out_dir + "/rig_nominal.yaml",
+      scenario.nominal_rig, dir + "/rig_nominal.yaml",
       Comment(o, "Nominal rig (cam_from_robot perturbed from the truth, time offset 0)")));
   auto t_close = std::chrono::steady_clock::now();
   ROUGHLABEL_RETURN_IF_ERROR(bag->Close());
   summary.write_s += Seconds(t_close);
-  std::error_code error;
-  summary.bag_bytes = std::filesystem::file_size(bag_path, error);
+  return Status::Ok();
+}
+
+}  // namespace
+
+io::OutputLayout SimulationLayout() {
+  io::OutputLayout layout;
+  for (const char* f : {kSessionBag, "rig_nominal.yaml", "truth/rig.yaml", "truth/trajectory.csv",
+                        "truth/frames.csv"}) {
+    layout.File(f);
+  }
+  layout.FrameFiles("truth/terrain_p2p_class", ".png");
+  return layout;
+}
+
+StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& o) {
+  namespace fs = std::filesystem;
+  const auto t_start = std::chrono::steady_clock::now();
+  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableDirectory(o.out_dir, "`out_dir`"));
+  const io::OutputLayout layout = SimulationLayout();
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::OutputDirScan scan, io::ScanOutputDir(o.out_dir, layout));
+  if (!o.overwrite && !scan.owned.empty()) {
+    return Status::Error("`out_dir` " + o.out_dir + " holds a simulated session (" +
+                         scan.owned.front() + (scan.owned.size() > 1 ? ", ..." : "") +
+                         "); choose another --out or pass --overwrite (replaces only the "
+                         "session's own files)");
+  }
+  SimulationSummary summary;
+  summary.out_dir = o.out_dir;
+  summary.bag_path = o.out_dir + "/" + kSessionBag;
+  // Everything goes into a hidden folder inside DIR and is moved into place at the end: a
+  // failure leaves DIR as it was (and removes it if this run made it).
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir));
+  const std::string stage = o.out_dir + "/.simulate.tmp" + std::to_string(getpid());
+  std::error_code ec;
+  Status status = io::MakeDirectories(stage);
+  if (status.ok()) status = WriteSession(o, stage, t_start, summary);
+  if (status.ok() && o.overwrite) status = io::RemoveOwnedOutputs(o.out_dir, layout);
+  if (status.ok()) status = io::MoveFilesInto(stage, o.out_dir);
+  fs::remove_all(stage, ec);
+  if (!status.ok()) {
+    if (!scan.exists) fs::remove(o.out_dir, ec);  // only if empty
+    // Name the files where they were going, not the staging folder.
+    std::string message = status.message();
+    for (size_t at = message.find(stage); at != std::string::npos; at = message.find(stage)) {
+      message.replace(at, stage.size(), o.out_dir);
+    }
+    return Status::Error(message);
+  }
+  summary.bag_bytes = fs::file_size(summary.bag_path, ec);
   summary.total_s = Seconds(t_start);
   return summary;
 }

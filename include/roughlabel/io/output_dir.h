@@ -61,6 +61,10 @@ Status RemoveOwnedOutputs(const std::string& dir, const OutputLayout& layout,
 // runs); returns how many. Finished files are kept.
 StatusOr<int> RemoveStaleTemporaries(const std::string& dir, const OutputLayout& layout);
 
+// Moves every file under `from` to the same relative path under `to` (one file system; each
+// move a rename), creating folders as needed; an existing file there is replaced.
+Status MoveFilesInto(const std::string& from, const std::string& to);
+
 // An error unless the folder `path` (which may not exist yet) can be created and written: its
 // nearest existing ancestor is a writable directory. `flag` names it ("--out").
 Status CheckWritableDirectory(const std::string& path, const std::string& flag);

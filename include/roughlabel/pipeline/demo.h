@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/io/output_dir.h"
 
 namespace roughlabel::pipeline {
 
@@ -25,6 +26,9 @@ struct DemoOptions {
   // Quarter resolution (256x136 px, f = 150 px, 75 label rows, 181 px start width): the
   // same chain in seconds, for the end-to-end test.
   bool quick = false;
+  // DIR holding an earlier demo's files is refused unless set; then those files (DemoLayout)
+  // are removed first. Other files in DIR are always kept.
+  bool overwrite = false;
 
   // out_dir given, duration in [8, 3600] s (the calibration refuses shorter), threads 1..256.
   Status Check() const;
@@ -46,6 +50,9 @@ struct DemoSummary {
   std::string report;            // the table printed for people
   std::string overlays_dir;
 };
+
+// The files the demo writes in DIR (the tree above).
+io::OutputLayout DemoLayout();
 
 StatusOr<DemoSummary> RunDemo(const DemoOptions& options);
 

@@ -19,6 +19,7 @@
 
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/io/output_dir.h"
 #include "roughlabel/sim/simulator.h"
 
 namespace roughlabel::pipeline {
@@ -30,7 +31,9 @@ struct SimulationOptions {
   double start_time_s = 1500000000.0;   // IMU-clock time of the session start (2017-07-14)
   std::string image_encoding = "rgb8";  // rgb8 (sensor_msgs/Image), jpeg or png (Compressed)
   double camera_latency_s = 0.04;       // bag receive time = capture + latency
-  bool overwrite = false;               // replace an existing DIR/session.bag
+  // DIR holding an earlier session's files is refused unless set; then those files (and only
+  // those: SimulationLayout) are replaced. Other files in DIR are always kept.
+  bool overwrite = false;
   // Where the true point-to-plane roughness comes from: "heightmap" (the noise-free surface
   // sampled on the world's 5 cm lattice, cached; fast) or "depth" (SPEC §7 on each frame's
   // noise-free depth image, label rows as queries and neighbours, as `label --p2p` would on
@@ -61,6 +64,11 @@ struct SimulationSummary {
   double build_s = 0.0, render_s = 0.0, write_s = 0.0, total_s = 0.0;
 };
 
+// The files `simulate` writes in DIR (the list above).
+io::OutputLayout SimulationLayout();
+
+// Writes into a hidden folder in DIR and moves the files into place at the end, so that a
+// failure (a full disk included) leaves DIR as it was.
 StatusOr<SimulationSummary> SimulateSession(const SimulationOptions& options);
 std::string FormatSimulationSummary(const SimulationSummary& summary);
 
