@@ -81,6 +81,7 @@ int RunDataset(const Args& args) {
     start = comma + 1;
   }
   options.out_dir = FLAGS_out;
+  options.overwrite = FLAGS_overwrite;
   // Shared with `evaluate` (whose defaults they print): applied only when given.
   if (FlagGiven("num_classes")) options.num_classes = FLAGS_num_classes;
   if (FlagGiven("ignore")) options.ignore_value = FLAGS_ignore;

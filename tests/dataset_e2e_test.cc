@@ -167,12 +167,29 @@ TEST(DatasetE2eTest, BuildsSplitsWeightsBracketsCropsAndPatches) {
   ASSERT_TRUE(patch.ok()) << first[0];
   EXPECT_EQ(patch->cols, 16);
 
-  // Same seed: same split; a rerun replaces the earlier dataset.
+  // Same seed: same split. A rerun is refused without --overwrite; with it, it replaces only
+  // the earlier dataset's own files (a user's file stays, an old patch does not).
   const std::string manifest_text = Slurp(out + "/manifest.csv");
-  const auto again =
-      RunRoughlabel("dataset --labels " + session + " --out " + out + " --seed 3" + kSmallFlags);
+  const std::string args = "dataset --labels " + session + " --out " + out + " --seed 3";
+  auto again = RunRoughlabel(args + kSmallFlags);
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.stderr_text.find("pass --overwrite"), std::string::npos) << again.stderr_text;
+  ASSERT_TRUE(io::WriteFileAtomic(out + "/notes.txt", "mine").ok());
+  ASSERT_TRUE(io::WriteFileAtomic(out + "/lists/mine.txt", "mine too").ok());
+  again = RunRoughlabel(args + " --overwrite --patches=false" + kSmallFlags);
+  ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
+  EXPECT_FALSE(fs::exists(out + "/patches"));
+  EXPECT_EQ(Slurp(out + "/notes.txt"), "mine");
+  EXPECT_EQ(Slurp(out + "/lists/mine.txt"), "mine too");
+  again = RunRoughlabel(args + " --overwrite" + kSmallFlags);
   ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
   EXPECT_EQ(Slurp(out + "/manifest.csv"), manifest_text);
+  // --out inside the label folder, or the label folder inside --out: refused.
+  for (const std::string& bad : {session + "/dataset", fs::path(session).parent_path().string()}) {
+    again = RunRoughlabel("dataset --labels " + session + " --out " + bad + kSmallFlags);
+    EXPECT_EQ(again.exit_code, 1) << bad;
+    EXPECT_NE(again.stderr_text.find("the input --labels"), std::string::npos) << again.stderr_text;
+  }
   for (const auto& entry : fs::directory_iterator(fs::path(out).parent_path())) {
     EXPECT_EQ(entry.path().string().find(".partial."), std::string::npos) << entry.path();
   }

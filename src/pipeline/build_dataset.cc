@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "roughlabel/core/options_check.h"
@@ -16,6 +18,7 @@
 #include "roughlabel/dataset/dataset_plan.h"
 #include "roughlabel/evaluation/confusion.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/output_dir.h"
 
 namespace roughlabel::pipeline {
 namespace fs = std::filesystem;
@@ -96,17 +99,90 @@ Status WriteWeights(const std::string& dir, const dataset::WeightsPlan& plan, in
                              dataset::CaffeLossParam(plan.weights, ignore));
 }
 
-// Refuses to replace anything but an earlier dataset (marked by dataset.json) or an empty dir.
-Status CheckReplaceable(const std::string& out) {
+constexpr char kFileList[] = "dataset_files.txt";  // every file of the dataset, relative
+
+// The files an earlier dataset in `out` wrote (its dataset_files.txt).
+StatusOr<std::set<std::string>> EarlierDatasetFiles(const std::string& out) {
+  const auto text = io::ReadFile(out + "/" + kFileList);
+  if (!text.ok()) {
+    return Status::Error("--out " + out + " holds a dataset without " + kFileList +
+                         " (an older roughlabel), so which files are its own is unknown; remove "
+                         "it yourself or choose another --out");
+  }
+  std::set<std::string> files;
+  std::istringstream lines(*text);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line.find("..") == std::string::npos && line[0] != '/') {
+      files.insert(line);
+    }
+  }
+  return files;
+}
+
+// Refuses to write into anything but a new or empty folder, or an earlier dataset (marked by
+// dataset.json) with --overwrite.
+Status CheckReplaceable(const std::string& out, bool overwrite) {
   std::error_code ec;
-  if (!fs::exists(out, ec)) return Status::Ok();
+  if (!fs::exists(out, ec)) return io::CheckWritableDirectory(out, "--out");
   if (!fs::is_directory(out, ec)) {
     return Status::Error("--out " + out + " exists and is not a directory; choose another --out");
   }
-  if (fs::is_empty(out, ec) || fs::exists(out + "/dataset.json", ec)) return Status::Ok();
-  return Status::Error("--out " + out +
-                       " exists and is not an earlier `roughlabel dataset` output (no "
-                       "dataset.json); choose an empty or new directory");
+  ROUGHLABEL_RETURN_IF_ERROR(io::CheckWritableDirectory(out, "--out"));
+  if (fs::is_empty(out, ec)) return Status::Ok();
+  if (!fs::exists(out + "/dataset.json", ec)) {
+    return Status::Error("--out " + out +
+                         " exists and is not an earlier `roughlabel dataset` output (no "
+                         "dataset.json); choose an empty or new directory");
+  }
+  if (!overwrite) {
+    return Status::Error("--out " + out +
+                         " holds an earlier dataset; pass --overwrite to replace it (only its "
+                         "own files; others are kept) or choose another --out");
+  }
+  return EarlierDatasetFiles(out).status();
+}
+
+// Lists every file under `dir` (relative, sorted) into dir/dataset_files.txt, itself and
+// dataset.json (written after it) included.
+Status WriteFileList(const std::string& dir) {
+  std::set<std::string> files = {kFileList, "dataset.json"};
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file()) files.insert(it->path().lexically_relative(dir).generic_string());
+  }
+  if (ec) return Status::Error("cannot list " + dir + ": " + ec.message());
+  std::string text;
+  for (const std::string& f : files) text += f + "\n";
+  return io::WriteFileAtomic(dir + "/" + kFileList, text);
+}
+
+// Replaces the earlier dataset in `out` by the one in `partial`: its own files go (only them;
+// a user's file in the way of a new one is an error before anything is removed), the new
+// files move in.
+Status ReplaceEarlierDataset(const std::string& partial, const std::string& out) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::set<std::string> earlier, EarlierDatasetFiles(out));
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(partial, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_directory()) continue;
+    const std::string rel = it->path().lexically_relative(partial).generic_string();
+    if (earlier.count(rel) == 0 && fs::exists(fs::symlink_status(out + "/" + rel))) {
+      return Status::Error(out + "/" + rel +
+                           " is not a file of the earlier dataset and would be replaced; move "
+                           "it away or choose another --out");
+    }
+  }
+  std::set<std::string, std::greater<>> folders;  // deepest first
+  for (const std::string& rel : earlier) {
+    const std::string path = out + "/" + rel;
+    if (fs::is_regular_file(fs::symlink_status(path, ec))) fs::remove(path, ec);
+    for (fs::path p = fs::path(rel).parent_path(); !p.empty(); p = p.parent_path()) {
+      folders.insert(p.generic_string());
+    }
+  }
+  for (const std::string& folder : folders) {
+    if (fs::is_empty(out + "/" + folder, ec)) fs::remove(out + "/" + folder, ec);
+  }
+  return io::MoveFilesInto(partial, out);
 }
 
 struct ListKind {
@@ -360,6 +436,7 @@ Status Builder::Write(const std::string& partial, const std::string& final_out) 
   s_.weights = plan_.weights.weights;
   ROUGHLABEL_RETURN_IF_ERROR(WriteWeights(partial, plan_.weights, o_.EffectiveIgnore()));
   ROUGHLABEL_ASSIGN_OR_RETURN(const nlohmann::json brackets, WriteBrackets(partial, final_out));
+  ROUGHLABEL_RETURN_IF_ERROR(WriteFileList(partial));
   // dataset.json last: it marks a complete dataset.
   return io::WriteFileAtomic(partial + "/dataset.json", DatasetJson(brackets).dump(2) + "\n");
 }
@@ -513,12 +590,14 @@ Status WriteDataset(const DatasetOptions& o, const dataset::DatasetPlan& plan,
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(partial));
   Builder builder(o, plan, frames, summary);
   Status status = builder.Write(partial, out);
-  if (status.ok()) {
-    fs::remove_all(out, ec);  // CheckReplaceable: empty or an earlier dataset
+  if (status.ok() && fs::exists(out + "/dataset.json", ec)) {
+    status = ReplaceEarlierDataset(partial, out);  // CheckReplaceable: with --overwrite
+  } else if (status.ok()) {
+    fs::remove(out, ec);  // CheckReplaceable: absent or empty
     fs::rename(partial, out, ec);
     if (ec) status = Status::Error("cannot rename " + partial + " to " + out + ": " + ec.message());
   }
-  if (!status.ok()) fs::remove_all(partial, ec);
+  fs::remove_all(partial, ec);  // after a merge only empty folders are left
   return status;
 }
 
@@ -556,10 +635,11 @@ StatusOr<DatasetSummary> BuildDataset(const DatasetOptions& o) {
   if (o.labels_dirs.empty()) return Status::Error("--labels DIR[,DIR...] is required");
   if (o.out_dir.empty()) return Status::Error("--out DIR is required");
   const std::string out = Absolute(o.out_dir);
-  for (const std::string& dir : o.labels_dirs) {
-    if (out == Absolute(dir)) return Status::Error("--out must differ from --labels " + dir);
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(CheckReplaceable(out));
+  std::vector<io::NamedPath> inputs;
+  for (const std::string& dir : o.labels_dirs) inputs.push_back({"--labels", dir});
+  ROUGHLABEL_RETURN_IF_ERROR(
+      io::CheckOutputDirIsNotInput({"--out", o.out_dir}, io::OutputLayout(), inputs));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckReplaceable(out, o.overwrite));
   DatasetSummary summary;
   summary.out_dir = out;
   std::vector<Frame> frames;

@@ -21,7 +21,9 @@ struct DatasetOptions {
   // `roughlabel label` output directories (one per session). With several, output names get
   // an s<k>_ prefix and no split block spans two sessions.
   std::vector<std::string> labels_dirs;
-  std::string out_dir;  // created; replaced only if it holds an earlier dataset
+  std::string out_dir;  // created; an earlier dataset there is replaced only with overwrite
+  // Replace an earlier dataset in out_dir: only the files its dataset_files.txt lists.
+  bool overwrite = false;
   std::string label_subdir = io::kLabelsImuDir;
   std::string image_subdir = io::kImagesDir;
   int num_classes = 4;
