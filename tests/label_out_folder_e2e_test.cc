@@ -25,11 +25,17 @@ class LabelOutFolder : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(MakeTempDir("session"));
-    const std::string sim =
-        "simulate --duration_s 4 --camera_width 256 --camera_height 136 --camera_fx 150 "
-        "--camera_fy 150 --truth_label_rows 75 --out ";
-    ASSERT_EQ(RunRoughlabel(sim + *dir_ + "/a").exit_code, 0);
-    ASSERT_EQ(RunRoughlabel(sim + *dir_ + "/b --seed 2").exit_code, 0);
+    ASSERT_EQ(RunRoughlabel(Simulate() + *dir_ + "/a").exit_code, 0);
+  }
+  static std::string Simulate() {
+    return "simulate --duration_s 4 --camera_width 256 --camera_height 136 --camera_fx 150 "
+           "--camera_fy 150 --truth_label_rows 75 --out ";
+  }
+  // The second session (another seed), made by the tests that need it.
+  static void MakeSessionB() {
+    if (!io::FileExists(*dir_ + "/b/session.bag")) {
+      ASSERT_EQ(RunRoughlabel(Simulate() + *dir_ + "/b --seed 2").exit_code, 0);
+    }
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::string Bag(const char* which = "a") { return *dir_ + "/" + which + "/session.bag"; }
@@ -98,6 +104,7 @@ TEST_F(LabelOutFolder, ResumeAfterAKillIsByteIdenticalWithAndWithoutP2P) {
 }
 
 TEST_F(LabelOutFolder, AnotherBagRigOrFlagsIsRefusedAndNothingChanges) {
+  MakeSessionB();
   const std::string out = MakeTempDir("refuse") + "/labels";
   ASSERT_EQ(RunRoughlabel(Label(out)).exit_code, 0);
   const auto before = Checksums(out);
@@ -121,6 +128,7 @@ TEST_F(LabelOutFolder, AnotherBagRigOrFlagsIsRefusedAndNothingChanges) {
 }
 
 TEST_F(LabelOutFolder, OverwriteReplacesOnlyTheToolsOwnFiles) {
+  MakeSessionB();
   const std::string out = MakeTempDir("overwrite") + "/labels";
   ASSERT_EQ(RunRoughlabel(Label(out, "--p2p")).exit_code, 0);
   ASSERT_TRUE(io::WriteFileAtomic(out + "/notes.txt", "mine").ok());
