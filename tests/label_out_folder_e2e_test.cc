@@ -125,6 +125,10 @@ TEST_F(LabelOutFolder, AnotherBagRigOrFlagsIsRefusedAndNothingChanges) {
     EXPECT_NE(r.stderr_text.find("--overwrite"), std::string::npos) << r.stderr_text;
     EXPECT_EQ(Checksums(out), before) << args;
   }
+  // A refusal threshold changes no output byte: the same run, resumed.
+  const auto r = RunRoughlabel(Label(out, "--min_labeled_fraction 0.5"));
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("already done"), std::string::npos) << r.stdout_text;
 }
 
 TEST_F(LabelOutFolder, OverwriteReplacesOnlyTheToolsOwnFiles) {

@@ -16,9 +16,22 @@ using Json = nlohmann::ordered_json;
 
 constexpr char kTool[] = "roughlabel label";
 // Flags that never change an output byte, and the input paths (compared by content instead).
-const std::set<std::string> kFlagsNotInIdentity = {
-    "threads", "progress",    "overwrite",  "bag",  "rig",
-    "out",     "calibration", "trajectory", "json", "seed"};
+// The thresholds only decide whether a session is refused: a rerun with a lower one (after a
+// refusal) resumes.
+const std::set<std::string> kFlagsNotInIdentity = {"threads",
+                                                   "progress",
+                                                   "overwrite",
+                                                   "bag",
+                                                   "rig",
+                                                   "out",
+                                                   "calibration",
+                                                   "trajectory",
+                                                   "json",
+                                                   "seed",
+                                                   "max_imu_tilt_deg",
+                                                   "max_non_finite_fraction",
+                                                   "max_stamp_gap_s",
+                                                   "min_labeled_fraction"};
 
 Json FileIdentity(const std::string& path) {
   if (path.empty()) return nullptr;
@@ -109,6 +122,9 @@ std::vector<std::string> Differences(const Json& was, const Json& now) {
     for (const auto& [k, v] : n.items()) keys.insert(k);
     const std::string dash = std::string(group) == "flags" ? "--" : "";
     for (const std::string& k : keys) {
+      // A flag or setting the earlier run's roughlabel did not have is not compared: its
+      // default reproduces what that version did.
+      if (!w.contains(k)) continue;
       const Json wv = w.value(k, Json("(none)"));
       const Json nv = n.value(k, Json("(none)"));
       if (wv == nv) continue;
