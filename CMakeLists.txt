@@ -7,6 +7,8 @@ project(roughlabel VERSION 0.1.0 LANGUAGES C CXX)
 include(CTest)
 option(ROUGHLABEL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROUGHLABEL_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+# libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh configures a build-fuzz directory).
+option(ROUGHLABEL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -32,6 +34,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(ROUGHLABEL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

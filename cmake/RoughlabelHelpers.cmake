@@ -3,7 +3,13 @@ add_library(roughlabel_build_options INTERFACE)
 add_library(roughlabel::build_options ALIAS roughlabel_build_options)
 target_compile_features(roughlabel_build_options INTERFACE cxx_std_17)
 target_compile_options(roughlabel_build_options INTERFACE -Wall -Wextra)
-if(ROUGHLABEL_SANITIZE)
+if(ROUGHLABEL_FUZZ)
+  # Library code is instrumented for libFuzzer's coverage; the targets link the fuzzer itself.
+  target_compile_options(roughlabel_build_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined -g)
+  target_link_options(roughlabel_build_options INTERFACE -fsanitize=address,undefined)
+elseif(ROUGHLABEL_SANITIZE)
   target_compile_options(roughlabel_build_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(roughlabel_build_options INTERFACE -fsanitize=address,undefined)

@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 
+#include "ros_deserialize.h"
 #include "ros_messages.h"
 
 namespace roughlabel::io {
@@ -94,6 +95,22 @@ std::optional<double> RawHeaderStamp(const rosbag::MessageInstance& m,
   }
   if (sec == 0 && nsec == 0) return std::nullopt;
   return ros::Time(sec, nsec).toSec();
+}
+
+// The message of `m` as an M, deserialized through BoundedIStream (ros_deserialize.h);
+// nullopt when `m` is not an M. `buffer` is reused between calls.
+template <typename M>
+StatusOr<std::optional<M>> ReadMessage(const rosbag::MessageInstance& m,
+                                       std::vector<uint8_t>* buffer) {
+  if (!m.isType<M>()) return std::optional<M>();
+  buffer->resize(m.size());
+  ros::serialization::OStream stream(buffer->data(), static_cast<uint32_t>(buffer->size()));
+  m.write(stream);
+  M msg;
+  ROUGHLABEL_RETURN_IF_ERROR(internal::DeserializeMessage(
+      buffer->data(), buffer->size(), &msg,
+      m.getTopic() + " at " + std::to_string(ToSeconds(m.getTime())) + " s (bag time)"));
+  return std::optional<M>(std::move(msg));
 }
 
 }  // namespace
@@ -233,14 +250,12 @@ StatusOr<std::vector<ImuSample>> BagReader::ReadImu(const std::string& topic,
   try {
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
     samples.reserve(view.size());
+    std::vector<uint8_t> buffer;
     for (const rosbag::MessageInstance& m : view) {
-      const auto msg = m.instantiate<sensor_msgs::Imu>();
+      ROUGHLABEL_ASSIGN_OR_RETURN(const auto msg, ReadMessage<sensor_msgs::Imu>(m, &buffer));
       if (!msg) return Status::Error(topic + ": message is not a sensor_msgs/Imu");
-      ImuSample s;
+      ImuSample s = internal::ImuFromMessage(*msg);
       s.t_s = StampOrReceive(msg->header.stamp, m, &local);
-      s.accel_mps2 = {msg->linear_acceleration.x, msg->linear_acceleration.y,
-                      msg->linear_acceleration.z};
-      s.gyro_radps = {msg->angular_velocity.x, msg->angular_velocity.y, msg->angular_velocity.z};
       samples.push_back(s);
     }
   } catch (const std::exception& e) {
@@ -260,13 +275,16 @@ StatusOr<std::vector<SpeedSample>> BagReader::ReadSpeed(const std::string& topic
   try {
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
     samples.reserve(view.size());
+    std::vector<uint8_t> buffer;
     for (const rosbag::MessageInstance& m : view) {
       SpeedSample s;
-      if (const auto odom = m.instantiate<nav_msgs::Odometry>()) {
+      ROUGHLABEL_ASSIGN_OR_RETURN(const auto odom, ReadMessage<nav_msgs::Odometry>(m, &buffer));
+      ROUGHLABEL_ASSIGN_OR_RETURN(const auto twist,
+                                  ReadMessage<geometry_msgs::TwistStamped>(m, &buffer));
+      if (odom) {
+        s = internal::SpeedFromOdometry(*odom);
         s.t_s = StampOrReceive(odom->header.stamp, m, &local);
-        s.speed_mps = odom->twist.twist.linear.x;
-        s.yaw_rate_radps = odom->twist.twist.angular.z;
-      } else if (const auto twist = m.instantiate<geometry_msgs::TwistStamped>()) {
+      } else if (twist) {
         s.t_s = StampOrReceive(twist->header.stamp, m, &local);
         s.speed_mps = twist->twist.linear.x;
         s.yaw_rate_radps = twist->twist.angular.z;
@@ -290,24 +308,12 @@ StatusOr<std::optional<CameraInfoData>> BagReader::ReadCameraInfo(const std::str
   ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(topic, {"sensor_msgs/CameraInfo"}));
   try {
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
+    std::vector<uint8_t> buffer;
     for (const rosbag::MessageInstance& m : view) {
-      const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
+      ROUGHLABEL_ASSIGN_OR_RETURN(const auto msg, ReadMessage<sensor_msgs::CameraInfo>(m, &buffer));
       if (!msg) continue;
-      CameraInfoData info;
-      info.stamp_s = ToSeconds(msg->header.stamp);
-      info.width = static_cast<int>(msg->width);
-      info.height = static_cast<int>(msg->height);
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) info.K(r, c) = msg->K[r * 3 + c];
-        for (int c = 0; c < 4; ++c) info.P(r, c) = msg->P[r * 4 + c];
-      }
-      if (info.P(0, 0) <= 0.0) {  // some drivers leave P empty: use [K | 0]
-        info.P.setZero();
-        info.P.leftCols<3>() = info.K;
-      }
-      if (info.P(0, 0) <= 0.0 || info.P(1, 1) <= 0.0 || info.width <= 0 || info.height <= 0) {
-        return Status::Error(topic + " in " + path_ + ": CameraInfo has no valid K/P or size");
-      }
+      ROUGHLABEL_ASSIGN_OR_RETURN(const CameraInfoData info,
+                                  internal::CameraInfoFromMessage(*msg, topic + " in " + path_));
       return std::optional<CameraInfoData>(info);
     }
   } catch (const std::exception& e) {
@@ -356,14 +362,18 @@ StatusOr<std::vector<double>> BagReader::ReadStamps(const std::string& topic,
 
 namespace {
 
-StatusOr<ImageFrame> DecodeFrame(const rosbag::MessageInstance& m, StampStats* stats) {
+StatusOr<ImageFrame> DecodeFrame(const rosbag::MessageInstance& m, StampStats* stats,
+                                 std::vector<uint8_t>* buffer) {
   ImageFrame frame;
   const std::string where = m.getTopic();
-  if (const auto img = m.instantiate<sensor_msgs::Image>()) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto img, ReadMessage<sensor_msgs::Image>(m, buffer));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto comp,
+                              ReadMessage<sensor_msgs::CompressedImage>(m, buffer));
+  if (img) {
     frame.stamp_s = StampOrReceive(img->header.stamp, m, stats);
     frame.encoding = img->encoding;
     ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeImage(*img, where));
-  } else if (const auto comp = m.instantiate<sensor_msgs::CompressedImage>()) {
+  } else if (comp) {
     frame.stamp_s = StampOrReceive(comp->header.stamp, m, stats);
     frame.encoding = comp->format.find("png") != std::string::npos ? "png" : "jpeg";
     ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeCompressedImage(*comp, where));
@@ -421,9 +431,11 @@ Status BagReader::ForEachFrame(const std::string& image_topic, const std::string
     std::vector<std::string> topics = {image_topic};
     if (use_depth) topics.push_back(depth_topic);
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topics));
+    std::vector<uint8_t> buffer;
     for (const rosbag::MessageInstance& m : view) {
       const bool is_image = m.getTopic() == image_topic;
-      ROUGHLABEL_ASSIGN_OR_RETURN(ImageFrame frame, DecodeFrame(m, is_image ? &local : nullptr));
+      ROUGHLABEL_ASSIGN_OR_RETURN(ImageFrame frame,
+                                  DecodeFrame(m, is_image ? &local : nullptr, &buffer));
       if (is_image) {
         ++local.count;
         InsertByStamp(&images, std::move(frame));

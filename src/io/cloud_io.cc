@@ -3,6 +3,7 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "cloud_header.h"
 #include "roughlabel/io/files.h"
 
 namespace roughlabel::io {
@@ -54,8 +56,18 @@ StatusOr<std::vector<Eigen::Vector3d>> FromCloud2(const pcl::PCLPointCloud2& c,
       return Status::Error(path + ": field '" + names[k] +
                            "' is not float or double; convert the cloud to float x y z");
     }
+    const size_t bytes = type[k] == pcl::PCLPointField::FLOAT32 ? 4 : 8;
+    if (static_cast<size_t>(offset[k]) + bytes > c.point_step) {
+      return Status::Error(path + ": field '" + names[k] + "' lies outside the point (offset " +
+                           std::to_string(offset[k]) + ", point size " +
+                           std::to_string(c.point_step) + "; corrupt header?)");
+    }
   }
   const size_t n = static_cast<size_t>(c.width) * c.height;
+  if (c.point_step == 0 || c.data.size() / c.point_step < n) {
+    return Status::Error(path + ": the data holds fewer points than the header's " +
+                         std::to_string(n) + " (truncated file?)");
+  }
   std::vector<Eigen::Vector3d> points(n);
   for (size_t i = 0; i < n; ++i) {
     const uint8_t* base = c.data.data() + i * c.point_step;
@@ -71,6 +83,10 @@ StatusOr<std::vector<Eigen::Vector3d>> FromCloud2(const pcl::PCLPointCloud2& c,
       }
     }
   }
+  // NaN / inf coordinates mark invalid points in PCD and PLY (e.g. an organized depth cloud).
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [](const Eigen::Vector3d& p) { return !p.allFinite(); }),
+               points.end());
   return points;
 }
 
@@ -82,6 +98,55 @@ void AppendNumber(std::string* out, double v) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
   out->append(buf, res.ptr);
+}
+
+// PCL throws on some garbage and allocates what a header claims: the header is checked
+// first (cloud_header.h) and every exception becomes an error.
+StatusOr<std::vector<Eigen::Vector3d>> ReadPclFile(const std::string& path, const std::string& ext,
+                                                   const std::string& bytes) {
+  const Status invalid = Status::Error("cannot read " + path + " (not a valid " + ext + " file)");
+  pcl::PCLPointCloud2 cloud;
+  try {
+    if (ext == ".pcd") {
+      ROUGHLABEL_RETURN_IF_ERROR(internal::CheckPcdHeader(bytes, path));
+      pcl::PCDReader reader;
+      Eigen::Vector4f origin;
+      Eigen::Quaternionf orientation;
+      int version = 0, data_type = 0;
+      unsigned int data_index = 0;
+      if (reader.readHeader(path, cloud, origin, orientation, version, data_type, data_index) < 0 ||
+          cloud.fields.empty()) {
+        return invalid;
+      }
+      ROUGHLABEL_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> none, FromCloud2(cloud, path));
+      if (static_cast<size_t>(cloud.width) * cloud.height == 0) return none;
+      if (reader.read(path, cloud) < 0) return invalid;
+    } else {
+      if (bytes.compare(0, 3, "ply") != 0) return invalid;
+      ROUGHLABEL_RETURN_IF_ERROR(internal::CheckPlyHeader(bytes, path));
+      if (pcl::io::loadPLYFile(path, cloud) < 0) return invalid;
+    }
+  } catch (const std::exception& e) {
+    return Status::Error("cannot read " + path + " (not a valid " + ext + " file: " + e.what() +
+                         ")");
+  }
+  return FromCloud2(cloud, path);
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloudFile(const std::string& path) {
+  const std::string ext = Extension(path);
+  if (!IsTextExtension(ext) && ext != ".pcd" && ext != ".ply") {
+    return Status::Error("unknown point cloud extension '" + ext + "' of " + path + ": use " +
+                         kFormats);
+  }
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return Status::Error("point cloud " + path + " does not exist");
+  if (!S_ISREG(st.st_mode)) {
+    return Status::Error("point cloud " + path + " is not a regular file (a directory?)");
+  }
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
+  if (IsTextExtension(ext)) return ParseXyzText(bytes, path);
+  return ReadPclFile(path, ext, bytes);
 }
 
 }  // namespace
@@ -108,11 +173,11 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseXyzText(const std::string& text,
       while (*s && IsSeparator(*s)) ++s;
       char* next = nullptr;
       xyz[k] = std::strtod(s, &next);
-      if (next == s || (*next && !IsSeparator(*next))) {
+      if (next == s || (*next && !IsSeparator(*next)) || !std::isfinite(xyz[k])) {
         std::string shown = line.substr(0, 60);
         while (!shown.empty() && shown.back() == '\r') shown.pop_back();
         return Status::Error(source_name + ":" + std::to_string(line_no) +
-                             ": expected three numbers 'x y z' but got '" + shown +
+                             ": expected three finite numbers 'x y z' but got '" + shown +
                              "' (comment lines start with # or //)");
       }
       s = next;
@@ -123,41 +188,12 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseXyzText(const std::string& text,
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path) {
-  const std::string ext = Extension(path);
-  if (!IsTextExtension(ext) && ext != ".pcd" && ext != ".ply") {
-    return Status::Error("unknown point cloud extension '" + ext + "' of " + path + ": use " +
-                         kFormats);
+  ROUGHLABEL_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> points, ReadPointCloudFile(path));
+  if (points.empty()) {
+    return Status::Error("point cloud " + path +
+                         " has no points (with finite x, y, z); nothing to compute");
   }
-  if (!FileExists(path)) return Status::Error("point cloud " + path + " does not exist");
-  if (IsTextExtension(ext)) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
-    return ParseXyzText(text, path);
-  }
-  const Status invalid = Status::Error("cannot read " + path + " (not a valid " + ext + " file)");
-  pcl::PCLPointCloud2 cloud;
-  if (ext == ".pcd") {
-    // PCL's reader crashes on some garbage: check the header (fields x y z) first.
-    pcl::PCDReader reader;
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0, data_type = 0;
-    unsigned int data_index = 0;
-    if (reader.readHeader(path, cloud, origin, orientation, version, data_type, data_index) < 0 ||
-        cloud.fields.empty()) {
-      return invalid;
-    }
-    ROUGHLABEL_ASSIGN_OR_RETURN(std::vector<Eigen::Vector3d> none, FromCloud2(cloud, path));
-    if (static_cast<size_t>(cloud.width) * cloud.height == 0) return none;
-    if (reader.read(path, cloud) < 0) return invalid;
-  } else {
-    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
-    if (text.compare(0, 3, "ply") != 0) return invalid;
-    if (pcl::io::loadPLYFile(path, cloud) < 0) return invalid;
-  }
-  if (cloud.data.size() < static_cast<size_t>(cloud.width) * cloud.height * cloud.point_step) {
-    return invalid;
-  }
-  return FromCloud2(cloud, path);
+  return points;
 }
 
 Status WriteRoughnessCloud(const std::string& path, const std::vector<Eigen::Vector3d>& points,

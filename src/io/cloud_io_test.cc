@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "roughlabel/io/files.h"
@@ -104,6 +105,56 @@ TEST(CloudIoTest, RejectsUnknownOutputExtension) {
   const std::string dir = testing_util::MakeTempDir("cloud");
   EXPECT_FALSE(WriteRoughnessCloud(dir + "/out.las", {{0, 0, 0}}, {0.0}).ok());
   EXPECT_FALSE(FileExists(dir + "/out.las"));
+}
+
+TEST(CloudIoTest, HeadersClaimingMorePointsThanTheFileHoldsAreRefused) {
+  const std::string dir = testing_util::MakeTempDir("cloud");
+  const std::string pcd_header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+      "WIDTH 4000000000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4000000000\n";
+  for (const std::string data : {"binary", "ascii"}) {
+    WriteText(dir + "/huge.pcd", pcd_header + "DATA " + data + "\n0 0 0\n");
+    const auto pcd = ReadPointCloud(dir + "/huge.pcd");
+    ASSERT_FALSE(pcd.ok());
+    EXPECT_NE(pcd.status().message().find("the header claims"), std::string::npos)
+        << data << ": " << pcd.status().message();
+  }
+  // 1000000 points x 12 bytes = 12000000 (0x00B71B00) bytes from 8 compressed bytes.
+  WriteText(dir + "/zip.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000\n"
+            "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000\nDATA binary_compressed\n" +
+                std::string("\x08\0\0\0\x00\x1b\xb7\x00", 8) + "12345678");
+  const auto zip = ReadPointCloud(dir + "/zip.pcd");
+  ASSERT_FALSE(zip.ok());
+  EXPECT_NE(zip.status().message().find("8 compressed bytes cannot unpack to 12000000"),
+            std::string::npos)
+      << zip.status().message();
+  WriteText(dir + "/huge.ply",
+            "ply\nformat binary_little_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n0000");
+  const auto ply = ReadPointCloud(dir + "/huge.ply");
+  ASSERT_FALSE(ply.ok());
+  EXPECT_NE(ply.status().message().find("the header claims 36000000000 bytes"), std::string::npos)
+      << ply.status().message();
+}
+
+TEST(CloudIoTest, DirectoriesEmptyCloudsAndNonFiniteTextAreErrors) {
+  const std::string dir = testing_util::MakeTempDir("cloud") + "/cloud_dir.xyz";
+  std::filesystem::create_directories(dir);
+  const auto directory = ReadPointCloud(dir);
+  ASSERT_FALSE(directory.ok());
+  EXPECT_NE(directory.status().message().find("not a regular file"), std::string::npos)
+      << directory.status().message();
+  const std::string empty = testing_util::MakeTempDir("cloud") + "/empty.xyz";
+  WriteText(empty, "# only a comment\n");
+  const auto none = ReadPointCloud(empty);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("has no points"), std::string::npos)
+      << none.status().message();
+  const auto nan = ParseXyzText("1 2 3\nnan 0 0\n", "c.xyz");
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.status().message().find("c.xyz:2"), std::string::npos);
+  EXPECT_FALSE(ParseXyzText("1 2 inf\n", "c.xyz").ok());
 }
 
 }  // namespace

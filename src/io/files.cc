@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -11,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "image_header.h"
 #include "roughlabel/io/float_tiff.h"
 
 namespace roughlabel::io {
@@ -30,10 +33,36 @@ Status RenameIntoPlace(const std::string& temp, const std::string& path) {
   std::error_code ec;
   fs::rename(temp, path, ec);
   if (ec) {
+    // The message first: removing the temp file reuses (and clears) `ec`.
+    const std::string why = ec.message();
     fs::remove(temp, ec);
-    return Status::Error("cannot move " + temp + " to " + path + ": " + ec.message());
+    return Status::Error("cannot move " + temp + " to " + path + ": " + why);
   }
   return Status::Ok();
+}
+
+// The comma-separated fields of one line, surrounding blanks removed.
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    std::string f =
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const size_t a = f.find_first_not_of(" \t");
+    const size_t b = f.find_last_not_of(" \t");
+    fields.push_back(a == std::string::npos ? "" : f.substr(a, b - a + 1));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// A whole field as a finite double (no trailing characters, no nan/inf).
+bool ParseFiniteNumber(const std::string& field, double* out) {
+  if (field.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtod(field.c_str(), &end);
+  return *end == '\0' && std::isfinite(*out);
 }
 
 std::string Lower(std::string s) {
@@ -56,10 +85,22 @@ bool FileExists(const std::string& path) {
 }
 
 StatusOr<std::string> ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    return Status::Error(path + " is a directory, not a file; give the path of a file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error("cannot open " + path + " (does it exist and is it readable?)");
+  if (!in) {
+    const std::string why = std::strerror(errno);
+    return Status::Error("cannot open " + path + ": " + why +
+                         " (does it exist and is it readable?)");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) {
+    const std::string why = std::strerror(errno);
+    return Status::Error("error reading " + path + ": " + why);
+  }
   return ss.str();
 }
 
@@ -67,12 +108,16 @@ Status WriteFileAtomic(const std::string& path, const std::string& contents) {
   const std::string temp = TempName(path);
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error("cannot write " + path + " (does the directory exist?)");
+    if (!out) {
+      const std::string why = std::strerror(errno);  // saved before anything else runs
+      return Status::Error("cannot write " + path + ": " + why + " (does the directory exist?)");
+    }
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
+      const std::string why = std::strerror(errno);  // saved before remove() can change errno
       std::remove(temp.c_str());
-      return Status::Error("error writing " + path + " (disk full?)");
+      return Status::Error("error writing " + path + ": " + why + " (disk full?)");
     }
   }
   return RenameIntoPlace(temp, path);
@@ -112,7 +157,21 @@ Status WriteImageAtomic(const std::string& path, const cv::Mat& image,
 
 StatusOr<cv::Mat> ReadImage(const std::string& path) {
   if (!FileExists(path)) return Status::Error("image " + path + " does not exist");
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
+  if (bytes.size() > static_cast<size_t>(INT32_MAX)) {
+    return Status::Error("image " + path + " is larger than 2 GB; refusing to decode it");
+  }
+  const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
+  ROUGHLABEL_RETURN_IF_ERROR(
+      internal::CheckEncodedImage(data, bytes.size(), "png,jpeg,tiff", "image " + path));
+  cv::Mat image;
+  try {
+    image = cv::imdecode(
+        cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(data)),
+        cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    return Status::Error("cannot decode image " + path + " (corrupt?): " + e.what());
+  }
   if (image.empty()) return Status::Error("cannot decode image " + path + " (corrupt?)");
   if (image.channels() == 3) cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2RGB);
@@ -123,8 +182,10 @@ StatusOr<std::vector<std::string>> ListFiles(const std::string& dir, const std::
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return Status::Error(dir + " is not a directory");
   std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (!entry.is_regular_file()) continue;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::directory_entry& entry = *it;
+    std::error_code type_ec;
+    if (!entry.is_regular_file(type_ec)) continue;
     const std::string name = entry.path().filename().string();
     if (name.size() >= suffix.size() &&
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 &&
@@ -137,37 +198,46 @@ StatusOr<std::vector<std::string>> ListFiles(const std::string& dir, const std::
   return names;
 }
 
-StatusOr<Path> ReadTrajectoryCsv(const std::string& path) {
-  ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+StatusOr<Path> ParseTrajectoryCsv(const std::string& text, const std::string& source) {
   std::istringstream lines(text);
   std::string line;
   Path trajectory;
-  int line_number = 0;
+  int64_t line_number = 0;
   while (std::getline(lines, line)) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    if (line_number == 1 && (line[0] == 't' || std::isalpha(static_cast<unsigned char>(line[0]))))
-      continue;  // header
-    std::istringstream fields(line);
-    PathSample s;
-    char c1 = 0, c2 = 0, c3 = 0;
-    if (!(fields >> s.t_s >> c1 >> s.x_m >> c2 >> s.y_m >> c3 >> s.theta_rad) || c1 != ',' ||
-        c2 != ',' || c3 != ',') {
-      return Status::Error(path + ":" + std::to_string(line_number) +
-                           ": expected `t,x,y,theta`, got '" + line + "'");
+    if (line_number == 1 && std::isalpha(static_cast<unsigned char>(line[0]))) continue;  // header
+    const std::string where = source + ":" + std::to_string(line_number);
+    const std::string shown = line.size() > 80 ? line.substr(0, 80) + "..." : line;
+    const std::vector<std::string> fields = SplitFields(line);
+    if (fields.size() != 4) {
+      return Status::Error(where + ": expected 4 columns `t,x,y,theta`, got " +
+                           std::to_string(fields.size()) + " in '" + shown + "'");
     }
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      if (!ParseFiniteNumber(fields[k], &v[k])) {
+        return Status::Error(where + ": column " + std::to_string(k + 1) + " of `t,x,y,theta` '" +
+                             fields[k] + "' is not a finite number");
+      }
+    }
+    const PathSample s{v[0], v[1], v[2], v[3]};
     if (!trajectory.empty() && s.t_s <= trajectory.back().t_s) {
-      return Status::Error(path + ":" + std::to_string(line_number) +
-                           ": stamps must increase (got " + std::to_string(s.t_s) + " after " +
-                           std::to_string(trajectory.back().t_s) + ")");
+      return Status::Error(where + ": stamps must increase (got " + std::to_string(s.t_s) +
+                           " after " + std::to_string(trajectory.back().t_s) + ")");
     }
     trajectory.push_back(s);
   }
   if (trajectory.size() < 2) {
-    return Status::Error(path + ": a trajectory needs at least two rows `t,x,y,theta`");
+    return Status::Error(source + ": a trajectory needs at least two rows `t,x,y,theta`");
   }
   return trajectory;
+}
+
+StatusOr<Path> ReadTrajectoryCsv(const std::string& path) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
+  return ParseTrajectoryCsv(text, path);
 }
 
 Status WriteTrajectoryCsv(const std::string& path, const Path& trajectory) {
@@ -181,7 +251,10 @@ Status WriteTrajectoryCsv(const std::string& path, const Path& trajectory) {
 
 StatusOr<std::string> FileChecksum(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error("cannot open " + path);
+  if (!in) {
+    const std::string why = std::strerror(errno);
+    return Status::Error("cannot open " + path + ": " + why);
+  }
   uint64_t hash = 1469598103934665603ULL;
   std::vector<char> buffer(1 << 20);
   while (in) {

@@ -66,5 +66,53 @@ TEST(Files, AtomicWritesLeaveNoTemporaryAndImagesRoundTrip) {
   EXPECT_FALSE(WriteFileAtomic("/nonexistent_dir/x.txt", "x").ok());
 }
 
+TEST(Files, TrajectoryCsvRefusesNonFiniteNumbersAndWrongColumnCounts) {
+  const std::string header = "t,x,y,theta\n0,0,0,0\n";
+  for (const std::string row :
+       {"0.1,nan,0,0", "0.1,0,inf,0", "0.1,0,0,1e999", "0.1,1,2,3,4", "0.1,1,2,3x", "0.1,,2,3"}) {
+    const auto bad = ParseTrajectoryCsv(header + row + "\n", "path.csv");
+    ASSERT_FALSE(bad.ok()) << row;
+    EXPECT_NE(bad.status().message().find("path.csv:3"), std::string::npos)
+        << row << ": " << bad.status().message();
+  }
+  const auto spaced = ParseTrajectoryCsv("0, 0, 0, 0\n0.1 ,1,2,3\n", "path.csv");
+  ASSERT_TRUE(spaced.ok()) << spaced.status().message();
+  EXPECT_EQ((*spaced)[1].x_m, 1.0);
+}
+
+TEST(Files, ReadingADirectoryIsAnError) {
+  const auto dir = ReadFile(TempDir());
+  ASSERT_FALSE(dir.ok());
+  EXPECT_NE(dir.status().message().find("is a directory"), std::string::npos)
+      << dir.status().message();
+}
+
+TEST(Files, AFailedRenameSaysWhy) {
+  // The target is a non-empty directory: rename(2) fails with EISDIR / ENOTEMPTY.
+  const std::string target = TempDir() + "/occupied";
+  ASSERT_TRUE(MakeDirectories(target + "/inside").ok());
+  const Status s = WriteFileAtomic(target, "x");
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.message().find("Success"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("cannot move"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("directory"), std::string::npos) << s.message();
+}
+
+TEST(Files, ReadImageRefusesADecompressionBomb) {
+  // A PNG header declaring 16000 x 16000 (256 megapixels), no pixel data behind it.
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\0\0\x3e\x80\0\0\x3e\x80\x08\x02\0\0\0", 13);
+  png += std::string(1000, '\0');
+  const std::string file = TempDir() + "/bomb.png";
+  std::ofstream(file, std::ios::binary) << png;
+  const auto bomb = ReadImage(file);
+  ASSERT_FALSE(bomb.ok());
+  EXPECT_NE(bomb.status().message().find("decompression bomb"), std::string::npos)
+      << bomb.status().message();
+  std::ofstream(TempDir() + "/text.png") << "not an image";
+  EXPECT_FALSE(ReadImage(TempDir() + "/text.png").ok());
+}
+
 }  // namespace
 }  // namespace roughlabel::io

@@ -49,7 +49,7 @@ bool ParseInt(const std::string& s, int64_t if_empty, int64_t* out) {
   return true;
 }
 
-// A number field; empty (or nan) gives NaN.
+// A number field; empty (or nan) gives NaN; inf and out-of-range numbers are refused.
 bool ParseDouble(const std::string& s, double* out) {
   const std::string t = Trim(s);
   if (t.empty() || t == "nan" || t == "-nan") {
@@ -58,7 +58,7 @@ bool ParseDouble(const std::string& s, double* out) {
   }
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
-  if (*end != '\0') return false;
+  if (*end != '\0' || !std::isfinite(v)) return false;
   *out = v;
   return true;
 }
@@ -98,13 +98,21 @@ StatusOr<FrameRow> ParseRow(const std::vector<std::string>& f, const std::vector
     return bad(kIndex, "a non-negative integer");
   }
   if (!ParseDouble(field(kStamp), &r.stamp_s)) return bad(kStamp, "a number");
-  if (!ParseDouble(field(kCorrected), &r.corrected_stamp_s)) return bad(kCorrected, "a number");
-  if (!ParseInt(field(kStart), -1, &r.start_index)) return bad(kStart, "an integer");
+  if (!ParseDouble(field(kCorrected), &r.corrected_stamp_s)) {
+    return bad(kCorrected, "a number");
+  }
+  if (!ParseInt(field(kStart), -1, &r.start_index) || r.start_index < -1) {
+    return bad(kStart, "empty or a non-negative integer");
+  }
   if (!ParseDouble(field(kSpeed), &r.mean_speed_mps)) return bad(kSpeed, "a number");
-  if (!ParseInt(field(kLabeled), 0, &r.labeled_pixels)) return bad(kLabeled, "an integer");
+  if (!ParseInt(field(kLabeled), 0, &r.labeled_pixels) || r.labeled_pixels < 0) {
+    return bad(kLabeled, "a non-negative integer");
+  }
   r.reason = Trim(field(kReason));
   if (cols[kP2PPixels] >= 0) {
-    if (!ParseInt(field(kP2PPixels), -1, &r.p2p_pixels)) return bad(kP2PPixels, "an integer");
+    if (!ParseInt(field(kP2PPixels), -1, &r.p2p_pixels) || r.p2p_pixels < -2) {
+      return bad(kP2PPixels, "empty, -2 or a non-negative integer");
+    }
     r.p2p_note = Trim(field(kP2PNote));
   }
   return r;

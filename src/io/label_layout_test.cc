@@ -123,5 +123,17 @@ TEST(FramesCsv, FileRoundTrip) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(FramesCsv, RefusesInfiniteNumbersAndNegativeCounts) {
+  const std::string header =
+      "index,stamp,corrected_stamp,start_index,mean_speed_mps,labeled_pixels,reason\n";
+  for (const std::string row :
+       {"0,inf,1,,2,5,", "0,1,1e999,,2,5,", "0,1,1,,-inf,5,", "0,1,1,,2,-5,", "0,1,1,-7,2,5,"}) {
+    const auto bad = ParseFramesCsv(header + row + "\n", "frames.csv");
+    ASSERT_FALSE(bad.ok()) << row;
+    EXPECT_NE(bad.status().message().find("frames.csv line 2"), std::string::npos)
+        << bad.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace roughlabel::io

@@ -2,16 +2,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "roughlabel/io/files.h"
+#include "yaml_tree.h"
 
 namespace roughlabel::io {
 
 namespace {
+
+std::string FormatNumber(double v);
 
 std::string Where(const std::string& source, const std::string& key) {
   return source + ": key `" + key + "`";
@@ -19,6 +24,10 @@ std::string Where(const std::string& source, const std::string& key) {
 
 Status CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
                  const std::string& source, const std::string& prefix) {
+  if (!node.IsMap()) {
+    const std::string name = prefix.substr(0, prefix.size() - 1);  // "camera." -> "camera"
+    return Status::Error(Where(source, name) + " must be a mapping (`key: value` lines)");
+  }
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (allowed.count(key) == 0) {
@@ -35,11 +44,84 @@ StatusOr<T> Get(const YAML::Node& node, const std::string& key, const std::strin
                 const std::string& full_key) {
   const YAML::Node child = node[key];
   if (!child) return Status::Error(source + ": missing key `" + full_key + "`");
+  constexpr bool kScalar = std::is_arithmetic_v<T> || std::is_same_v<T, std::string>;
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (child.IsNull()) return std::string();  // `depth:` or `depth: ""`: no topic
+  }
+  if (kScalar && !child.IsScalar()) {
+    return Status::Error(Where(source, full_key) + " must be a single value, not a " +
+                         (child.IsMap()        ? "mapping"
+                          : child.IsSequence() ? "list"
+                                               : "null"));
+  }
+  if (!kScalar && !child.IsSequence()) {
+    return Status::Error(Where(source, full_key) + " must be a list like [1, 2, 3]");
+  }
   try {
     return child.as<T>();
   } catch (const YAML::Exception&) {
     return Status::Error(Where(source, full_key) + " has a value of the wrong type");
   }
+}
+
+// A finite number in [lo, hi]; `unit` and `hint` go into the message.
+Status CheckRange(double value, double lo, double hi, const std::string& source,
+                  const std::string& key, const std::string& unit) {
+  if (std::isfinite(value) && value >= lo && value <= hi) return Status::Ok();
+  return Status::Error(Where(source, key) + " is " + FormatNumber(value) + ", must be a finite " +
+                       "number in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "] " + unit);
+}
+
+// ROS names are letters, digits, '_', '/' and '~'; '.' and '-' are let through for drivers
+// that use them. Anything else (spaces, quotes, ':') is refused: it is a typo or garbage,
+// and RigToYaml writes topics unquoted.
+Status CheckTopicName(const std::string& topic, const std::string& source, const std::string& key) {
+  if (!topic.empty() && !std::isalnum(static_cast<unsigned char>(topic[0])) && topic[0] != '/' &&
+      topic[0] != '~' && topic[0] != '_') {
+    return Status::Error(Where(source, key) + " '" + topic +
+                         "' is not a ROS topic name (it must start with a letter, / ~ or _)");
+  }
+  for (const char c : topic) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/' || c == '~' ||
+        c == '.' || c == '-') {
+      continue;
+    }
+    return Status::Error(Where(source, key) + " '" + topic +
+                         "' is not a ROS topic name (letters, digits, _ / ~ . - only)");
+  }
+  return Status::Ok();
+}
+
+constexpr int kMaxImageSide = 100000;  // pixels; same bound as a CameraInfo (ros_messages.h)
+constexpr double kMaxFocalPx = 1e6;
+constexpr double kMaxAbsTimeOffsetS = 10.0;
+
+// The camera block's values (fx = fy = cx = cy = 0 means "from CameraInfo"); `prefix` is
+// "camera." or "cam0." for messages.
+Status CheckCameraValues(const PinholeCamera& c, const std::string& source, bool kalibr) {
+  const std::string w = kalibr ? "cam0.resolution" : "camera.width";
+  const std::string h = kalibr ? "cam0.resolution" : "camera.height";
+  if (c.width < 1 || c.width > kMaxImageSide || c.height < 1 || c.height > kMaxImageSide) {
+    return Status::Error(Where(source, kalibr ? w : w + "` / `" + h) + ": " +
+                         std::to_string(c.width) + "x" + std::to_string(c.height) +
+                         " must be in [1, " + std::to_string(kMaxImageSide) + "] pixels");
+  }
+  const bool unset = c.fx == 0 && c.fy == 0 && c.cx == 0 && c.cy == 0;
+  if (unset && !kalibr) return Status::Ok();
+  const std::string k = kalibr ? "cam0.intrinsics" : "camera.";
+  for (const auto& [name, v] : {std::pair<const char*, double>{"fx", c.fx}, {"fy", c.fy}}) {
+    if (!(std::isfinite(v) && v > 0 && v <= kMaxFocalPx)) {
+      return Status::Error(Where(source, kalibr ? k : k + name) + ": " + name + " = " +
+                           FormatNumber(v) + " must be in (0, 1e6] pixels");
+    }
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(CheckRange(c.cx, -c.width, 2.0 * c.width, source,
+                                        kalibr ? k + " (cx)" : k + "cx",
+                                        "pixels (-width .. 2 x width)"));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckRange(c.cy, -c.height, 2.0 * c.height, source,
+                                        kalibr ? k + " (cy)" : k + "cy",
+                                        "pixels (-height .. 2 x height)"));
+  return Status::Ok();
 }
 
 template <typename T>
@@ -60,9 +142,14 @@ StatusOr<Eigen::Isometry3d> GetTransform(const YAML::Node& node, const std::stri
 
 StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   const YAML::Node cam = root["cam0"];
+  if (!cam.IsMap()) return Status::Error(Where(source, "cam0") + " must be a mapping");
   Rig rig;
   // Kalibr writes T_cam_imu as four rows of four numbers.
   std::vector<double> values;
+  if (!cam["T_cam_imu"]) return Status::Error(source + ": missing key `cam0.T_cam_imu`");
+  if (!cam["T_cam_imu"].IsSequence()) {
+    return Status::Error(Where(source, "cam0.T_cam_imu") + " must be a 4x4 matrix of numbers");
+  }
   try {
     for (const auto& row : cam["T_cam_imu"]) {
       if (row.IsSequence()) {
@@ -74,7 +161,6 @@ StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   } catch (const YAML::Exception&) {
     return Status::Error(Where(source, "cam0.T_cam_imu") + " must be a 4x4 matrix of numbers");
   }
-  if (!cam["T_cam_imu"]) return Status::Error(source + ": missing key `cam0.T_cam_imu`");
   ROUGHLABEL_ASSIGN_OR_RETURN(const Eigen::Isometry3d cam_from_imu,
                               TransformFromRowMajor(values, "cam0.T_cam_imu"));
   // The robot frame is the IMU frame for a Kalibr calibration.
@@ -82,6 +168,8 @@ StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   rig.cam_from_robot = cam_from_imu;
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(cam, "timeshift_cam_imu", source, "cam0.timeshift_cam_imu", &rig.time_offset_s));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckRange(rig.time_offset_s, -kMaxAbsTimeOffsetS, kMaxAbsTimeOffsetS,
+                                        source, "cam0.timeshift_cam_imu", "s"));
   if (cam["intrinsics"]) {
     ROUGHLABEL_ASSIGN_OR_RETURN(
         auto k, Get<std::vector<double>>(cam, "intrinsics", source, "cam0.intrinsics"));
@@ -99,7 +187,12 @@ StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
     rig.camera.width = res[0];
     rig.camera.height = res[1];
   }
-  if (cam["rostopic"]) rig.topics.image = cam["rostopic"].as<std::string>();
+  if (cam["intrinsics"] || cam["resolution"]) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckCameraValues(rig.camera, source, /*kalibr=*/true));
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(cam, "rostopic", source, "cam0.rostopic", &rig.topics.image));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckTopicName(rig.topics.image, source, "cam0.rostopic"));
   return rig;
 }
 
@@ -161,6 +254,10 @@ std::vector<double> RowMajorFromTransform(const Eigen::Isometry3d& transform) {
   return v;
 }
 
+namespace {
+StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source);
+}  // namespace
+
 StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
@@ -169,8 +266,19 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
     return Status::Error(source + ": not valid YAML: " + e.what());
   }
   if (!root.IsMap()) return Status::Error(source + ": a rig file must be a YAML mapping");
-  if (root["cam0"]) return ParseKalibr(root, source);
+  ROUGHLABEL_RETURN_IF_ERROR(internal::CheckYamlTree(root, source));
+  try {
+    if (root["cam0"]) return ParseKalibr(root, source);
+    return ParseOurRig(root, source);
+  } catch (const YAML::Exception& e) {
+    // Every access above checks its node's kind; this is the net under them.
+    return Status::Error(source + ": unexpected YAML structure: " + e.what());
+  }
+}
 
+namespace {
+
+StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
   // Sections the calibration writes next to the rig keys; readers ignore them.
   const std::set<std::string> allowed = {"topics",         "camera",        "imu_from_robot",
                                          "cam_from_robot", "path_height_m", "gravity_mps2",
@@ -192,6 +300,14 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
       GetOptional(topics, "depth", source, "topics.depth", &rig.topics.depth));
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(topics, "camera_info", source, "topics.camera_info", &rig.topics.camera_info));
+  for (const auto& [key, topic] :
+       {std::pair<const char*, const std::string*>{"topics.imu", &rig.topics.imu},
+        {"topics.odom", &rig.topics.odom},
+        {"topics.image", &rig.topics.image},
+        {"topics.depth", &rig.topics.depth},
+        {"topics.camera_info", &rig.topics.camera_info}}) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckTopicName(*topic, source, key));
+  }
 
   const YAML::Node camera = root["camera"];
   if (!camera) return Status::Error(source + ": missing key `camera`");
@@ -207,6 +323,7 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
   ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "fy", source, "camera.fy", &rig.camera.fy));
   ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cx", source, "camera.cx", &rig.camera.cx));
   ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cy", source, "camera.cy", &rig.camera.cy));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckCameraValues(rig.camera, source, /*kalibr=*/false));
 
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.imu_from_robot, GetTransform(root, "imu_from_robot", source));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.cam_from_robot, GetTransform(root, "cam_from_robot", source));
@@ -216,9 +333,12 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
                               Get<double>(root, "gravity_mps2", source, "gravity_mps2"));
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(root, "time_offset_s", source, "time_offset_s", &rig.time_offset_s));
-  if (!(rig.gravity_mps2 > 0.0)) {
-    return Status::Error(Where(source, "gravity_mps2") + " must be positive (e.g. 9.81)");
-  }
+  ROUGHLABEL_RETURN_IF_ERROR(
+      CheckRange(rig.path_height_m, 0.0, 100.0, source, "path_height_m", "m"));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      CheckRange(rig.gravity_mps2, 1.0, 20.0, source, "gravity_mps2", "m/s^2 (e.g. 9.81)"));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckRange(rig.time_offset_s, -kMaxAbsTimeOffsetS, kMaxAbsTimeOffsetS,
+                                        source, "time_offset_s", "s"));
   if (const YAML::Node sigmas = root["sigmas"]) {
     ROUGHLABEL_RETURN_IF_ERROR(
         CheckKeys(sigmas, {"rotation_rad", "translation_m", "time_offset_s"}, source, "sigmas."));
@@ -228,13 +348,21 @@ StatusOr<Rig> ParseRigYaml(const std::string& yaml_text, const std::string& sour
                                            &rig.sigmas.translation_m));
     ROUGHLABEL_RETURN_IF_ERROR(GetOptional(sigmas, "time_offset_s", source, "sigmas.time_offset_s",
                                            &rig.sigmas.time_offset_s));
-    if (!(rig.sigmas.rotation_rad > 0) || !(rig.sigmas.translation_m > 0) ||
-        !(rig.sigmas.time_offset_s > 0)) {
-      return Status::Error(source + ": every `sigmas` value must be positive");
+    for (const auto& [name, v] :
+         {std::pair<const char*, double>{"sigmas.rotation_rad", rig.sigmas.rotation_rad},
+          {"sigmas.translation_m", rig.sigmas.translation_m},
+          {"sigmas.time_offset_s", rig.sigmas.time_offset_s}}) {
+      if (!(std::isfinite(v) && v > 0)) {
+        return Status::Error(Where(source, name) + " is " + FormatNumber(v) +
+                             ", must be a finite positive number (every `sigmas` value must "
+                             "be positive)");
+      }
     }
   }
   return rig;
 }
+
+}  // namespace
 
 StatusOr<Rig> LoadRig(const std::string& path) {
   ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
@@ -243,9 +371,11 @@ StatusOr<Rig> LoadRig(const std::string& path) {
 
 std::string RigToYaml(const Rig& rig) {
   std::ostringstream y;
-  y << "topics: {imu: " << rig.topics.imu << ", odom: " << rig.topics.odom
-    << ", image: " << rig.topics.image << ", depth: " << rig.topics.depth
-    << ", camera_info: " << rig.topics.camera_info << "}\n";
+  // An empty topic (no depth, say) is written as "" so that it reads back as empty.
+  auto topic = [](const std::string& t) { return t.empty() ? std::string("\"\"") : t; };
+  y << "topics: {imu: " << topic(rig.topics.imu) << ", odom: " << topic(rig.topics.odom)
+    << ", image: " << topic(rig.topics.image) << ", depth: " << topic(rig.topics.depth)
+    << ", camera_info: " << topic(rig.topics.camera_info) << "}\n";
   y << "camera: {width: " << rig.camera.width << ", height: " << rig.camera.height
     << ", fx: " << FormatNumber(rig.camera.fx) << ", fy: " << FormatNumber(rig.camera.fy)
     << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy) << "}\n";

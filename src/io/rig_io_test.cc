@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace roughlabel::io {
 namespace {
@@ -93,6 +96,116 @@ cam0:
   EXPECT_EQ(rig->camera.width, 1024);
   EXPECT_EQ(rig->topics.image, "/camera/left/image_raw");
   EXPECT_TRUE(rig->imu_from_robot.isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(RigIo, KeysOfTheWrongKindAreErrorsNotExceptions) {
+  const auto map_topic = ParseRigYaml(
+      "cam0:\n  T_cam_imu: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n  rostopic: {a: 1}\n",
+      "camchain.yaml");
+  ASSERT_FALSE(map_topic.ok());
+  EXPECT_NE(map_topic.status().message().find("`cam0.rostopic` must be a single value"),
+            std::string::npos)
+      << map_topic.status().message();
+  const auto list_gravity =
+      ParseRigYaml(Replace(kRig, "gravity_mps2: 9.81", "gravity_mps2: [9]"), "rig.yaml");
+  ASSERT_FALSE(list_gravity.ok());
+  EXPECT_NE(list_gravity.status().message().find("`gravity_mps2` must be a single value"),
+            std::string::npos);
+  const auto scalar_camera = ParseRigYaml(
+      Replace(kRig, "camera: {width: 1024, height: 544, fx: 600, fy: 601, cx: 511.5, cy: 271.5}",
+              "camera: 3"),
+      "rig.yaml");
+  ASSERT_FALSE(scalar_camera.ok());
+  EXPECT_NE(scalar_camera.status().message().find("`camera` must be a mapping"), std::string::npos)
+      << scalar_camera.status().message();
+  EXPECT_FALSE(ParseRigYaml("cam0: [1, 2]\n", "camchain.yaml").ok());
+  EXPECT_FALSE(ParseRigYaml("cam0: {T_cam_imu: 5}\n", "camchain.yaml").ok());
+}
+
+TEST(RigIo, DuplicateKeysAreRefused) {
+  const auto twice = ParseRigYaml(std::string(kRig) + "gravity_mps2: 3.7\n", "rig.yaml");
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.status().message().find("key `gravity_mps2` appears twice"), std::string::npos)
+      << twice.status().message();
+  const auto nested =
+      ParseRigYaml(Replace(kRig, "fx: 600, fy: 601", "fx: 600, fx: 601"), "rig.yaml");
+  ASSERT_FALSE(nested.ok());
+  EXPECT_NE(nested.status().message().find("`camera.fx` appears twice"), std::string::npos)
+      << nested.status().message();
+}
+
+TEST(RigIo, AnAliasBombIsRefused) {
+  std::string yaml = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    yaml += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) yaml += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    yaml += "]\n";
+  }
+  const auto bomb = ParseRigYaml(yaml, "bomb.yaml");
+  ASSERT_FALSE(bomb.ok());
+  EXPECT_NE(bomb.status().message().find("more than 100000 YAML nodes"), std::string::npos)
+      << bomb.status().message();
+}
+
+TEST(RigIo, NonsenseValuesNameTheirKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"gravity_mps2: 9.81", "gravity_mps2: .nan"},
+      {"gravity_mps2: 9.81", "gravity_mps2: 98.1"},
+      {"path_height_m: 2.0", "path_height_m: -1"},
+      {"path_height_m: 2.0", "path_height_m: .nan"},
+      {"time_offset_s: 0.02", "time_offset_s: 11"},
+      {"time_offset_s: 0.02", "time_offset_s: .inf"},
+      {"fx: 600", "fx: 2e6"},
+      {"fy: 601", "fy: -601"},
+      {"cx: 511.5", "cx: 1e9"},
+      {"cy: 271.5", "cy: .nan"},
+      {"width: 1024", "width: 1000000"},
+      {"rotation_rad: 0.01", "rotation_rad: .inf"},
+      {"translation_m: 0.02", "translation_m: 0"},
+      {"imu_from_robot: [1, 0, 0, 0.1", "imu_from_robot: [1, 0, 0, .nan"},
+      {"image: /cam", "image: \"/cam era\""},
+  };
+  const std::vector<std::string> keys = {"gravity_mps2",
+                                         "gravity_mps2",
+                                         "path_height_m",
+                                         "path_height_m",
+                                         "time_offset_s",
+                                         "time_offset_s",
+                                         "camera.fx",
+                                         "camera.fy",
+                                         "camera.cx",
+                                         "camera.cy",
+                                         "camera.width",
+                                         "sigmas.rotation_rad",
+                                         "sigmas.translation_m",
+                                         "imu_from_robot",
+                                         "topics.image"};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const auto rig = ParseRigYaml(Replace(kRig, cases[i].first, cases[i].second), "rig.yaml");
+    ASSERT_FALSE(rig.ok()) << cases[i].second;
+    EXPECT_NE(rig.status().message().find("`" + keys[i]), std::string::npos)
+        << cases[i].second << ": " << rig.status().message();
+  }
+  const auto kalibr = ParseRigYaml(
+      "cam0:\n  T_cam_imu: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n"
+      "  timeshift_cam_imu: 30\n",
+      "camchain.yaml");
+  ASSERT_FALSE(kalibr.ok());
+  EXPECT_NE(kalibr.status().message().find("`cam0.timeshift_cam_imu`"), std::string::npos);
+  EXPECT_FALSE(ParseRigYaml("cam0:\n  T_cam_imu: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n"
+                            "  intrinsics: [0, 600, 320, 240]\n",
+                            "camchain.yaml")
+                   .ok());
+}
+
+TEST(RigIo, AnEmptyTopicRoundTrips) {
+  auto rig = ParseRigYaml(kRig, "rig.yaml");
+  ASSERT_TRUE(rig.ok());
+  rig->topics.depth.clear();
+  const auto back = ParseRigYaml(RigToYaml(*rig), "resolved.yaml");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->topics.depth, "");
+  EXPECT_EQ(back->topics.image, "/cam");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "ros_messages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -8,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <vector>
+
+#include "image_header.h"
 
 namespace roughlabel::io::internal {
 
@@ -31,16 +34,23 @@ Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::stri
     return Status::Error(where + ": image has zero size (" + std::to_string(msg.width) + "x" +
                          std::to_string(msg.height) + ")");
   }
+  if (msg.width > kMaxImageSide || msg.height > kMaxImageSide ||
+      static_cast<int64_t>(msg.width) * msg.height > kMaxImagePixels) {
+    return Status::Error(where + ": image declares " + std::to_string(msg.width) + "x" +
+                         std::to_string(msg.height) + " pixels, more than the limit of " +
+                         std::to_string(kMaxImagePixels) + " (corrupt message?)");
+  }
   const size_t row_bytes = static_cast<size_t>(msg.width) * elem_size;
   if (msg.step < row_bytes) {
     return Status::Error(where + ": step " + std::to_string(msg.step) + " is smaller than " +
                          std::to_string(row_bytes) + " bytes per row for " + msg.encoding);
   }
-  const size_t needed = static_cast<size_t>(msg.step) * (msg.height - 1) + row_bytes;
-  if (msg.data.size() < needed) {
+  const size_t needed = static_cast<size_t>(msg.step) * msg.height;
+  if (msg.data.size() != needed) {
     return Status::Error(where + ": image data has " + std::to_string(msg.data.size()) +
-                         " bytes, expected at least " + std::to_string(needed) +
-                         " (truncated message?)");
+                         " bytes, but step x height = " + std::to_string(msg.step) + " x " +
+                         std::to_string(msg.height) + " = " + std::to_string(needed) +
+                         " (truncated or corrupt message?)");
   }
   if (msg.is_bigendian && elem_size > 1 && msg.encoding != "rgb8" && msg.encoding != "bgr8") {
     return Status::Error(where + ": big-endian " + msg.encoding + " images are not supported");
@@ -96,6 +106,60 @@ StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& 
   return out;
 }
 
+ImuSample ImuFromMessage(const sensor_msgs::Imu& msg) {
+  ImuSample s;
+  s.t_s = ToSeconds(msg.header.stamp);
+  s.accel_mps2 = {msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z};
+  s.gyro_radps = {msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z};
+  return s;
+}
+
+SpeedSample SpeedFromOdometry(const nav_msgs::Odometry& msg) {
+  SpeedSample s;
+  s.t_s = ToSeconds(msg.header.stamp);
+  s.speed_mps = msg.twist.twist.linear.x;
+  s.yaw_rate_radps = msg.twist.twist.angular.z;
+  return s;
+}
+
+StatusOr<CameraInfoData> CameraInfoFromMessage(const sensor_msgs::CameraInfo& msg,
+                                               const std::string& where) {
+  constexpr uint32_t kMaxSide = kMaxImageSide;
+  if (msg.width == 0 || msg.height == 0 || msg.width > kMaxSide || msg.height > kMaxSide) {
+    return Status::Error(where + ": CameraInfo width x height " + std::to_string(msg.width) + "x" +
+                         std::to_string(msg.height) + " is not in [1, " + std::to_string(kMaxSide) +
+                         "]; fix the camera driver's calibration");
+  }
+  auto all_finite = [](const auto& values) {
+    return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+  };
+  for (const auto& [name, finite] : {std::pair<const char*, bool>{"K", all_finite(msg.K)},
+                                     {"P", all_finite(msg.P)},
+                                     {"D", all_finite(msg.D)}}) {
+    if (!finite) {
+      return Status::Error(where + ": CameraInfo " + name +
+                           " holds a non-finite number (NaN or inf); fix the camera driver's "
+                           "calibration");
+    }
+  }
+  CameraInfoData info;
+  info.stamp_s = ToSeconds(msg.header.stamp);
+  info.width = static_cast<int>(msg.width);
+  info.height = static_cast<int>(msg.height);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) info.K(r, c) = msg.K[r * 3 + c];
+    for (int c = 0; c < 4; ++c) info.P(r, c) = msg.P[r * 4 + c];
+  }
+  if (info.P(0, 0) <= 0.0) {  // some drivers leave P empty: use [K | 0]
+    info.P.setZero();
+    info.P.leftCols<3>() = info.K;
+  }
+  if (info.P(0, 0) <= 0.0 || info.P(1, 1) <= 0.0) {
+    return Status::Error(where + ": CameraInfo has no valid K/P (fx, fy must be > 0)");
+  }
+  return info;
+}
+
 StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
                                         const std::string& where) {
   const std::string& format = msg.format;
@@ -112,9 +176,19 @@ StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
                          "' (supported: jpeg, png)");
   }
   if (msg.data.empty()) return Status::Error(where + ": empty CompressedImage");
+  if (msg.data.size() > static_cast<size_t>(INT32_MAX)) {
+    return Status::Error(where + ": CompressedImage larger than 2 GB");
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(CheckEncodedImage(msg.data.data(), msg.data.size(), "png,jpeg",
+                                               where + " (CompressedImage)"));
   const cv::Mat buffer(1, static_cast<int>(msg.data.size()), CV_8UC1,
                        const_cast<uint8_t*>(msg.data.data()));
-  cv::Mat decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  cv::Mat decoded;
+  try {
+    decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    return Status::Error(where + ": could not decode the " + format + " data: " + e.what());
+  }
   if (decoded.empty()) {
     return Status::Error(where + ": could not decode the " + format + " data (corrupt image?)");
   }

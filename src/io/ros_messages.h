@@ -1,14 +1,19 @@
 // Internal to io: conversions between ROS messages and roughlabel's plain data.
 #pragma once
 
+#include <nav_msgs/Odometry.h>
 #include <ros/time.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/io/bag_reader.h"
 
 namespace roughlabel::io::internal {
 
@@ -22,6 +27,16 @@ StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& 
 // Decodes a jpeg/png sensor_msgs/CompressedImage into RGB (or mono) 8 bit.
 StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
                                         const std::string& where);
+
+// The accelerometer and gyro of a sensor_msgs/Imu (t_s = its header stamp).
+ImuSample ImuFromMessage(const sensor_msgs::Imu& msg);
+// twist.linear.x and twist.angular.z of a nav_msgs/Odometry (t_s = its header stamp).
+SpeedSample SpeedFromOdometry(const nav_msgs::Odometry& msg);
+// A sensor_msgs/CameraInfo as plain data; an error naming `where` and the field when its size
+// is not in [1, 100000], K, P or D hold a non-finite number, or K and P both lack fx, fy > 0.
+// A zero P (some drivers) becomes [K | 0].
+StatusOr<CameraInfoData> CameraInfoFromMessage(const sensor_msgs::CameraInfo& msg,
+                                               const std::string& where);
 
 // Compression of the chunks of a bag file ("none", "bz2", "lz4", or "bz2+lz4"), read from
 // the chunk record headers without decompressing anything.

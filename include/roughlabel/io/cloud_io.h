@@ -15,7 +15,10 @@
 namespace roughlabel::io {
 
 // Reads the points of a cloud file (by extension, case-insensitive). Errors name the file
-// and, for text files, the line number.
+// and, for text files, the line number. Refused: a path that is not a regular file, a
+// PCD/PLY header that claims more points than the file holds (checked before PCL reads it),
+// non-finite numbers in a text cloud, and a cloud without points. PCD/PLY points with a
+// NaN/inf coordinate (PCL's "invalid point") are dropped.
 StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path);
 
 // Parses the text format above; `source_name` is used in error messages.

@@ -25,7 +25,10 @@ StatusOr<cv::Mat> ReadImage(const std::string& path);
 StatusOr<std::vector<std::string>> ListFiles(const std::string& dir, const std::string& suffix);
 
 // Trajectory CSV `t,x,y,theta` (SPEC §4), header line optional on read, written with one.
+// Every value must be a finite number, exactly four columns a row, stamps increasing; errors
+// name the file (`source`) and line.
 StatusOr<Path> ReadTrajectoryCsv(const std::string& path);
+StatusOr<Path> ParseTrajectoryCsv(const std::string& text, const std::string& source);
 Status WriteTrajectoryCsv(const std::string& path, const Path& trajectory);
 
 // FNV-1a 64-bit checksum of a file's bytes, as 16 hex digits (for manifests).
