@@ -19,6 +19,8 @@ PACKAGES=(
   python3-rosbag python3-genpy python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-std-msgs
   nlohmann-json3-dev python3-numpy python3-yaml
   libtiff-dev
+  # scripts/fuzz.sh: clang with libFuzzer and the sanitizer runtimes (libclang_rt.fuzzer).
+  clang libclang-rt-14-dev
 )
 
 # Optional: only for the CloudCompare comparison benchmark (not needed for the tests).
