@@ -12,8 +12,10 @@
 #
 # Prints per target: seconds, executions (libFuzzer's stat::number_of_executed_units),
 # corpus size, result. Exits 1 when any target crashed, leaked, timed out (-timeout=10 s per
-# input) or went over -rss_limit_mb=2048; the crashing input is kept in
+# input, see below) or went over -rss_limit_mb=2048; the crashing input is kept in
 # $ROUGHLABEL_FUZZ_OUT/<target>/ (default build-fuzz/fuzz-out) with the log.
+# ROUGHLABEL_FUZZ_TIMEOUT overrides the 10 s per input (libFuzzer measures wall time, so on a
+# machine starved by other jobs a long run at nice 19 needs more, e.g. 60).
 # Needs the packages of scripts/install_deps.sh (clang, libclang-rt-14-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +40,7 @@ case "$SECONDS_PER_TARGET$JOBS" in *[!0-9]*) echo "fuzz.sh: seconds and --jobs t
 
 BUILD_DIR="${ROUGHLABEL_FUZZ_BUILD_DIR:-build-fuzz}"
 OUT="${ROUGHLABEL_FUZZ_OUT:-$BUILD_DIR/fuzz-out}"
+TIMEOUT="${ROUGHLABEL_FUZZ_TIMEOUT:-10}"
 TARGETS=(rig_yaml cloud csv ros_msg)
 if [ -n "$ONLY" ]; then TARGETS=("$ONLY"); fi
 
@@ -73,7 +76,7 @@ run_target() {
   if [ -f "fuzz/$name.dict" ]; then dict=(-dict="$ROOT/fuzz/$name.dict"); fi
   local start rc=0
   start=$(date +%s)
-  "$BUILD_DIR/fuzz/${name}_fuzz" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
+  "$BUILD_DIR/fuzz/${name}_fuzz" -max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$dir/artifacts/" \
     "${dict[@]}" "$dir/corpus" > "$dir/log" 2>&1 || rc=$?
   local secs=$(( $(date +%s) - start ))
