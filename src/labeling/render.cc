@@ -11,6 +11,7 @@ namespace {
 const cv::Scalar kBlack(0, 0, 0);
 const cv::Scalar kGrey(200, 200, 200);
 const cv::Scalar kDarkGrey(90, 90, 90);
+constexpr int kMaxTicks = 50;  // grid lines per axis (NiceStep aims at 5 to 10)
 
 std::string Format(double v) {
   char buf[32];
@@ -32,6 +33,33 @@ double NiceStep(double range, int target) {
   const double f = raw / mag;
   const double nice = f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0;
   return nice * mag;
+}
+
+// Grid values k * step in [lo, hi], at most max_count of them, computed from a count so that
+// the loop ends whatever the values: none for a non-finite or empty range, or when the step is
+// below the values' resolution (1e300 with a span of 1: lo + step == lo).
+std::vector<double> Ticks(double lo, double hi, double step, int max_count) {
+  std::vector<double> ticks;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo) || !std::isfinite(step) ||
+      !(step > 0.0)) {
+    return ticks;
+  }
+  const double first = std::ceil(lo / step), last = std::floor(hi / step);
+  if (!std::isfinite(first) || !std::isfinite(last) || !(last - first < max_count)) return ticks;
+  const int count = static_cast<int>(last - first) + 1;
+  for (int i = 0; i < count; ++i) {
+    const double v = (first + i) * step;
+    if (!ticks.empty() && !(v > ticks.back())) return {};  // step below the resolution
+    ticks.push_back(v);
+  }
+  return ticks;
+}
+
+// Pixel coordinate of a value, clamped so that a far-off value cannot overflow an int.
+int ToPixel(double x) {
+  if (!(x > -1e6)) return -1000000;
+  if (!(x < 1e6)) return 1000000;
+  return static_cast<int>(std::lround(x));
 }
 
 void Text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.45,
@@ -126,15 +154,14 @@ cv::Mat RenderTimeSeriesPlot(const std::vector<PlotPanel>& panels, int width, in
     auto X = [&](double t) { return left + (t - t0) / (t1 - t0) * pw; };
     auto Y = [&](double v) { return y0 + ph - (v - lo) / (hi - lo) * ph; };
     // Grid and ticks.
-    const double ystep = NiceStep(hi - lo, 5);
-    for (double v = std::ceil(lo / ystep) * ystep; v <= hi; v += ystep) {
-      const int y = static_cast<int>(std::lround(Y(v)));
+    for (double v : Ticks(lo, hi, NiceStep(hi - lo, 5), kMaxTicks)) {
+      const int y = ToPixel(Y(v));
       cv::line(img, {left, y}, {left + pw, y}, kGrey, 1);
       Text(img, Format(v), {6, y + 4}, 0.4);
     }
-    const double tstep = NiceStep(t1 - t0, 10);
-    for (double dt = 0.0; dt <= t1 - t0; dt += tstep) {  // ticks at round times since t0
-      const int x = static_cast<int>(std::lround(X(t0 + dt)));
+    // Ticks at round times since t0.
+    for (double dt : Ticks(0.0, t1 - t0, NiceStep(t1 - t0, 10), kMaxTicks)) {
+      const int x = ToPixel(X(t0 + dt));
       cv::line(img, {x, y0}, {x, y0 + ph}, kGrey, 1);
       Text(img, Format(dt), {x - 12, y0 + ph + 16}, 0.4);
     }
@@ -148,8 +175,7 @@ cv::Mat RenderTimeSeriesPlot(const std::vector<PlotPanel>& panels, int width, in
     const size_t n = std::min(p.t.size(), p.y.size());
     for (size_t i = 0; i < n; ++i) {
       if (!std::isfinite(p.y[i])) continue;
-      const cv::Point pt(static_cast<int>(std::lround(X(p.t[i]))),
-                         static_cast<int>(std::lround(Y(p.y[i]))));
+      const cv::Point pt(ToPixel(X(p.t[i])), ToPixel(Y(p.y[i])));
       if (p.steps && !line.empty()) line.emplace_back(pt.x, line.back().y);
       line.push_back(pt);
     }
@@ -181,13 +207,13 @@ cv::Mat RenderPathPlot(const Path& path, const std::string& title, int size_px) 
   auto U = [&](double x) { return margin + ((x - xc) / span + 0.5) * inner; };
   auto V = [&](double y) { return margin + (0.5 - (y - yc) / span) * inner; };
   const double step = NiceStep(span, 8);
-  for (double x = std::ceil((xc - span / 2) / step) * step; x <= xc + span / 2; x += step) {
-    const int u = static_cast<int>(std::lround(U(x)));
+  for (double x : Ticks(xc - span / 2, xc + span / 2, step, kMaxTicks)) {
+    const int u = ToPixel(U(x));
     cv::line(img, {u, margin}, {u, margin + inner}, kGrey, 1);
     Text(img, Format(x), {u - 14, margin + inner + 18}, 0.4);
   }
-  for (double y = std::ceil((yc - span / 2) / step) * step; y <= yc + span / 2; y += step) {
-    const int v = static_cast<int>(std::lround(V(y)));
+  for (double y : Ticks(yc - span / 2, yc + span / 2, step, kMaxTicks)) {
+    const int v = ToPixel(V(y));
     cv::line(img, {margin, v}, {margin + inner, v}, kGrey, 1);
     Text(img, Format(y), {4, v + 4}, 0.4);
   }
@@ -197,8 +223,7 @@ cv::Mat RenderPathPlot(const Path& path, const std::string& title, int size_px) 
   std::vector<cv::Point> line;
   line.reserve(path.size());
   for (const auto& p : path) {
-    line.emplace_back(static_cast<int>(std::lround(U(p.x_m))),
-                      static_cast<int>(std::lround(V(p.y_m))));
+    line.emplace_back(ToPixel(U(p.x_m)), ToPixel(V(p.y_m)));
   }
   cv::polylines(img, std::vector<std::vector<cv::Point>>{line}, false, cv::Scalar(30, 90, 200), 2,
                 cv::LINE_AA);

@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <thread>
 
 namespace roughlabel::labeling {
 namespace {
@@ -44,6 +51,48 @@ TEST(Render, PlotsHaveTheRequestedSizeAndInk) {
   Path path = {{0, 0, 0, 0}, {1, 10, 5, 0}};
   const cv::Mat pp = RenderPathPlot(path, "path", 400);
   EXPECT_EQ(pp.rows, 400);
+}
+
+// Runs fn on its own thread; a hang (not done after 20 s) ends the test binary with a message,
+// since the thread cannot be stopped.
+void ExpectFinishes(const char* what, std::function<void()> fn) {
+  auto done = std::make_shared<std::atomic<bool>>(false);
+  std::thread([fn, done] {
+    fn();
+    *done = true;
+  }).detach();
+  for (int i = 0; i < 2000 && !*done; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!*done) {
+    std::fprintf(stderr, "FAILED: %s did not finish within 20 s (a grid loop that never ends)\n",
+                 what);
+    std::_Exit(1);
+  }
+}
+
+TEST(Render, PlotsOfHugeNearlyConstantValuesFinish) {
+  // IMU at 1e300, stamps at 1e300: lo + step == lo, a loop adding the step never ended.
+  PlotPanel p;
+  p.title = "huge";
+  for (int i = 0; i < 50; ++i) {
+    p.t.push_back(1e300 + i);
+    p.y.push_back(i % 2 == 0 ? 1e300 : std::nextafter(1e300, 2e300));
+  }
+  PlotPanel q = p;
+  q.y.assign(q.t.size(), 1e300);  // constant: span 0 after the +-0.5 (lost at 1e300)
+  PlotPanel inf = p;
+  inf.t = {0.0, 1.0};
+  inf.y = {-1.7e308, 1.7e308};  // span overflows to inf
+  ExpectFinishes("RenderTimeSeriesPlot", [p, q, inf] {
+    const cv::Mat plot = RenderTimeSeriesPlot({p, q, inf}, 600, 200);
+    EXPECT_EQ(plot.rows, 600);
+  });
+  Path path;
+  for (int i = 0; i < 20; ++i) path.push_back({1.0 * i, 1e300, 1e300 + i, 0.0});
+  ExpectFinishes("RenderPathPlot", [path] { EXPECT_EQ(RenderPathPlot(path, "p", 400).rows, 400); });
+  Path wide = {{0, -1.7e308, 0, 0}, {1, 1.7e308, 0, 0}, {2, std::nan(""), 0, 0}};
+  ExpectFinishes("RenderPathPlot", [wide] { EXPECT_EQ(RenderPathPlot(wide, "p", 400).rows, 400); });
 }
 
 }  // namespace
