@@ -105,6 +105,14 @@ void ParallelChunks(size_t n, int num_threads, size_t chunk,
 // Tests only: false makes the point loops use SSE2/scalar code even on AVX2 CPUs.
 void AllowAvx2ForTesting(bool allow);
 
+// 3-D Morton keys (21 bits per axis) of points[finite[j]] for an unorganized cloud whose
+// finite points span [lo, hi]: voxels of radius_m / 4 from lo. When that grid does not fit 21
+// bits per axis (a far outlier), each axis numbers its occupied voxels in order instead, so
+// the gaps take no bits and points stay in radius_m / 4 voxels.
+std::vector<uint64_t> VoxelKeys(const std::vector<Eigen::Vector3d>& points,
+                                const std::vector<uint32_t>& finite, const Eigen::Vector3d& lo,
+                                const Eigen::Vector3d& hi, double radius_m);
+
 // Splits keys (sorted) into blocks of consecutive entries sharing key >> shift, at most
 // max_size long: returns the block starts plus a final end.
 std::vector<uint32_t> BlockStarts(const std::vector<uint64_t>& keys, int shift, size_t max_size);

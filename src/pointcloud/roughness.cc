@@ -161,6 +161,80 @@ StatusOr<cv::Mat> ComputeOrganizedRoughness(const cv::Mat& depth_m, const Pinhol
   return out;
 }
 
+namespace {
+
+// Axis-k voxel coordinates of points[finite[j]] for a cloud too wide for 21 bits at voxel
+// size s: the sorted coordinates cut into runs narrower than s, numbered in order (gaps take
+// no numbers), scaled down only if there are more than max_cells + 1 runs. Points in one run
+// share a number and the order along the axis is kept, so the Morton tree stays a spatial
+// hierarchy with leaves of about r / 4; with one uniform grid over the extent instead, a
+// single far outlier put every other point into one voxel (one leaf: every query tested every
+// point). Differences only, never p / s: finite at any coordinate (an overflow to inf starts
+// a new run).
+std::vector<uint64_t> RankedCells(const std::vector<Eigen::Vector3d>& points,
+                                  const std::vector<uint32_t>& finite, int k, double s,
+                                  double max_cells) {
+  std::vector<double> values(finite.size());
+  for (size_t j = 0; j < finite.size(); ++j) values[j] = points[finite[j]][k];
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  std::vector<double> run(values.size());
+  double start = values.empty() ? 0.0 : values[0], id = 0.0;
+  for (size_t u = 0; u < values.size(); ++u) {
+    if (values[u] - start >= s) {
+      start = values[u];
+      id += 1.0;
+    }
+    run[u] = id;
+  }
+  const double scale = id > max_cells ? max_cells / id : 1.0;
+  std::vector<uint64_t> out(finite.size());
+  for (size_t j = 0; j < finite.size(); ++j) {
+    const size_t u = static_cast<size_t>(
+        std::lower_bound(values.begin(), values.end(), points[finite[j]][k]) - values.begin());
+    out[j] = static_cast<uint64_t>(std::floor(run[u] * scale));
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace internal {
+
+std::vector<uint64_t> VoxelKeys(const std::vector<Eigen::Vector3d>& points,
+                                const std::vector<uint32_t>& finite, const Eigen::Vector3d& lo,
+                                const Eigen::Vector3d& hi, double radius_m) {
+  // Voxel size r / 4. When the extent does not fit 21 bits per axis at that size (one point
+  // 1e12 m away), the occupied cells are numbered by rank instead (RankedCells).
+  const double max_cells = static_cast<double>((1 << kMortonBits3) - 2);
+  const double extent = (hi - lo).maxCoeff();
+  const double s = radius_m / kVoxelsPerRadius;
+  const bool ranked = !(extent / max_cells * 1.000001 <= s);
+  std::vector<uint64_t> cells[3];
+  if (ranked) {
+    for (int k = 0; k < 3; ++k) cells[k] = RankedCells(points, finite, k, s, max_cells);
+  }
+  std::vector<uint64_t> keys(finite.size());
+  for (size_t j = 0; j < finite.size(); ++j) {
+    const uint32_t i = finite[j];
+    uint64_t key = 0;
+    for (int k = 0; k < 3; ++k) {
+      uint64_t ic;
+      if (ranked) {
+        ic = cells[k][j];
+      } else {
+        const double c = std::floor((points[i][k] - lo[k]) / s);
+        ic = static_cast<uint64_t>(std::min(std::max(c, 0.0), max_cells));
+      }
+      key |= Spread3(ic) << (2 - k);
+    }
+    keys[j] = key;
+  }
+  return keys;
+}
+
+}  // namespace internal
+
 std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
                                      const RoughnessOptions& options) {
   std::vector<double> out(points.size(), std::numeric_limits<double>::quiet_NaN());
@@ -175,21 +249,10 @@ std::vector<double> ComputeRoughness(const std::vector<Eigen::Vector3d>& points,
     hi = hi.cwiseMax(points[i]);
   }
   if (finite.empty()) return out;
-  // Voxel size: r / 4, larger only when the extent would not fit 21 bits per axis.
-  const double max_cells = static_cast<double>((1 << kMortonBits3) - 2);
-  const double extent = (hi - lo).maxCoeff();
-  const double s = std::max(options.radius_m / kVoxelsPerRadius, extent / max_cells * 1.000001);
+  const std::vector<uint64_t> keys = internal::VoxelKeys(points, finite, lo, hi, options.radius_m);
   std::vector<std::pair<uint64_t, uint32_t>> order;
   order.reserve(finite.size());
-  for (uint32_t i : finite) {
-    uint64_t key = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double c = std::floor((points[i][k] - lo[k]) / s);
-      const uint64_t ic = static_cast<uint64_t>(std::min(std::max(c, 0.0), max_cells));
-      key |= Spread3(ic) << (2 - k);
-    }
-    order.emplace_back(key, i);
-  }
+  for (size_t j = 0; j < finite.size(); ++j) order.emplace_back(keys[j], finite[j]);
   std::sort(order.begin(), order.end());
   SortedCloud cloud;
   const size_t n = order.size();
@@ -259,7 +322,9 @@ std::string P2PModeName(P2PMode mode) {
 }
 
 Status RoughnessOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m", "> 0 m", radius_m);
+  // 100 m: a neighbourhood wider than any terrain feature; 1e300 overflowed r^2.
+  ROUGHLABEL_CHECK_FIELD(Positive(radius_m) && radius_m <= 100.0, "radius_m", "in (0, 100] m",
+                         radius_m);
   ROUGHLABEL_CHECK_FIELD(InRange(num_threads, 0, kMaxThreads), "num_threads",
                          "in 0..256 (0 = all cores)", num_threads);
   return Status::Ok();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -15,6 +16,7 @@ namespace roughlabel::pointcloud {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Uniform in [lo, hi) from a seeded mt19937_64 (no std distributions: portable bytes).
 struct Rng {
@@ -218,6 +220,53 @@ TEST(RoughnessTest, EmptyTinyAndHugeClouds) {
   const std::vector<double> v = ComputeRoughness(cloud, o);
   EXPECT_NEAR(v[4], 0.05, 1e-6);
   EXPECT_TRUE(std::isnan(v[5]));
+}
+
+// The most points that share one voxel key.
+size_t LargestVoxel(const std::vector<Eigen::Vector3d>& cloud, double radius_m) {
+  std::vector<uint32_t> finite;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    finite.push_back(static_cast<uint32_t>(i));
+    lo = lo.cwiseMin(cloud[i]);
+    hi = hi.cwiseMax(cloud[i]);
+  }
+  std::vector<uint64_t> keys = internal::VoxelKeys(cloud, finite, lo, hi, radius_m);
+  std::sort(keys.begin(), keys.end());
+  size_t largest = 0;
+  for (size_t i = 0; i < keys.size();) {
+    size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    largest = std::max(largest, j - i);
+    i = j;
+  }
+  return largest;
+}
+
+// One point 1e12 m away made the voxel grid span it: every other point fell into one voxel
+// (one leaf) and each query tested all of them (quadratic). Voxels stay r / 4 now.
+TEST(RoughnessTest, AFarOutlierDoesNotPutTheCloudIntoOneVoxel) {
+  Rng rng(11);
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j)
+      cloud.emplace_back(0.02 * i, 0.02 * j, 0.01 * std::sin(i) + rng.Uniform(-0.003, 0.003));
+  const size_t normal = LargestVoxel(cloud, 0.2);
+  EXPECT_LE(normal, 16u);  // (0.05 / 0.02)^2 points a voxel
+  for (const Eigen::Vector3d& far : {Eigen::Vector3d(1e12, 0, 0), Eigen::Vector3d(0, -1e12, 1e12),
+                                     Eigen::Vector3d(1.7e308, -1.7e308, 1e300)}) {
+    std::vector<Eigen::Vector3d> with = cloud;
+    with.push_back(far);
+    EXPECT_EQ(LargestVoxel(with, 0.2), normal) << far.transpose();
+  }
+  std::vector<Eigen::Vector3d> with = cloud;
+  with.emplace_back(1e12, 0, 0);
+  CheckCloud(with, "far outlier");
+  // Values of the other points unchanged; the outlier has none.
+  const std::vector<double> a = ComputeRoughness(cloud, RoughnessOptions());
+  const std::vector<double> b = ComputeRoughness(with, RoughnessOptions());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-12) << i;
+  EXPECT_TRUE(std::isnan(b.back()));
 }
 
 // --- unorganized clouds against the reference ------------------------------------------------
