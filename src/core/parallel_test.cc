@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <stdexcept>
 #include <vector>
 
 namespace roughlabel {
@@ -42,6 +43,24 @@ TEST(Parallel, OneWorkerRunsInOrderInline) {
     begins.push_back(begin);
   });
   EXPECT_EQ(begins, (std::vector<size_t>{0, 3, 6, 9}));
+}
+
+TEST(Parallel, AnExceptionOnAWorkerReachesTheCaller) {
+  // Thrown on a worker thread (or on the caller's while workers run), it used to end the
+  // process through std::terminate; now every thread joins and the caller gets it.
+  for (int threads : {1, 4}) {
+    for (size_t throw_at : {size_t{0}, size_t{50}, size_t{99}}) {
+      std::atomic<int> done{0};
+      EXPECT_THROW(ParallelFor(100, threads, 1,
+                               [&](int, size_t begin, size_t) {
+                                 if (begin == throw_at) throw std::runtime_error("bad item");
+                                 ++done;
+                               }),
+                   std::runtime_error)
+          << threads << " threads, throw at " << throw_at;
+      EXPECT_LT(done.load(), 100);
+    }
+  }
 }
 
 }  // namespace
