@@ -175,6 +175,10 @@ int RunCalibrate(const Args& args) {
   }
   options.solver.loss = *loss;
   if (FlagGiven("calib_search_range_s")) {
+    if (!InRange(FLAGS_calib_search_range_s, 0.0, 3600.0)) {
+      return Fail("calibrate", "--calib_search_range_s must be in [0, 3600] s (got " +
+                                   std::to_string(FLAGS_calib_search_range_s) + ")");
+    }
     options.front_end.search.min_offset_s = -FLAGS_calib_search_range_s;
     options.front_end.search.max_offset_s = FLAGS_calib_search_range_s;
   }

@@ -86,10 +86,7 @@ int RunDataset(const Args& args) {
   if (FlagGiven("num_classes")) options.num_classes = FLAGS_num_classes;
   if (FlagGiven("ignore")) options.ignore_value = FLAGS_ignore;
   options.split.keep_runs_together = FLAGS_split_by == "run";
-  if (FlagGiven("seed")) {
-    if (FLAGS_seed < 0) return Fail("dataset", "--seed must be >= 0");
-    options.split.seed = static_cast<uint64_t>(FLAGS_seed);
-  }
+  if (FlagGiven("seed")) options.split.seed = static_cast<uint64_t>(FLAGS_seed);  // >= 0 (main)
   options.resized_size = cv::Size(FLAGS_resize_width, FLAGS_resize_height);
   const auto summary = pipeline::BuildDataset(options);
   if (!summary.ok()) return Fail("dataset", WithFlagNames(summary.status().message(), fields));

@@ -30,10 +30,7 @@ int RunDemo(const Args& args) {
   pipeline::DemoOptions options;
   DEMO_FLAGS(ROUGHLABEL_SET_FIELD)
   if (!FLAGS_out.empty()) options.out_dir = FLAGS_out;
-  if (FlagGiven("seed")) {
-    if (FLAGS_seed < 0) return Fail("demo", "--seed must be >= 0");
-    options.seed = static_cast<uint64_t>(FLAGS_seed);
-  }
+  if (FlagGiven("seed")) options.seed = static_cast<uint64_t>(FLAGS_seed);  // >= 0 (main)
   options.threads = ThreadsFlag(options.threads);
   options.overwrite = FLAGS_overwrite;
   const auto summary = pipeline::RunDemo(options);

@@ -1,6 +1,7 @@
 #include "flags.h"
 
 #include <iostream>
+#include <string>
 #include <utility>
 
 #include "commands.h"
@@ -13,7 +14,6 @@ DEFINE_string(out, "", "Output directory (or file, for calibrate).");
 DEFINE_bool(json, false, "Print machine-readable JSON instead of a table.");
 DEFINE_int32(threads, 1,
              "Worker threads (0 = all cores); without the flag, each command's own default.");
-DEFINE_validator(threads, [](const char*, int32_t value) { return value >= 0; });
 DEFINE_int32(seed, 1, "Seed for every random choice.");
 DEFINE_bool(overwrite, false,
             "Replace the outputs of an earlier run in --out (only files the tool wrote there; "
@@ -23,6 +23,9 @@ DEFINE_string(topic_odom, "", "Override the rig's odometry (or TwistStamped) top
 DEFINE_string(topic_image, "", "Override the rig's RGB image topic.");
 DEFINE_string(topic_depth, "", "Override the rig's depth image topic.");
 DEFINE_string(topic_camera_info, "", "Override the rig's CameraInfo topic.");
+DEFINE_bool(verbose, false,
+            "Also show the libraries' own log output (ROS, PCL, OpenCV, libpng, Ceres, glog) on "
+            "stderr; without it stderr carries only roughlabel's messages.");
 
 namespace roughlabel::apps {
 
@@ -51,6 +54,14 @@ bool FlagGiven(const char* name) {
 RigTopics TopicOverrideFlags() {
   return {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
           FLAGS_topic_camera_info};
+}
+
+std::string CheckSharedFlags() {
+  if (FLAGS_threads < 0) {
+    return "--threads must be >= 0 (0 = every core; got " + std::to_string(FLAGS_threads) + ")";
+  }
+  if (FLAGS_seed < 0) return "--seed must be >= 0 (got " + std::to_string(FLAGS_seed) + ")";
+  return "";
 }
 
 int ThreadsFlag(int struct_default) {

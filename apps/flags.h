@@ -3,6 +3,8 @@
 
 #include <gflags/gflags.h>
 
+#include <string>
+
 #include "roughlabel/core/rig.h"
 
 DECLARE_string(bag);
@@ -17,13 +19,17 @@ DECLARE_string(topic_odom);
 DECLARE_string(topic_image);
 DECLARE_string(topic_depth);
 DECLARE_string(topic_camera_info);
+DECLARE_bool(verbose);
 
 namespace roughlabel::apps {
 
 // The --topic_* flags as overrides of a rig's topics ("" = keep the rig's).
 RigTopics TopicOverrideFlags();
 // --threads for an Options field whose default is `struct_default`: the struct's value unless
-// the flag is given; 0 = every core (ResolveThreads). Refused below 0 by the flag validator.
+// the flag is given; 0 = every core (ResolveThreads), above kMaxThreads capped. main refuses
+// a negative value (CheckSharedFlags).
 int ThreadsFlag(int struct_default);
+// The shared flags' own ranges (--threads >= 0, --seed >= 0): "" or the one-line reason.
+std::string CheckSharedFlags();
 
 }  // namespace roughlabel::apps

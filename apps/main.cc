@@ -7,16 +7,32 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <vector>
 
+#include "command_help.h"
 #include "commands.h"
+#include "flags.h"
+#include "library_noise.h"
+#include "option_flags.h"
 #include "roughlabel/core/version.h"
+#include "roughlabel/io/library_logging.h"
 
 namespace {
 
 struct Command {
   int (*run)(const roughlabel::apps::Args&);
   const char* summary;
+  std::vector<std::string> shared_flags;  // flags of apps/flags.cc (or another command) it reads
 };
+
+const std::vector<std::string> kTopics = {"topic_imu", "topic_odom", "topic_image", "topic_depth",
+                                          "topic_camera_info"};
+
+std::vector<std::string> Shared(std::vector<std::string> flags, bool topics = false) {
+  if (topics) flags.insert(flags.end(), kTopics.begin(), kTopics.end());
+  flags.push_back("verbose");
+  return flags;
+}
 
 const std::map<std::string, Command>& Commands() {
   using namespace roughlabel::apps;
@@ -24,14 +40,28 @@ const std::map<std::string, Command>& Commands() {
       {"inspect",
        {RunInspect,
         "inspect BAG [--rig R] [--json]: topics, counts, rates, stamp problems; "
-        "with --rig the IMU's gravity direction in the robot frame"}},
-      {"label", {RunLabel, "label --bag B --rig R --out DIR: roughness labels for every frame"}},
-      {"roughness", {RunRoughness, "roughness --input F --output G: point-to-plane roughness"}},
-      {"simulate", {RunSimulate, "simulate --out DIR: a synthetic session with ground truth"}},
-      {"calibrate", {RunCalibrate, "calibrate --bag B --rig R --out C.yaml: refine the rig"}},
-      {"evaluate", {RunEvaluate, "evaluate --gt DIR --pred DIR: confusion matrix, IoU"}},
-      {"dataset", {RunDataset, "dataset --labels DIR --out DIR: splits, weights, crops"}},
-      {"demo", {RunDemo, "demo [--out DIR]: simulate, label and evaluate a short drive"}},
+        "with --rig the IMU's gravity direction in the robot frame",
+        Shared({"rig", "json"})}},
+      {"label",
+       {RunLabel, "label --bag B --rig R --out DIR: roughness labels for every frame",
+        Shared({"bag", "rig", "out", "overwrite", "threads"}, true)}},
+      {"roughness",
+       {RunRoughness, "roughness --input F --output G: point-to-plane roughness",
+        Shared({"threads"})}},
+      {"simulate",
+       {RunSimulate, "simulate --out DIR: a synthetic session with ground truth",
+        Shared({"out", "overwrite", "seed", "threads"}, true)}},
+      {"calibrate",
+       {RunCalibrate, "calibrate --bag B --rig R --out C.yaml: refine the rig",
+        Shared({"bag", "rig", "out", "json", "threads"}, true)}},
+      {"evaluate",
+       {RunEvaluate, "evaluate --gt DIR --pred DIR: confusion matrix, IoU", Shared({"json"})}},
+      {"dataset",
+       {RunDataset, "dataset --labels DIR --out DIR: splits, weights, crops",
+        Shared({"out", "seed", "num_classes", "ignore"})}},
+      {"demo",
+       {RunDemo, "demo [--out DIR]: simulate, label and evaluate a short drive",
+        Shared({"out", "seed", "threads"})}},
   };
   return commands;
 }
@@ -68,9 +98,25 @@ int main(int argc, char** argv) {
   char** rest_argv = rest.data();
   gflags::SetUsageMessage(it->second.summary);
   gflags::SetVersionString(roughlabel::kVersion);
+  if (roughlabel::apps::WantsCommandHelp(argc, argv)) {
+    roughlabel::apps::PrintCommandHelp(std::cout, name, it->second.summary,
+                                       it->second.shared_flags);
+    return 0;
+  }
+  roughlabel::apps::InstallLastResortHandlers(name);
+  // gflags reports a bad flag itself (one line naming it, exit 1); --helpfull, --helpxml and
+  // --version still work as gflags defines them.
   gflags::ParseCommandLineFlags(&rest_argc, &rest_argv, /*remove_flags=*/true);
+  if (const std::string bad = roughlabel::apps::CheckSharedFlags(); !bad.empty()) {
+    return roughlabel::apps::Fail(name, bad);
+  }
+  // Our messages first: the libraries' log output only with --verbose (library_noise.h).
+  if (!FLAGS_verbose) roughlabel::apps::QuietLibraryStderr();
+  roughlabel::io::SetLibraryLogging(FLAGS_verbose);
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 1;  // warnings and errors only; progress is printed by the commands
+  if (!roughlabel::apps::FlagGiven("minloglevel")) {
+    FLAGS_minloglevel = FLAGS_verbose ? 0 : 1;  // progress is printed by the commands
+  }
   google::InitGoogleLogging(argv[0]);
   roughlabel::apps::Args args(rest_argv + 1, rest_argv + rest_argc);
   // Library code returns Status for bad input; an exception from a dependency (yaml-cpp,

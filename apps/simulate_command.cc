@@ -3,6 +3,7 @@
 // SimulationOptions' (option_flags.h).
 #include <cmath>
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "flags.h"
@@ -146,9 +147,10 @@ int RunSimulate(const Args& args) {
   if (!args.empty())
     return Fail("simulate", "unexpected argument '" + args[0] + "'; use --out DIR");
   if (FLAGS_out.empty()) return Fail("simulate", "--out DIR is required");
-  if (FLAGS_seed < 0) return Fail("simulate", "--seed must be >= 0");
-  if (!NonNegative(FLAGS_roughness_scale)) {
-    return Fail("simulate", "--roughness_scale must be >= 0");
+  // Up to 50 x keeps the tallest grain (rocks, 16 cm) within the world's 10 m bound.
+  if (!InRange(FLAGS_roughness_scale, 0.0, 50.0)) {
+    return Fail("simulate", "--roughness_scale must be in [0, 50] (got " +
+                                std::to_string(FLAGS_roughness_scale) + ")");
   }
   pipeline::SimulationOptions options;
   options.out_dir = FLAGS_out;
