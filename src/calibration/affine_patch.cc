@@ -12,10 +12,12 @@ namespace roughlabel::calibration {
 
 Status AffinePatchOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(radius_px >= 2 && radius_px <= 30, "radius_px", "in 2..30", radius_px);
-  ROUGHLABEL_CHECK_FIELD(max_iterations >= 1, "max_iterations", ">= 1", max_iterations);
-  ROUGHLABEL_CHECK_FIELD(Positive(epsilon_px), "epsilon_px", "> 0", epsilon_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(max_iterations, 1, 1000), "max_iterations", "in 1..1000",
+                         max_iterations);
+  ROUGHLABEL_CHECK_FIELD(Positive(epsilon_px) && epsilon_px <= 100.0, "epsilon_px", "in (0, 100]",
+                         epsilon_px);
   ROUGHLABEL_CHECK_FIELD(InRange(min_ncc, -1.0, 1.0), "min_ncc", "in [-1, 1]", min_ncc);
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(max_scale) && max_scale > 1.0, "max_scale", "> 1",
+  ROUGHLABEL_CHECK_FIELD(max_scale > 1.0 && max_scale <= 100.0, "max_scale", "in (1, 100]",
                          max_scale);
   return Status::Ok();
 }

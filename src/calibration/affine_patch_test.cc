@@ -117,7 +117,7 @@ TEST(AffinePatchOptionsTest, CheckNamesTheBadField) {
   EXPECT_FALSE(o.Check().ok());
   o = AffinePatchOptions();
   o.epsilon_px = nan;
-  EXPECT_EQ(o.Check().message(), "`epsilon_px` must be > 0 (got nan)");
+  EXPECT_EQ(o.Check().message(), "`epsilon_px` must be in (0, 100] (got nan)");
   o = AffinePatchOptions();
   o.min_ncc = 1.5;
   EXPECT_FALSE(o.Check().ok());
@@ -125,7 +125,7 @@ TEST(AffinePatchOptionsTest, CheckNamesTheBadField) {
   EXPECT_FALSE(o.Check().ok());
   o = AffinePatchOptions();
   o.max_scale = 1.0;
-  EXPECT_EQ(o.Check().message(), "`max_scale` must be > 1 (got 1)");
+  EXPECT_EQ(o.Check().message(), "`max_scale` must be in (1, 100] (got 1)");
   o.max_scale = nan;
   EXPECT_FALSE(o.Check().ok());
 }

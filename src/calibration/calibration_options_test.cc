@@ -18,7 +18,18 @@ TEST(CalibrationOptionsTest, CheckNamesTheBadField) {
     return o.Check().message();
   };
   EXPECT_EQ(message([](CalibrationOptions& o) { o.pixel_sigma_px = -1; }),
-            "`pixel_sigma_px` must be > 0 (got -1)");
+            "`pixel_sigma_px` must be in (0, 1e6] (got -1)");
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.pixel_sigma_px = 1e300; }),
+            "`pixel_sigma_px` must be in (0, 1e6] (got 1e+300)");
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.dr_speed_sigma_mps = 1e300; }),
+            "`dr_speed_sigma_mps` must be in [0, 1e6] (got 1e+300)");
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.accel_noise_density = 1e300; }),
+            "`accel_noise_density` must be in (0, 1e6] (got 1e+300)");
+  // Ceres' own check accepts these two.
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.ceres.max_num_iterations = 0; }),
+            "`ceres.max_num_iterations` must be in 1..100000 (got 0)");
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.ceres.function_tolerance = INFINITY; }),
+            "`ceres.function_tolerance` must be in [0, 1] (got inf)");
   EXPECT_NE(
       message([](CalibrationOptions& o) { o.loss_scale = std::nan(""); }).find("`loss_scale`"),
       std::string::npos);
@@ -26,7 +37,7 @@ TEST(CalibrationOptionsTest, CheckNamesTheBadField) {
             std::string::npos);
   EXPECT_NE(message([](CalibrationOptions& o) {
               o.dr_speed_sigma_mps = -0.1;
-            }).find("`dr_speed_sigma_mps` must be >= 0"),
+            }).find("`dr_speed_sigma_mps` must be in [0, 1e6]"),
             std::string::npos);
   EXPECT_NE(message([](CalibrationOptions& o) {
               o.reanchor_threshold_s = INFINITY;
@@ -45,7 +56,9 @@ TEST(CalibrationOptionsTest, CheckNamesTheBadField) {
                 o.estimate_body_tilt = false;
                 o.accelerometer_factor = false;
               }).empty());
-  EXPECT_NE(message([](CalibrationOptions& o) { o.ceres.max_num_iterations = -1; }).find("`ceres`"),
+  EXPECT_NE(message([](CalibrationOptions& o) {
+              o.ceres.max_num_iterations = -1;
+            }).find("`ceres.max_num_iterations`"),
             std::string::npos);
   EXPECT_NE(message([](CalibrationOptions& o) { o.ceres.num_threads = 0; }).find("`ceres`"),
             std::string::npos);

@@ -27,6 +27,11 @@ ceres::Solver::Options DefaultCalibrationSolverOptions() {
 namespace {
 
 // The sigmas, scales and floors (> 0: they divide a residual, or are its floor).
+// Upper bound of every sigma, rate and threshold: far beyond any meaningful setting (in metres,
+// pixels, seconds or radians), so that a typo such as 1e300 is refused instead of silently
+// switching a factor off.
+constexpr double kMaxSetting = 1e6;
+
 Status CheckSigmas(const CalibrationOptions& o) {
   struct Field {
     const char* name;
@@ -50,7 +55,8 @@ Status CheckSigmas(const CalibrationOptions& o) {
                          {"ground_normal_sigma", o.ground_normal_sigma},
                          {"ground_distance_sigma_m", o.ground_distance_sigma_m},
                          {"data_determined_ratio", o.data_determined_ratio}}) {
-    ROUGHLABEL_CHECK_FIELD(Positive(f.value), f.name, "> 0", f.value);
+    ROUGHLABEL_CHECK_FIELD(Positive(f.value) && f.value <= kMaxSetting, f.name, "in (0, 1e6]",
+                           f.value);
   }
   return Status::Ok();
 }
@@ -72,7 +78,7 @@ Status CheckNonNegative(const CalibrationOptions& o) {
                          {"rest_margin_s", o.rest_margin_s},
                          {"reanchor_threshold_s", o.reanchor_threshold_s},
                          {"outlier_threshold_px", o.outlier_threshold_px}}) {
-    ROUGHLABEL_CHECK_FIELD(NonNegative(f.value), f.name, ">= 0", f.value);
+    ROUGHLABEL_CHECK_FIELD(InRange(f.value, 0.0, kMaxSetting), f.name, "in [0, 1e6]", f.value);
   }
   return Status::Ok();
 }
@@ -109,10 +115,10 @@ Status CalibrationOptions::Check() const {
           {"accel_min_sigma_velocity_mps", accel_min_sigma_velocity_mps},
           {"accel_min_sigma_position_m", accel_min_sigma_position_m},
           {"accel_bias_sigma_mps2", accel_bias_sigma_mps2}}) {
-      ROUGHLABEL_CHECK_FIELD(Positive(value), name, "> 0", value);
+      ROUGHLABEL_CHECK_FIELD(Positive(value) && value <= kMaxSetting, name, "in (0, 1e6]", value);
     }
-    ROUGHLABEL_CHECK_FIELD(NonNegative(accel_bias_rate_sigma_mps2), "accel_bias_rate_sigma_mps2",
-                           ">= 0", accel_bias_rate_sigma_mps2);
+    ROUGHLABEL_CHECK_FIELD(InRange(accel_bias_rate_sigma_mps2, 0.0, kMaxSetting),
+                           "accel_bias_rate_sigma_mps2", "in [0, 1e6]", accel_bias_rate_sigma_mps2);
     ROUGHLABEL_CHECK_FIELD(gravity_mps2 > 9.7 && gravity_mps2 < 9.9, "gravity_mps2",
                            "Earth's gravity, in (9.7, 9.9) m/s^2", gravity_mps2);
   }
@@ -121,6 +127,12 @@ Status CalibrationOptions::Check() const {
         "`accelerometer_factor` needs `estimate_body_tilt` (the accelerometer measures gravity "
         "in the tilted body frame): for the planar model add `accelerometer_factor`=false");
   }
+  // Ceres' own check accepts 0 iterations and an infinite tolerance, and words its message
+  // in its own terms: these two are flags.
+  ROUGHLABEL_CHECK_FIELD(InRange(ceres.max_num_iterations, 1, 100000), "ceres.max_num_iterations",
+                         "in 1..100000", ceres.max_num_iterations);
+  ROUGHLABEL_CHECK_FIELD(InRange(ceres.function_tolerance, 0.0, 1.0), "ceres.function_tolerance",
+                         "in [0, 1]", ceres.function_tolerance);
   std::string ceres_error;
   if (!ceres.IsValid(&ceres_error)) return Status::Error("`ceres`: " + ceres_error);
   return Status::Ok();

@@ -94,31 +94,33 @@ void Count(RefineOutcome o, FeatureTrackerStats* s) {
 }  // namespace
 
 Status FeatureTrackerOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(max_features >= 1, "max_features", ">= 1", max_features);
+  // Upper bounds: beyond them the tracker's images, windows and loops are driven by a typo.
+  ROUGHLABEL_CHECK_FIELD(InRange(max_features, 1, 100000), "max_features", "in 1..100000",
+                         max_features);
   ROUGHLABEL_CHECK_FIELD(InRange(threads, 0, kMaxThreads), "threads", "in 0..256 (0 = all cores)",
                          threads);
   ROUGHLABEL_CHECK_FIELD(quality_level > 0.0 && quality_level <= 1.0, "quality_level", "in (0, 1]",
                          quality_level);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_distance_px), "min_distance_px", ">= 0", min_distance_px);
-  ROUGHLABEL_CHECK_FIELD(block_size >= 1, "block_size", ">= 1", block_size);
-  ROUGHLABEL_CHECK_FIELD(border_px >= 0, "border_px", ">= 0", border_px);
-  ROUGHLABEL_CHECK_FIELD(window_px >= 3, "window_px", ">= 3", window_px);
-  ROUGHLABEL_CHECK_FIELD(pyramid_levels >= 0, "pyramid_levels", ">= 0", pyramid_levels);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_distance_px, 0.0, 10000.0), "min_distance_px",
+                         "in [0, 10000] px", min_distance_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(block_size, 1, 255), "block_size", "in 1..255", block_size);
+  ROUGHLABEL_CHECK_FIELD(InRange(border_px, 0, 10000), "border_px", "in 0..10000 px", border_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(window_px, 3, 255), "window_px", "in 3..255 px", window_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(pyramid_levels, 0, 16), "pyramid_levels", "in 0..16",
+                         pyramid_levels);
   ROUGHLABEL_CHECK_FIELD(klt_max_iterations >= 1 && klt_max_iterations <= 100, "klt_max_iterations",
                          "in 1..100 (OpenCV's range)", klt_max_iterations);
-  ROUGHLABEL_CHECK_FIELD(Positive(klt_epsilon_px), "klt_epsilon_px", "> 0", klt_epsilon_px);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(forward_backward_px), "forward_backward_px", ">= 0",
-                         forward_backward_px);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"klt_epsilon_px", klt_epsilon_px, 0, 100, "px", true},
+                  {"forward_backward_px", forward_backward_px, 0, 10000, "px"}}));
   ROUGHLABEL_RETURN_IF_ERROR(InField("affine", affine.Check()));
-  ROUGHLABEL_CHECK_FIELD(Positive(affine_max_shift_px), "affine_max_shift_px", "> 0",
-                         affine_max_shift_px);
-  ROUGHLABEL_CHECK_FIELD(Positive(ransac_threshold_px), "ransac_threshold_px", "> 0",
-                         ransac_threshold_px);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"affine_max_shift_px", affine_max_shift_px, 0, 10000, "px", true},
+                  {"ransac_threshold_px", ransac_threshold_px, 0, 10000, "px", true}}));
   ROUGHLABEL_CHECK_FIELD(ransac_confidence > 0.0 && ransac_confidence < 1.0, "ransac_confidence",
                          "in (0, 1)", ransac_confidence);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(depth_consistency), "depth_consistency", ">= 0",
-                         depth_consistency);
-  ROUGHLABEL_CHECK_FIELD(Positive(max_depth_m), "max_depth_m", "> 0", max_depth_m);
+  ROUGHLABEL_RETURN_IF_ERROR(AllInRange({{"depth_consistency", depth_consistency, 0, 1000, ""},
+                                         {"max_depth_m", max_depth_m, 0, 10000, "m", true}}));
   return Status::Ok();
 }
 

@@ -259,13 +259,13 @@ TEST(OptionsCheckTest, FeatureTrackerOptions) {
   EXPECT_TRUE(FeatureTrackerOptions().Check().ok());
   FeatureTrackerOptions o;
   o.window_px = 1;
-  EXPECT_EQ(o.Check().message(), "`window_px` must be >= 3 (got 1)");
+  EXPECT_EQ(o.Check().message(), "`window_px` must be in 3..255 px (got 1)");
   o = FeatureTrackerOptions();
   o.klt_max_iterations = 0;
   EXPECT_EQ(o.Check().message(), "`klt_max_iterations` must be in 1..100 (OpenCV's range) (got 0)");
   o = FeatureTrackerOptions();
   o.klt_epsilon_px = nan;
-  EXPECT_EQ(o.Check().message(), "`klt_epsilon_px` must be > 0 (got nan)");
+  EXPECT_EQ(o.Check().message(), "`klt_epsilon_px` must be in (0, 100] px (got nan)");
   o = FeatureTrackerOptions();
   o.affine.radius_px = 1;
   EXPECT_EQ(o.Check().message(), "`affine.radius_px` must be in 2..30 (got 1)");
@@ -289,14 +289,36 @@ TEST(OptionsCheckTest, FeatureTrackerOptions) {
     FeatureTrackerOptions bad;
     bad.*field = -1;
     EXPECT_FALSE(bad.Check().ok());
+    bad.*field = 2147483647;  // huge: refused too
+    EXPECT_FALSE(bad.Check().ok());
   }
+  for (double FeatureTrackerOptions::*field :
+       {&FeatureTrackerOptions::min_distance_px, &FeatureTrackerOptions::forward_backward_px,
+        &FeatureTrackerOptions::affine_max_shift_px, &FeatureTrackerOptions::ransac_threshold_px,
+        &FeatureTrackerOptions::depth_consistency, &FeatureTrackerOptions::max_depth_m,
+        &FeatureTrackerOptions::klt_epsilon_px}) {
+    FeatureTrackerOptions bad;
+    bad.*field = 1e300;
+    EXPECT_FALSE(bad.Check().ok());
+  }
+  o = FeatureTrackerOptions();
+  o.window_px = 100000;
+  EXPECT_EQ(o.Check().message(), "`window_px` must be in 3..255 px (got 100000)");
 }
 
 TEST(OptionsCheckTest, KeyframeOptions) {
   EXPECT_TRUE(KeyframeOptions().Check().ok());
   KeyframeOptions o;
   o.min_rotation_rad = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(o.Check().message(), "`min_rotation_rad` must be >= 0 (got nan)");
+  EXPECT_EQ(o.Check().message(), "`min_rotation_rad` must be in [0, 6.28319] rad (got nan)");
+  o.min_rotation_rad = 1e300;
+  EXPECT_FALSE(o.Check().ok());
+  o = KeyframeOptions();
+  o.min_distance_m = 1e300;
+  EXPECT_EQ(o.Check().message(), "`min_distance_m` must be in [0, 10000] m (got 1e+300)");
+  o = KeyframeOptions();
+  o.max_keyframes = 2147483647;
+  EXPECT_FALSE(o.Check().ok());
   o = KeyframeOptions();
   o.max_interval_s = -0.1;
   EXPECT_FALSE(o.Check().ok());
@@ -305,7 +327,8 @@ TEST(OptionsCheckTest, KeyframeOptions) {
   EXPECT_FALSE(o.Check().ok());
   o = KeyframeOptions();
   o.max_track_keyframes = 1;
-  EXPECT_EQ(o.Check().message(), "`max_track_keyframes` must be 0 (no limit) or >= 2 (got 1)");
+  EXPECT_EQ(o.Check().message(),
+            "`max_track_keyframes` must be 0 (no limit) or in 2..100000 (got 1)");
   o.max_track_keyframes = 0;
   EXPECT_TRUE(o.Check().ok());
 }
@@ -315,10 +338,13 @@ TEST(OptionsCheckTest, TimeOffsetSearchOptions) {
   EXPECT_TRUE(TimeOffsetSearchOptions().Check().ok());
   TimeOffsetSearchOptions o;
   o.min_offset_s = nan;
-  EXPECT_EQ(o.Check().message(), "`min_offset_s` must be finite (got nan)");
+  EXPECT_EQ(o.Check().message(), "`min_offset_s` must be in [-3600, 3600] s (got nan)");
   o = TimeOffsetSearchOptions();
   o.max_offset_s = -0.5;
-  EXPECT_EQ(o.Check().message(), "`max_offset_s` must be >= min_offset_s (got -0.5)");
+  EXPECT_EQ(o.Check().message(), "`max_offset_s` must be in [min_offset_s, 3600] s (got -0.5)");
+  o = TimeOffsetSearchOptions();
+  o.min_offset_s = -1e300;
+  EXPECT_FALSE(o.Check().ok());
   o = TimeOffsetSearchOptions();
   o.step_s = 0.0;
   EXPECT_FALSE(o.Check().ok());

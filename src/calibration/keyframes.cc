@@ -9,13 +9,15 @@
 namespace roughlabel::calibration {
 
 Status KeyframeOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_distance_m), "min_distance_m", ">= 0", min_distance_m);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_rotation_rad), "min_rotation_rad", ">= 0",
-                         min_rotation_rad);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(max_interval_s), "max_interval_s", ">= 0", max_interval_s);
-  ROUGHLABEL_CHECK_FIELD(max_keyframes >= 0, "max_keyframes", ">= 0", max_keyframes);
-  ROUGHLABEL_CHECK_FIELD(max_track_keyframes == 0 || max_track_keyframes >= 2,
-                         "max_track_keyframes", "0 (no limit) or >= 2", max_track_keyframes);
+  ROUGHLABEL_RETURN_IF_ERROR(AllInRange({{"min_distance_m", min_distance_m, 0, 10000, "m"},
+                                         {"min_rotation_rad", min_rotation_rad, 0, 2 * M_PI, "rad"},
+                                         {"max_interval_s", max_interval_s, 0, 86400, "s"}}));
+  // 100000 keyframes is already a problem too large to solve.
+  ROUGHLABEL_CHECK_FIELD(InRange(max_keyframes, 0, 100000), "max_keyframes", "in 0..100000",
+                         max_keyframes);
+  ROUGHLABEL_CHECK_FIELD(max_track_keyframes == 0 || InRange(max_track_keyframes, 2, 100000),
+                         "max_track_keyframes", "0 (no limit) or in 2..100000",
+                         max_track_keyframes);
   return Status::Ok();
 }
 

@@ -30,9 +30,9 @@ Status FrontEndOptions::Check() const {
                          initial_time_offset_s);
   ROUGHLABEL_CHECK_FIELD(frame_step >= 1, "frame_step", ">= 1", frame_step);
   ROUGHLABEL_CHECK_FIELD(max_frames >= 0, "max_frames", ">= 0 (0 = all)", max_frames);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_duration_s), "min_duration_s", ">= 0", min_duration_s);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_moving_speed_mps), "min_moving_speed_mps", ">= 0",
-                         min_moving_speed_mps);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"min_duration_s", min_duration_s, 0, 86400, "s"},
+                  {"min_moving_speed_mps", min_moving_speed_mps, 0, 100, "m/s"}}));
   ROUGHLABEL_CHECK_FIELD(min_keyframes >= 0, "min_keyframes", ">= 0", min_keyframes);
   ROUGHLABEL_CHECK_FIELD(min_tracks >= 0, "min_tracks", ">= 0", min_tracks);
   return Status::Ok();

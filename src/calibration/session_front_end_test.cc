@@ -82,7 +82,8 @@ TEST(SessionFrontEndTest, RefusesTooFewSamplesAShortSessionAndAStandingVehicle) 
             "calibrated from a standing vehicle");
   FrontEndOptions bad;
   bad.features.window_px = 1;
-  EXPECT_EQ(CreateError(StraightDrive(20, 1.0), bad), "`features.window_px` must be >= 3 (got 1)");
+  EXPECT_EQ(CreateError(StraightDrive(20, 1.0), bad),
+            "`features.window_px` must be in 3..255 px (got 1)");
 }
 
 TEST(SessionFrontEndTest, EndFramesRefusesTooFewImagesAndImagesWithoutDepth) {
@@ -179,7 +180,7 @@ TEST(FrontEndOptionsTest, CheckNamesTheFieldPath) {
   EXPECT_TRUE(FrontEndOptions().Check().ok());
   FrontEndOptions o;
   o.keyframes.min_distance_m = nan;
-  EXPECT_EQ(o.Check().message(), "`keyframes.min_distance_m` must be >= 0 (got nan)");
+  EXPECT_EQ(o.Check().message(), "`keyframes.min_distance_m` must be in [0, 10000] m (got nan)");
   o = FrontEndOptions();
   o.search.step_s = 0.0;
   EXPECT_NE(o.Check().message().find("`search.step_s` must be > 0"), std::string::npos);
@@ -197,7 +198,7 @@ TEST(FrontEndOptionsTest, CheckNamesTheFieldPath) {
   EXPECT_FALSE(o.Check().ok());
   o = FrontEndOptions();
   o.min_duration_s = nan;
-  EXPECT_EQ(o.Check().message(), "`min_duration_s` must be >= 0 (got nan)");
+  EXPECT_EQ(o.Check().message(), "`min_duration_s` must be in [0, 86400] s (got nan)");
   o = FrontEndOptions();
   o.min_moving_speed_mps = -1;
   EXPECT_FALSE(o.Check().ok());

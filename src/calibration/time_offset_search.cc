@@ -84,9 +84,11 @@ std::string TooFewPairsMessage(const std::vector<ImageYawIncrement>& image_yaw,
 }  // namespace
 
 Status TimeOffsetSearchOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(min_offset_s), "min_offset_s", "finite", min_offset_s);
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(max_offset_s) && max_offset_s >= min_offset_s,
-                         "max_offset_s", ">= min_offset_s", max_offset_s);
+  // An hour either side: a camera clock further off is a different session.
+  ROUGHLABEL_CHECK_FIELD(InRange(min_offset_s, -3600.0, 3600.0), "min_offset_s",
+                         "in [-3600, 3600] s", min_offset_s);
+  ROUGHLABEL_CHECK_FIELD(InRange(max_offset_s, min_offset_s, 3600.0), "max_offset_s",
+                         "in [min_offset_s, 3600] s", max_offset_s);
   // Also bounds the number of candidates (a tiny step would search for hours).
   ROUGHLABEL_CHECK_FIELD(Positive(step_s) && (max_offset_s - min_offset_s) / step_s <= 1e6,
                          "step_s", "> 0 and at least (max_offset_s - min_offset_s) / 1e6", step_s);

@@ -35,6 +35,18 @@ Status AllNonNegative(std::initializer_list<std::pair<const char*, double>> fiel
   return Status::Ok();
 }
 
+Status AllInRange(std::initializer_list<BoundedField> fields) {
+  for (const BoundedField& f : fields) {
+    const bool above_lo = f.lo_open ? f.value > f.lo : f.value >= f.lo;
+    if (above_lo && f.value <= f.hi) continue;  // false for NaN
+    std::ostringstream range;
+    range << (f.lo_open ? "(" : "[") << f.lo << ", " << f.hi << "]";
+    if (f.unit[0] != '\0') range << ' ' << f.unit;
+    return FieldError(f.name, "in " + range.str(), f.value);
+  }
+  return Status::Ok();
+}
+
 int ResolveThreads(int requested) {
   if (requested > 0) return std::min(requested, kMaxThreads);
   const int cores = static_cast<int>(std::thread::hardware_concurrency());

@@ -30,6 +30,27 @@ TEST(OptionsCheck, InFieldPrefixesTheFieldPath) {
   EXPECT_TRUE(InField("a", Status::Ok()).ok());
 }
 
+TEST(OptionsCheck, AllInRangeRefusesNanInfAndHugeValues) {
+  const auto check = [](double v) {
+    return AllInRange({{"a_m", 1.0, 0.0, 10.0, "m"}, {"speed_mps", v, 0.0, 20.0, "m/s", true}});
+  };
+  EXPECT_TRUE(check(20.0).ok());
+  EXPECT_EQ(check(0.0).message(), "`speed_mps` must be in (0, 20] m/s (got 0)");
+  EXPECT_EQ(check(1e300).message(), "`speed_mps` must be in (0, 20] m/s (got 1e+300)");
+  EXPECT_FALSE(check(std::numeric_limits<double>::quiet_NaN()).ok());
+  EXPECT_FALSE(check(std::numeric_limits<double>::infinity()).ok());
+  EXPECT_FALSE(check(-std::numeric_limits<double>::infinity()).ok());
+  EXPECT_EQ(AllInRange({{"k", -1.0, 0.0, 3.0, ""}}).message(), "`k` must be in [0, 3] (got -1)");
+}
+
+TEST(OptionsCheck, RangeHelpersRefuseNan) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(Positive(nan));
+  EXPECT_FALSE(NonNegative(nan));
+  EXPECT_FALSE(InRange(nan, -1.0, 1.0));
+  EXPECT_FALSE(Positive(std::numeric_limits<double>::infinity()));
+}
+
 TEST(OptionsCheck, ResolveThreads) {
   EXPECT_EQ(ResolveThreads(3), 3);
   EXPECT_EQ(ResolveThreads(100000), kMaxThreads);

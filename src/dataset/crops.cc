@@ -108,11 +108,17 @@ StatusOr<std::vector<Patch>> SamplePatches(const cv::Mat& labels, const PatchOpt
 }
 
 Status PatchOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(patch_size_px >= 1, "patch_size_px", ">= 1", patch_size_px);
-  ROUGHLABEL_CHECK_FIELD(stride_px >= 1, "stride_px", ">= 1", stride_px);
-  ROUGHLABEL_CHECK_FIELD(region_width_px >= 1, "region_width_px", ">= 1", region_width_px);
-  ROUGHLABEL_CHECK_FIELD(region_height_px >= 1, "region_height_px", ">= 1", region_height_px);
-  ROUGHLABEL_CHECK_FIELD(bottom_margin_px >= 0, "bottom_margin_px", ">= 0", bottom_margin_px);
+  // Up to kMaxImageSidePx: larger than any camera image; beyond, sizes drive allocations.
+  constexpr int kMax = kMaxImageSidePx;
+  ROUGHLABEL_CHECK_FIELD(InRange(patch_size_px, 1, kMax), "patch_size_px", "in 1..8192 px",
+                         patch_size_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(stride_px, 1, kMax), "stride_px", "in 1..8192 px", stride_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(region_width_px, 1, kMax), "region_width_px", "in 1..8192 px",
+                         region_width_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(region_height_px, 1, kMax), "region_height_px", "in 1..8192 px",
+                         region_height_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(bottom_margin_px, 0, kMax), "bottom_margin_px", "in 0..8192 px",
+                         bottom_margin_px);
   ROUGHLABEL_CHECK_FIELD(InRange(min_labeled_fraction, 0.0, 1.0), "min_labeled_fraction",
                          "in [0, 1]", min_labeled_fraction);
   ROUGHLABEL_CHECK_FIELD(num_classes >= 1 && num_classes <= 65535, "num_classes", "in 1..65535",

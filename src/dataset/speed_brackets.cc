@@ -43,8 +43,13 @@ int SpeedBracketIndex(double speed_mps, const SpeedBracketOptions& options) {
 }
 
 Status SpeedBracketOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(Positive(width_kmh), "width_kmh", "> 0 km/h", width_kmh);
-  ROUGHLABEL_CHECK_FIELD(Positive(max_kmh), "max_kmh", "> 0 km/h", max_kmh);
+  // At most 1000 km/h and 1000 brackets (one folder each): beyond, a typo drives the loops.
+  ROUGHLABEL_CHECK_FIELD(Positive(width_kmh) && width_kmh <= 1000.0, "width_kmh",
+                         "in (0, 1000] km/h", width_kmh);
+  ROUGHLABEL_CHECK_FIELD(Positive(max_kmh) && max_kmh <= 1000.0, "max_kmh", "in (0, 1000] km/h",
+                         max_kmh);
+  ROUGHLABEL_CHECK_FIELD(max_kmh / width_kmh <= 1000.0, "width_kmh",
+                         "at least max_kmh / 1000 (at most 1000 brackets)", width_kmh);
   return Status::Ok();
 }
 

@@ -202,10 +202,12 @@ float LabelValue(double metric, ImuClasses classes) {
 }
 
 Status ImuMetricOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(window_samples >= 0, "window_samples",
-                         ">= 1 sample (or 0 for the filter's default)", window_samples);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(gaussian_sigma_samples), "gaussian_sigma_samples",
-                         "> 0 samples (or 0 for window / 5)", gaussian_sigma_samples);
+  // Upper bounds: a million samples is over an hour at 200 Hz; beyond, the window's loops
+  // and the Gaussian kernel's size would be driven by a typo.
+  ROUGHLABEL_CHECK_FIELD(InRange(window_samples, 0, 1000000), "window_samples",
+                         "in 1..1000000 samples (or 0 for the filter's default)", window_samples);
+  ROUGHLABEL_CHECK_FIELD(InRange(gaussian_sigma_samples, 0.0, 1e6), "gaussian_sigma_samples",
+                         "in (0, 1e6] samples (or 0 for window / 5)", gaussian_sigma_samples);
   return Status::Ok();
 }
 

@@ -7,7 +7,8 @@ namespace roughlabel::labeling {
 Status FrameLabelerOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_speed_mps), "min_speed_mps", ">= 0 m/s", min_speed_mps);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
+                         min_speed_mps);
   return Status::Ok();
 }
 

@@ -101,7 +101,7 @@ TEST(FrameLabelerOptionsTest, CheckNamesTheField) {
   FrameLabelerOptions o;
   EXPECT_TRUE(o.Check().ok());
   o.min_speed_mps = -1;
-  EXPECT_EQ(o.Check().message(), "`min_speed_mps` must be >= 0 m/s (got -1)");
+  EXPECT_EQ(o.Check().message(), "`min_speed_mps` must be in [0, 100] m/s (got -1)");
   o = FrameLabelerOptions();
   o.labeler.start_width_px = 0;
   EXPECT_EQ(o.Check().message().substr(0, 26), "`labeler.start_width_px` m");

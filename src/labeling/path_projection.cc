@@ -52,8 +52,8 @@ std::vector<ProjectedPathPoint> ProjectPath(const Path& path, int start_index,
 
 Status ProjectionOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(std::isfinite(path_height_m), "path_height_m", "finite", path_height_m);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(max_lookahead_s), "max_lookahead_s", ">= 0 s (0 = all)",
-                         max_lookahead_s);
+  ROUGHLABEL_CHECK_FIELD(InRange(max_lookahead_s, 0.0, 86400.0), "max_lookahead_s",
+                         "in [0, 86400] s (0 = all)", max_lookahead_s);
   return Status::Ok();
 }
 

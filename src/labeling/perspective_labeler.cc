@@ -132,9 +132,12 @@ cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps) {
 Status LabelerOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(width >= 1, "width", ">= 1 px", width);
   ROUGHLABEL_CHECK_FIELD(height >= 1, "height", ">= 1 px", height);
-  ROUGHLABEL_CHECK_FIELD(start_width_px >= 1, "start_width_px", ">= 1", start_width_px);
-  ROUGHLABEL_CHECK_FIELD(shrink_px_per_point >= 0, "shrink_px_per_point", ">= 0",
-                         shrink_px_per_point);
+  // 65536 px: wider than any image; beyond, the row arithmetic is driven by a typo.
+  ROUGHLABEL_CHECK_FIELD(InRange(start_width_px, 1, 65536), "start_width_px", "in 1..65536 px",
+                         start_width_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(shrink_px_per_point, 0, 65536), "shrink_px_per_point",
+                         "in 0..65536 px", shrink_px_per_point);
+  ROUGHLABEL_CHECK_FIELD(max_label_rows >= 0, "max_label_rows", ">= 0 (0 = all)", max_label_rows);
   return Status::Ok();
 }
 

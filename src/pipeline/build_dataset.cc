@@ -610,23 +610,21 @@ Status DatasetOptions::Check() const {
                          ignore_value);
   ROUGHLABEL_RETURN_IF_ERROR(InField("split", split.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("brackets", brackets.Check()));
-  if (write_resized) {
-    ROUGHLABEL_CHECK_FIELD(resized_size.width >= 1, "resized_size.width", ">= 1",
-                           resized_size.width);
-    ROUGHLABEL_CHECK_FIELD(resized_size.height >= 1, "resized_size.height", ">= 1",
-                           resized_size.height);
-  }
-  if (write_subimage) {
-    ROUGHLABEL_CHECK_FIELD(subimage_width_px >= 1, "subimage_width_px", ">= 1", subimage_width_px);
-    ROUGHLABEL_CHECK_FIELD(subimage_height_px >= 1, "subimage_height_px", ">= 1",
-                           subimage_height_px);
-  }
-  if (write_patches) {
-    dataset::PatchOptions p = patches;
-    p.num_classes = num_classes;
-    p.ignore_value = EffectiveIgnore();
-    ROUGHLABEL_RETURN_IF_ERROR(InField("patches", p.Check()));
-  }
+  // Image sizes up to kMaxImageSidePx (8192) a side, checked even when that output is off (a
+  // typo either way): a 20000 px resize of every frame ran for hours.
+  constexpr int kMax = kMaxImageSidePx;
+  ROUGHLABEL_CHECK_FIELD(InRange(resized_size.width, 1, kMax), "resized_size.width",
+                         "in 1..8192 px", resized_size.width);
+  ROUGHLABEL_CHECK_FIELD(InRange(resized_size.height, 1, kMax), "resized_size.height",
+                         "in 1..8192 px", resized_size.height);
+  ROUGHLABEL_CHECK_FIELD(InRange(subimage_width_px, 1, kMax), "subimage_width_px", "in 1..8192 px",
+                         subimage_width_px);
+  ROUGHLABEL_CHECK_FIELD(InRange(subimage_height_px, 1, kMax), "subimage_height_px",
+                         "in 1..8192 px", subimage_height_px);
+  dataset::PatchOptions p = patches;  // checked without --patches too
+  p.num_classes = num_classes;
+  p.ignore_value = EffectiveIgnore();
+  ROUGHLABEL_RETURN_IF_ERROR(InField("patches", p.Check()));
   return Status::Ok();
 }
 

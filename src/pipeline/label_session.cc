@@ -556,12 +556,14 @@ Status LabelOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("metric", metric.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("sync", sync.Check()));
   if (time_offset_override_s) {
-    ROUGHLABEL_CHECK_FIELD(std::isfinite(*time_offset_override_s), "time_offset_override_s",
-                           "finite", *time_offset_override_s);
+    ROUGHLABEL_CHECK_FIELD(InRange(*time_offset_override_s, -86400.0, 86400.0),
+                           "time_offset_override_s", "in [-86400, 86400] s",
+                           *time_offset_override_s);
   }
   ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
-  ROUGHLABEL_CHECK_FIELD(NonNegative(min_speed_mps), "min_speed_mps", ">= 0 m/s", min_speed_mps);
+  ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
+                         min_speed_mps);
   ROUGHLABEL_CHECK_FIELD(overlay_format == "jpg" || overlay_format == "png", "overlay_format",
                          "jpg or png", "'" + overlay_format + "'");
   ROUGHLABEL_CHECK_FIELD(max_frames >= 0, "max_frames", ">= 0 (0 = all)", max_frames);
@@ -570,9 +572,9 @@ Status LabelOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mounting", imu_mounting.Check()));
   ROUGHLABEL_CHECK_FIELD(InRange(min_labeled_fraction, 0.0, 1.0), "min_labeled_fraction",
                          "in [0, 1]", min_labeled_fraction);
-  if (p2p) {
-    ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m), "p2p_radius_m", "> 0 m", p2p_radius_m);
-  }
+  // Checked without --p2p too: a nonsense value is a typo either way.
+  ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m) && p2p_radius_m <= 10.0, "p2p_radius_m",
+                         "in (0, 10] m", p2p_radius_m);
   return Status::Ok();
 }
 

@@ -64,8 +64,10 @@ Status SimulationOptions::Check() const {
       "image_encoding", "rgb8, jpeg or png", "'" + image_encoding + "'");
   ROUGHLABEL_CHECK_FIELD(truth_p2p_source == "heightmap" || truth_p2p_source == "depth",
                          "truth_p2p_source", "heightmap or depth", "'" + truth_p2p_source + "'");
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(start_time_s) && start_time_s >= 0.0 && start_time_s < 4e9,
-                         "start_time_s", "in [0, 4e9) s (a ROS time)", start_time_s);
+  // A ROS time is > 0 and below 2^32 s; the camera stamps precede the IMU clock by up to the
+  // 10 s time offset, and the drive lasts up to an hour.
+  ROUGHLABEL_CHECK_FIELD(InRange(start_time_s, 100.0, 4e9), "start_time_s",
+                         "in [100, 4e9] s (a ROS time)", start_time_s);
   ROUGHLABEL_CHECK_FIELD(NonNegative(camera_latency_s) && camera_latency_s < 10.0,
                          "camera_latency_s", "in [0, 10) s", camera_latency_s);
   return InField("sim", sim.Check());

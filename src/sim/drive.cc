@@ -83,19 +83,25 @@ Status DriveOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(Positive(duration_s) && duration_s <= 3600.0, "duration_s",
                          "in (0, 3600] s (split longer drives)", duration_s);
   ROUGHLABEL_CHECK_FIELD(InRange(rest_s, 0.0, 600.0), "rest_s", "in [0, 600] s", rest_s);
-  ROUGHLABEL_CHECK_FIELD(Positive(min_speed_mps), "min_speed_mps", "> 0", min_speed_mps);
+  ROUGHLABEL_CHECK_FIELD(Positive(min_speed_mps) && min_speed_mps <= 30.0, "min_speed_mps",
+                         "in (0, 30] m/s (108 km/h)", min_speed_mps);
   ROUGHLABEL_CHECK_FIELD(InRange(max_speed_mps, min_speed_mps, 30.0), "max_speed_mps",
                          "between the minimum speed and 30 m/s (108 km/h)", max_speed_mps);
-  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"max_accel_mps2", max_accel_mps2},
-                                          {"max_brake_mps2", max_brake_mps2},
-                                          {"max_curvature_per_m", max_curvature_per_m},
-                                          {"step_s", step_s},
-                                          {"max_lateral_accel_mps2", max_lateral_accel_mps2}}));
-  return AllNonNegative({{"lookahead_s", lookahead_s},
-                         {"hold_min_s", hold_min_s},
-                         {"accel_lag_s", accel_lag_s},
-                         {"turn_min_s", turn_min_s},
-                         {"curvature_lag_s", curvature_lag_s}});
+  // Beyond these the planner's loops and the vehicle model stop meaning anything.
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"max_accel_mps2", max_accel_mps2, 0, 20, "m/s^2", true},
+                  {"max_brake_mps2", max_brake_mps2, 0, 20, "m/s^2", true},
+                  {"max_curvature_per_m", max_curvature_per_m, 0, 1, "1/m", true},
+                  {"step_s", step_s, 0, 0.01, "s", true},
+                  {"max_lateral_accel_mps2", max_lateral_accel_mps2, 0, 20, "m/s^2", true}}));
+  return AllInRange({{"lookahead_s", lookahead_s, 0, 600, "s"},
+                     {"hold_min_s", hold_min_s, 0, 600, "s"},
+                     {"hold_max_s", hold_max_s, hold_min_s, 600, "s"},
+                     {"accel_lag_s", accel_lag_s, 0, 60, "s"},
+                     {"turn_min_s", turn_min_s, 0, 600, "s"},
+                     {"turn_max_s", turn_max_s, turn_min_s, 600, "s"},
+                     {"straight_probability", straight_probability, 0, 1, ""},
+                     {"curvature_lag_s", curvature_lag_s, 0, 60, "s"}});
 }
 
 }  // namespace roughlabel::sim

@@ -149,28 +149,33 @@ Path TruthPath(const VehicleTrajectory& tr, const std::vector<ImuSample>& imu) {
 }
 
 Status ImuOptions::Check() const {
-  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}, {"gravity_mps2", gravity_mps2}}));
-  return AllNonNegative({{"accel_noise_mps2", accel_noise_mps2},
-                         {"gyro_noise_radps", gyro_noise_radps},
-                         {"accel_bias_mps2", accel_bias_mps2},
-                         {"gyro_bias_radps", gyro_bias_radps},
-                         {"accel_bias_walk", accel_bias_walk},
-                         {"gyro_bias_walk", gyro_bias_walk}});
+  // Upper bounds: far beyond any real IMU (a 16 g accelerometer, a 2000 deg/s gyro).
+  return AllInRange({{"rate_hz", rate_hz, 0, 1000, "Hz", true},
+                     {"gravity_mps2", gravity_mps2, 0, 100, "m/s^2", true},
+                     {"accel_noise_mps2", accel_noise_mps2, 0, 100, "m/s^2"},
+                     {"gyro_noise_radps", gyro_noise_radps, 0, 10, "rad/s"},
+                     {"accel_bias_mps2", accel_bias_mps2, 0, 100, "m/s^2"},
+                     {"gyro_bias_radps", gyro_bias_radps, 0, 10, "rad/s"},
+                     {"accel_bias_walk", accel_bias_walk, 0, 10, "m/s^2/sqrt(s)"},
+                     {"gyro_bias_walk", gyro_bias_walk, 0, 1, "rad/s/sqrt(s)"}});
 }
 
 Status OdometryOptions::Check() const {
-  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}}));
-  ROUGHLABEL_RETURN_IF_ERROR(AllNonNegative(
-      {{"speed_noise_mps", speed_noise_mps}, {"yaw_rate_noise_radps", yaw_rate_noise_radps}}));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"rate_hz", rate_hz, 0, 1000, "Hz", true},
+                  {"speed_noise_mps", speed_noise_mps, 0, 10, "m/s"},
+                  {"yaw_rate_noise_radps", yaw_rate_noise_radps, 0, 10, "rad/s"}}));
   ROUGHLABEL_CHECK_FIELD(InRange(scale_error, -0.5, 0.5), "scale_error", "in [-0.5, 0.5]",
                          scale_error);
   return Status::Ok();
 }
 
 Status CameraTimingOptions::Check() const {
-  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"rate_hz", rate_hz}}));
-  ROUGHLABEL_RETURN_IF_ERROR(
-      AllNonNegative({{"jitter_s", jitter_s}, {"first_capture_s", first_capture_s}}));
+  ROUGHLABEL_RETURN_IF_ERROR(AllInRange({{"rate_hz", rate_hz, 0, 1000, "Hz", true},
+                                         {"first_capture_s", first_capture_s, 0, 3600, "s"}}));
+  // Beyond a quarter of the frame interval the stamps stop being in order.
+  ROUGHLABEL_CHECK_FIELD(InRange(jitter_s, 0.0, 0.25 / rate_hz), "jitter_s",
+                         "in [0, a quarter of the frame interval] s", jitter_s);
   ROUGHLABEL_CHECK_FIELD(std::isfinite(time_offset_s) && std::abs(time_offset_s) <= 10.0,
                          "time_offset_s", "finite, at most 10 s", time_offset_s);
   ROUGHLABEL_CHECK_FIELD(drop_probability >= 0.0 && drop_probability < 1.0, "drop_probability",
@@ -179,12 +184,12 @@ Status CameraTimingOptions::Check() const {
 }
 
 Status DepthNoiseOptions::Check() const {
-  ROUGHLABEL_RETURN_IF_ERROR(
-      AllPositive({{"baseline_m", baseline_m}, {"max_range_m", max_range_m}}));
-  return AllNonNegative({{"disparity_noise_px", disparity_noise_px},
-                         {"min_range_m", min_range_m},
-                         {"edge_jump", edge_jump},
-                         {"dropout_probability", dropout_probability}});
+  return AllInRange({{"baseline_m", baseline_m, 0, 10, "m", true},
+                     {"max_range_m", max_range_m, 0, 1000, "m", true},
+                     {"disparity_noise_px", disparity_noise_px, 0, 100, "px"},
+                     {"min_range_m", min_range_m, 0, max_range_m, "m"},
+                     {"edge_jump", edge_jump, 0, 10, ""},
+                     {"dropout_probability", dropout_probability, 0, 1, ""}});
 }
 
 }  // namespace roughlabel::sim

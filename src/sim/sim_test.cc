@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -370,13 +369,13 @@ TEST(SimulatorOptionsTest, EveryPartIsCheckedAndNamedByItsFieldPath) {
   EXPECT_EQ(message([](SimulatorOptions& o) { o.drive.rest_s = -1; }),
             "`drive.rest_s` must be in [0, 600] s (got -1)");
   EXPECT_EQ(message([&](SimulatorOptions& o) { o.imu.gyro_noise_radps = nan; }),
-            "`imu.gyro_noise_radps` must be >= 0 (got nan)");
+            "`imu.gyro_noise_radps` must be in [0, 10] rad/s (got nan)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.odometry.scale_error = 0.9; }),
             "`odometry.scale_error` must be in [-0.5, 0.5] (got 0.9)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.camera_timing.drop_probability = 1; }),
             "`camera_timing.drop_probability` must be in [0, 1) (got 1)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.depth.baseline_m = 0; }),
-            "`depth.baseline_m` must be > 0 (got 0)");
+            "`depth.baseline_m` must be in (0, 10] m (got 0)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.world.margin_m = 1e6; }),
             "`world.margin_m` must be in [1, 1000] m (got 1e+06)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.vehicle.spring_npm = -5; }),
@@ -388,7 +387,57 @@ TEST(SimulatorOptionsTest, EveryPartIsCheckedAndNamedByItsFieldPath) {
   EXPECT_EQ(message([](SimulatorOptions& o) { o.imu_mount.z_m = 20; }),
             "`imu_mount.z_m` must be in [-10, 10] m (got 20)");
   EXPECT_EQ(message([](SimulatorOptions& o) { o.camera.fx = 0; }),
-            "`camera.fx` must be > 0 (got 0)");
+            "`camera.fx` must be in (0, 100000] px (got 0)");
+}
+
+// Huge values (1e300) crashed the renderer (hill or grain amplitudes), wrote negative stamps
+// (jitter) or silently made nonsense (noise, focal lengths): each has an upper bound now.
+TEST(SimulatorOptionsTest, HugeValuesAreRefused) {
+  const auto message = [](auto mutate) {
+    SimulatorOptions o;
+    mutate(o);
+    return o.Check().message();
+  };
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.world.hill_amplitude_m = 1e300; }),
+            "`world.hill_amplitude_m` must be in [0, 100] m (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.world.rocks_amplitude_m = 11; }),
+            "`world.rocks_amplitude_m` must be in [0, 10] m (got 11)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.camera_timing.jitter_s = 1e300; }),
+            "`camera_timing.jitter_s` must be in [0, a quarter of the frame interval] s (got "
+            "1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.imu.accel_noise_mps2 = 1e300; }),
+            "`imu.accel_noise_mps2` must be in [0, 100] m/s^2 (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.odometry.speed_noise_mps = 1e300; }),
+            "`odometry.speed_noise_mps` must be in [0, 10] m/s (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.drive.max_accel_mps2 = 1e300; }),
+            "`drive.max_accel_mps2` must be in (0, 20] m/s^2 (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.drive.min_speed_mps = 1e300; }),
+            "`drive.min_speed_mps` must be in (0, 30] m/s (108 km/h) (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.camera.cx = 1e300; }),
+            "`camera.cx` must be in [-1024, 2048] px (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.depth.max_range_m = 1e300; }),
+            "`depth.max_range_m` must be in (0, 1000] m (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.perturb_rotation_rad = 1e300; }),
+            "`perturb_rotation_rad` must be in [0, 3.14159] rad (got 1e+300)");
+  EXPECT_EQ(message([](SimulatorOptions& o) { o.truth_radius_m = 1e300; }),
+            "`truth_radius_m` must be in (0, 10] m (got 1e+300)");
+}
+
+// The far field (hills for the distant view) is sized by the drive's bounding box: refused
+// before allocating when it needs more cells than the limit.
+TEST(SimulatorOptionsTest, FarFieldLargerThanTheCellLimitIsRefusedBeforeAllocating) {
+  DriveOptions d;
+  d.duration_s = 30;
+  Rng rng = Rng::Stream(1, 1);
+  const DrivePlan plan = PlanDrive(d, rng);
+  WorldOptions w;
+  w.margin_m = 2;
+  w.max_cells = 100000;  // the fine grid of this short drive fits, its far field does not
+  w.far_margin_m = 250;
+  const auto world = GenerateWorld(w, plan, 3);
+  ASSERT_FALSE(world.ok());
+  EXPECT_NE(world.status().message().find("far field"), std::string::npos)
+      << world.status().message();
 }
 
 }  // namespace

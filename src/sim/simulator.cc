@@ -79,16 +79,20 @@ Status SimulatorOptions::Check() const {
                          camera.width);
   ROUGHLABEL_CHECK_FIELD(InRange(camera.height, 1, 8192), "camera.height", "in 1..8192 px",
                          camera.height);
-  ROUGHLABEL_RETURN_IF_ERROR(
-      InField("camera", AllPositive({{"fx", camera.fx}, {"fy", camera.fy}})));
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cx), "camera.cx", "finite", camera.cx);
-  ROUGHLABEL_CHECK_FIELD(std::isfinite(camera.cy), "camera.cy", "finite", camera.cy);
+  // Focal lengths up to 1e5 px (a 0.5 deg field of view on 8192 px); the principal point
+  // within one image size of the image.
+  const double w = camera.width, h = camera.height;
+  ROUGHLABEL_RETURN_IF_ERROR(InField("camera", AllInRange({{"fx", camera.fx, 0, 1e5, "px", true},
+                                                           {"fy", camera.fy, 0, 1e5, "px", true},
+                                                           {"cx", camera.cx, -w, 2 * w, "px"},
+                                                           {"cy", camera.cy, -h, 2 * h, "px"}})));
   ROUGHLABEL_RETURN_IF_ERROR(InField("camera_mount", camera_mount.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mount", imu_mount.Check()));
-  ROUGHLABEL_RETURN_IF_ERROR(AllNonNegative({{"perturb_rotation_rad", perturb_rotation_rad},
-                                             {"perturb_translation_m", perturb_translation_m}}));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"perturb_rotation_rad", perturb_rotation_rad, 0, M_PI, "rad"},
+                  {"perturb_translation_m", perturb_translation_m, 0, 10, "m"},
+                  {"truth_radius_m", truth_radius_m, 0, 10, "m", true}}));
   ROUGHLABEL_CHECK_FIELD(label_rows >= 0, "label_rows", ">= 0", label_rows);
-  ROUGHLABEL_CHECK_FIELD(Positive(truth_radius_m), "truth_radius_m", "> 0", truth_radius_m);
   return Status::Ok();
 }
 

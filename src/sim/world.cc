@@ -242,7 +242,7 @@ class WorldBuilder {
 
   StatusOr<World> Build(const DrivePlan& plan) {
     TraceCentreline(plan);
-    BuildFarField();
+    ROUGHLABEL_RETURN_IF_ERROR(BuildFarField());
     LayOutPatches();
     ROUGHLABEL_RETURN_IF_ERROR(PlanFineTiles());
     PlaceBlobs();
@@ -266,7 +266,7 @@ class WorldBuilder {
   };
 
   void TraceCentreline(const DrivePlan& plan);
-  void BuildFarField();
+  Status BuildFarField();
   void LayOutPatches();
   Status PlanFineTiles();
   void PlaceBlobs();
@@ -315,13 +315,21 @@ void WorldBuilder::TraceCentreline(const DrivePlan& plan) {
 }
 
 // Far grid: hills only.
-void WorldBuilder::BuildFarField() {
+Status WorldBuilder::BuildFarField() {
   World& w = w_;
   w.fcell_ = o_.far_cell_m;
   w.fx0_ = std::floor((min_x_ - o_.far_margin_m) / w.fcell_) * w.fcell_;
   w.fy0_ = std::floor((min_y_ - o_.far_margin_m) / w.fcell_) * w.fcell_;
-  w.fnx_ = static_cast<int>(std::ceil((max_x_ + o_.far_margin_m - w.fx0_) / w.fcell_)) + 2;
-  w.fny_ = static_cast<int>(std::ceil((max_y_ + o_.far_margin_m - w.fy0_) / w.fcell_)) + 2;
+  // Refuse before allocating: a long drive's bounding box can need more cells than memory.
+  const double fnx = std::ceil((max_x_ + o_.far_margin_m - w.fx0_) / w.fcell_) + 2;
+  const double fny = std::ceil((max_y_ + o_.far_margin_m - w.fy0_) / w.fcell_) + 2;
+  if (!(fnx * fny <= static_cast<double>(o_.max_cells))) {
+    return Status::Error("world: the drive's far field would need " + std::to_string(fnx * fny) +
+                         " height-map cells, more than the limit " + std::to_string(o_.max_cells) +
+                         "; shorten --duration_s");
+  }
+  w.fnx_ = static_cast<int>(fnx);
+  w.fny_ = static_cast<int>(fny);
   w.far_height_.resize(static_cast<size_t>(w.fnx_) * w.fny_);
   w.far_albedo_.resize(w.far_height_.size() * 3);
   for (int iy = 0; iy < w.fny_; ++iy) {
@@ -338,6 +346,7 @@ void WorldBuilder::BuildFarField() {
       for (int k = 0; k < 3; ++k) w.far_albedo_[i * 3 + k] = ToByte(c[k]);
     }
   }
+  return Status::Ok();
 }
 
 // Layout of the patches along the trail.
@@ -606,20 +615,25 @@ StatusOr<World> GenerateWorld(const WorldOptions& o, const DrivePlan& plan, uint
 Status WorldOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(Positive(cell_m) && cell_m <= 0.2, "cell_m", "in (0, 0.2] m", cell_m);
   ROUGHLABEL_CHECK_FIELD(InRange(margin_m, 1.0, 1000.0), "margin_m", "in [1, 1000] m", margin_m);
-  ROUGHLABEL_RETURN_IF_ERROR(AllPositive({{"far_cell_m", far_cell_m},
-                                          {"far_margin_m", far_margin_m},
-                                          {"hill_wavelength_m", hill_wavelength_m},
-                                          {"trail_half_width_m", trail_half_width_m}}));
-  return AllNonNegative({{"hill_amplitude_m", hill_amplitude_m},
-                         {"trail_amplitude_m", trail_amplitude_m},
-                         {"gravel_amplitude_m", gravel_amplitude_m},
-                         {"ruts_amplitude_m", ruts_amplitude_m},
-                         {"rut_depth_m", rut_depth_m},
-                         {"rocks_amplitude_m", rocks_amplitude_m},
-                         {"grass_amplitude_m", grass_amplitude_m},
-                         {"trail_relief_m", trail_relief_m},
-                         {"patch_relief_m", patch_relief_m},
-                         {"grass_relief_m", grass_relief_m}});
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"far_cell_m", far_cell_m, cell_m, 100, "m"},
+                  {"far_margin_m", far_margin_m, 0, 10000, "m", true},
+                  {"hill_wavelength_m", hill_wavelength_m, 0, 1e5, "m", true},
+                  {"trail_half_width_m", trail_half_width_m, 0, 100, "m", true},
+                  {"trail_depression_m", trail_depression_m, -10, 10, "m"},
+                  {"offtrail_patches_per_ha", offtrail_patches_per_ha, 0, 1e4, "per ha"}}));
+  // Heights beyond 100 m (hills) and 10 m (surface detail) are no terrain a vehicle drives;
+  // 1e300 overflowed the renderer.
+  return AllInRange({{"hill_amplitude_m", hill_amplitude_m, 0, 100, "m"},
+                     {"trail_amplitude_m", trail_amplitude_m, 0, 10, "m"},
+                     {"gravel_amplitude_m", gravel_amplitude_m, 0, 10, "m"},
+                     {"ruts_amplitude_m", ruts_amplitude_m, 0, 10, "m"},
+                     {"rut_depth_m", rut_depth_m, 0, 10, "m"},
+                     {"rocks_amplitude_m", rocks_amplitude_m, 0, 10, "m"},
+                     {"grass_amplitude_m", grass_amplitude_m, 0, 10, "m"},
+                     {"trail_relief_m", trail_relief_m, 0, 10, "m"},
+                     {"patch_relief_m", patch_relief_m, 0, 10, "m"},
+                     {"grass_relief_m", grass_relief_m, 0, 10, "m"}});
 }
 
 }  // namespace roughlabel::sim

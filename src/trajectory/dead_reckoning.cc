@@ -155,10 +155,9 @@ int StartIndex(const Path& path, int frame_index, double t_cam, const SyncOption
 
 Status SyncOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(std::isfinite(time_offset_s), "time_offset_s", "finite", time_offset_s);
-  ROUGHLABEL_CHECK_FIELD(NonNegative(max_gap_s), "max_gap_s", ">= 0 s", max_gap_s);
-  ROUGHLABEL_CHECK_FIELD(Positive(camera_rate_hz), "camera_rate_hz", "> 0 Hz", camera_rate_hz);
-  ROUGHLABEL_CHECK_FIELD(Positive(imu_rate_hz), "imu_rate_hz", "> 0 Hz", imu_rate_hz);
-  return Status::Ok();
+  return AllInRange({{"max_gap_s", max_gap_s, 0, 60, "s"},
+                     {"camera_rate_hz", camera_rate_hz, 0, 10000, "Hz", true},
+                     {"imu_rate_hz", imu_rate_hz, 0, 10000, "Hz", true}});
 }
 
 }  // namespace roughlabel::trajectory

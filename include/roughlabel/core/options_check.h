@@ -37,12 +37,28 @@ inline bool InRange(double x, double lo, double hi) { return x >= lo && x <= hi;
 Status AllPositive(std::initializer_list<std::pair<const char*, double>> fields);
 Status AllNonNegative(std::initializer_list<std::pair<const char*, double>> fields);
 
+// A field with the closed range where its value still makes sense; `lo_open` makes the lower
+// end open ("(0, 20] m/s^2"). Upper bounds keep a huge value (1e300) from reaching sizes,
+// loops and allocations.
+struct BoundedField {
+  const char* name;
+  double value;
+  double lo, hi;
+  const char* unit;  // "m", "s", "" ...
+  bool lo_open = false;
+};
+// The first of `fields` outside its range, as "`name` must be in [lo, hi] unit (got v)".
+Status AllInRange(std::initializer_list<BoundedField> fields);
+
 // Returns the first error of a chain: ROUGHLABEL_CHECK_FIELD(Positive(radius_m), "radius_m",
 // "> 0", radius_m).
 #define ROUGHLABEL_CHECK_FIELD(condition, field, requirement, value)              \
   do {                                                                            \
     if (!(condition)) return ::roughlabel::FieldError(field, requirement, value); \
   } while (0)
+
+// The largest image side (px) any Options accepts: camera images, resized images, crops.
+constexpr int kMaxImageSidePx = 8192;
 
 // Worker threads: `requested` > 0 as given (capped at kMaxThreads), 0 = every core the
 // machine reports (at least 1). The one meaning of --threads for every command.
