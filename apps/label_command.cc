@@ -104,8 +104,9 @@ std::map<std::string, std::string> ManifestFlags() {
   std::vector<gflags::CommandLineFlagInfo> all;
   gflags::GetAllFlags(&all);
   for (const auto& f : all) {
-    // --overwrite changes no output byte: a replaced folder equals a clean run's.
-    if (f.name == "overwrite") continue;
+    // --overwrite and --verbose change no output byte: a replaced folder equals a clean
+    // run's, and --verbose only shows the libraries' log output.
+    if (f.name == "overwrite" || f.name == "verbose") continue;
     if (f.filename.find("label_command.cc") != std::string::npos ||
         f.filename.find("apps/flags.cc") != std::string::npos) {
       out[f.name] = f.current_value;

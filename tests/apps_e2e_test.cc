@@ -90,7 +90,7 @@ TEST(AppsE2eTest, HostileFlagValuesAreRefusedNamingTheFlag) {
       {label + "--start_width_px 100000", "roughlabel label: --start_width_px must be"},
       {"calibrate --bag b.bag --rig r.yaml --out c.yaml --calib_pixel_sigma_px 1e300",
        "roughlabel calibrate: --calib_pixel_sigma_px must be"},
-      {"calibrate --bag b.bag --rig r.yaml --out c.yaml --calib_max_iterations 0",
+      {"calibrate --bag b.bag --rig r.yaml --out c.yaml --calib_max_iterations 1000000",
        "roughlabel calibrate: --calib_max_iterations must be"},
       {"calibrate --bag b.bag --rig r.yaml --out c.yaml --calib_function_tolerance inf",
        "roughlabel calibrate: --calib_function_tolerance must be"},

@@ -26,8 +26,8 @@ TEST(CalibrationOptionsTest, CheckNamesTheBadField) {
   EXPECT_EQ(message([](CalibrationOptions& o) { o.accel_noise_density = 1e300; }),
             "`accel_noise_density` must be in (0, 1e6] (got 1e+300)");
   // Ceres' own check accepts these two.
-  EXPECT_EQ(message([](CalibrationOptions& o) { o.ceres.max_num_iterations = 0; }),
-            "`ceres.max_num_iterations` must be in 1..100000 (got 0)");
+  EXPECT_EQ(message([](CalibrationOptions& o) { o.ceres.max_num_iterations = 1000000; }),
+            "`ceres.max_num_iterations` must be in 0..100000 (got 1000000)");
   EXPECT_EQ(message([](CalibrationOptions& o) { o.ceres.function_tolerance = INFINITY; }),
             "`ceres.function_tolerance` must be in [0, 1] (got inf)");
   EXPECT_NE(

@@ -127,10 +127,10 @@ Status CalibrationOptions::Check() const {
         "`accelerometer_factor` needs `estimate_body_tilt` (the accelerometer measures gravity "
         "in the tilted body frame): for the planar model add `accelerometer_factor`=false");
   }
-  // Ceres' own check accepts 0 iterations and an infinite tolerance, and words its message
-  // in its own terms: these two are flags.
-  ROUGHLABEL_CHECK_FIELD(InRange(ceres.max_num_iterations, 1, 100000), "ceres.max_num_iterations",
-                         "in 1..100000", ceres.max_num_iterations);
+  // Ceres' own check accepts an infinite tolerance and any iteration count, and words its
+  // message in its own terms: these two are flags. (0 iterations ends as "not converged".)
+  ROUGHLABEL_CHECK_FIELD(InRange(ceres.max_num_iterations, 0, 100000), "ceres.max_num_iterations",
+                         "in 0..100000", ceres.max_num_iterations);
   ROUGHLABEL_CHECK_FIELD(InRange(ceres.function_tolerance, 0.0, 1.0), "ceres.function_tolerance",
                          "in [0, 1]", ceres.function_tolerance);
   std::string ceres_error;
