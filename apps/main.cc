@@ -58,10 +58,10 @@ const std::map<std::string, Command>& Commands() {
        {RunEvaluate, "evaluate --gt DIR --pred DIR: confusion matrix, IoU", Shared({"json"})}},
       {"dataset",
        {RunDataset, "dataset --labels DIR --out DIR: splits, weights, crops",
-        Shared({"out", "seed", "num_classes", "ignore"})}},
+        Shared({"out", "overwrite", "seed", "num_classes", "ignore"})}},
       {"demo",
        {RunDemo, "demo [--out DIR]: simulate, label and evaluate a short drive",
-        Shared({"out", "seed", "threads"})}},
+        Shared({"out", "overwrite", "seed", "threads"})}},
   };
   return commands;
 }
