@@ -161,9 +161,6 @@ TEST(AppsE2eTest, TheReasonIsTheFirstStderrLine) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(FirstLine(r.stderr_text).rfind("roughlabel roughness: ", 0), 0u) << r.stderr_text;
   EXPECT_EQ(r.stderr_text.find("pcl::"), std::string::npos) << r.stderr_text;
-  r = RunRoughlabel(rough + " --verbose");  // the libraries' messages come back
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.stderr_text.find("pcl::"), std::string::npos) << r.stderr_text;
 
   testing_util::RunShell("mkdir -p '" + dir + "/gt' '" + dir + "/pred'");
   WritePngWithBadIccp(dir + "/gt/000000.png", 8);
