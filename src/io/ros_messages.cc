@@ -41,6 +41,13 @@ Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::stri
                          std::to_string(kMaxImagePixels) + " (corrupt message?)");
   }
   const size_t row_bytes = static_cast<size_t>(msg.width) * elem_size;
+  // cv::Mat needs the row step in whole channel values (4 bytes for 32FC1, 2 for 16UC1).
+  const int channel_bytes = elem_size == 3 ? 1 : elem_size;
+  if (msg.step % channel_bytes != 0) {
+    return Status::Error(where + ": step " + std::to_string(msg.step) + " is not a multiple of " +
+                         std::to_string(channel_bytes) + " bytes for " + msg.encoding +
+                         " (corrupt message?)");
+  }
   if (msg.step < row_bytes) {
     return Status::Error(where + ": step " + std::to_string(msg.step) + " is smaller than " +
                          std::to_string(row_bytes) + " bytes per row for " + msg.encoding);

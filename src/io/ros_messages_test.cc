@@ -113,6 +113,18 @@ TEST(DecodeImage, DataMustBeStepTimesHeight) {
   ASSERT_FALSE(extra.ok());
   EXPECT_NE(extra.status().message().find("step x height = 4 x 2 = 8"), std::string::npos)
       << extra.status().message();
+  // Found by fuzz/ros_msg_fuzz: a 32FC1 step that is not a whole number of floats made
+  // cv::Mat throw out of DecodeImage.
+  msg.encoding = "32FC1";
+  msg.width = 1;
+  msg.height = 2;
+  msg.step = 5;
+  msg.data.assign(10, 0);
+  const auto odd_step = DecodeImage(msg, "/depth");
+  ASSERT_FALSE(odd_step.ok());
+  EXPECT_NE(odd_step.status().message().find("not a multiple of 4 bytes"), std::string::npos)
+      << odd_step.status().message();
+  msg.encoding = "mono8";
   msg.width = 20000;
   msg.height = 20000;
   msg.step = 20000;
