@@ -13,3 +13,21 @@ foreach(src IN LISTS _e2e)
   roughlabel_test(NAME ${name} SRCS ${src} DEPS ${ROUGHLABEL_ALL_LIBRARIES})
   add_dependencies(${name} roughlabel)
 endforeach()
+
+# The bad-input corpus (tests/bad_inputs/bad_inputs.py): `make` writes the fixtures and a few
+# hundred hostile cases into the build tree, the shards run them (each must exit 1 with a
+# reason and write nothing). It needs the Debian python3 with python3-rosbag, not a pyenv one.
+set(ROUGHLABEL_ROS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with Debian's rosbag module")
+set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/bad_inputs.py)
+set(_bad_work ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+add_test(NAME bad_inputs_make
+  COMMAND ${ROUGHLABEL_ROS_PYTHON} ${_bad} make $<TARGET_FILE:roughlabel> ${_bad_work})
+set_tests_properties(bad_inputs_make PROPERTIES FIXTURES_SETUP bad_inputs TIMEOUT 600)
+set(ROUGHLABEL_BAD_INPUT_SHARDS 4)
+math(EXPR _last "${ROUGHLABEL_BAD_INPUT_SHARDS} - 1")
+foreach(k RANGE ${_last})
+  add_test(NAME bad_inputs_shard_${k}
+    COMMAND ${ROUGHLABEL_ROS_PYTHON} ${_bad} run $<TARGET_FILE:roughlabel> ${_bad_work}
+      ${k}/${ROUGHLABEL_BAD_INPUT_SHARDS})
+  set_tests_properties(bad_inputs_shard_${k} PROPERTIES FIXTURES_REQUIRED bad_inputs TIMEOUT 3000)
+endforeach()
