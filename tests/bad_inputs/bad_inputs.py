@@ -9,7 +9,8 @@ its inputs untouched.
   bad_inputs.py list WORK          prints the case ids
 
 A case is one command line with placeholders {FIX} (the fixtures), {IN} (the case's own input
-folder, made by the generator) and {OUT} (a path that must not exist after the run), the
+folder, made by the generator) and {OUT} (an output path, maybe with an extension added; no
+path starting with it may exist after the run, nor its temporary siblings), the
 text the first stderr line must contain, and optionally a folder that must be unchanged.
 The generator is deterministic (fixed seed, sorted flags), so every run tests the same cases.
 """
@@ -35,13 +36,13 @@ BASE_ARGS = {
     "simulate": ["--out", "{OUT}", "--duration_s", "2", "--camera_width", "64",
                  "--camera_height", "36"],
     "calibrate": ["--bag", "{FIX}/sim/session.bag", "--rig", "{FIX}/sim/rig_nominal.yaml",
-                  "--out", "{OUT}/C.yaml"],
+                  "--out", "{OUT}.yaml"],
     "label": ["--bag", "{FIX}/sim/session.bag", "--rig", "{FIX}/sim/rig_nominal.yaml",
-              "--out", "{OUT}/labels"],
-    "dataset": ["--labels", "{FIX}/labels", "--out", "{OUT}/dataset"],
-    "roughness": ["--input", "{FIX}/cloud.xyz", "--output", "{OUT}/rough.xyz"],
-    "evaluate": ["--gt", "{FIX}/labels", "--pred", "{FIX}/labels", "--json_file", "{OUT}/eval.json"],
-    "demo": ["--out", "{OUT}/demo"],
+              "--out", "{OUT}"],
+    "dataset": ["--labels", "{FIX}/labels", "--out", "{OUT}"] + corpus_files.SMALL_DATASET,
+    "roughness": ["--input", "{FIX}/cloud.xyz", "--output", "{OUT}.xyz"],
+    "evaluate": ["--gt", "{FIX}/labels", "--pred", "{FIX}/labels", "--json_file", "{OUT}.json"],
+    "demo": ["--out", "{OUT}"],
 }
 
 # Flags for which a value the sweep would try is legitimately valid (with the reason).
@@ -148,8 +149,9 @@ def run_case(binary, work, case):
         problems.append("nothing on stderr")
     elif case["expect"].lower() not in first.lower():
         problems.append(f"first stderr line does not mention '{case['expect']}'")
-    if os.path.lexists(out):
-        problems.append("wrote " + os.path.relpath(out, run_dir))
+    written = sorted(n for n in os.listdir(run_dir) if n.startswith("out"))
+    if written:
+        problems.append("wrote " + ", ".join(written))
     for path, digest in before.items():
         if tree_digest(path) != digest:
             problems.append("changed " + path)

@@ -76,6 +76,9 @@ def set_nan_accel(m):
     m.linear_acceleration.z = float("nan")
 
 
+STREAM_HARMS = ("imu_", "gyro_", "odom_", "camera_hour")
+
+
 def compressed(stamp, fmt, data):
     c = CompressedImage()
     c.header.stamp = stamp
@@ -199,10 +202,12 @@ def damaged_copies(source, rng):
            ("v1_magic", b"#ROSRECORD V1.2\n" + data[13:2000])]
     for share in [0.01, 0.5, 0.99]:
         out.append((f"truncated_{int(share * 100)}", data[: int(len(data) * share)]))
+    # The bag header record: 4-byte length, then its fields (the rest of 4096 is padding).
+    header_end = 13 + 4 + struct.unpack("<I", data[13:17])[0]
     for k in range(4):
         flipped = bytearray(data)
-        for _ in range(8):
-            flipped[rng.randrange(13, 4096)] ^= 0xFF
+        for _ in range(4):
+            flipped[rng.randrange(17, header_end)] ^= 0xFF
         out.append((f"header_flips_{k}", bytes(flipped)))
     return out
 
@@ -225,7 +230,7 @@ def bag_cases(fix, inputs, rng):
                 args = corpus_files.label_args("{FIX}/sim/rig_nominal.yaml")
             else:
                 args = ["calibrate", "--bag", "{IN}/bad.bag", "--rig", "{FIX}/sim/rig_nominal.yaml",
-                        "--out", "{OUT}/C.yaml"]
+                        "--out", "{OUT}.yaml"]
             args = [a.replace("{FIX}/sim/session.bag", "{IN}/bad.bag") for a in args]
             cases.append({"id": f"bag/{command}/{name}", "in": folder, "expect": "bad.bag",
                           "args": args})
@@ -243,15 +248,17 @@ def bag_cases(fix, inputs, rng):
             folder = f"stream_{name}"
             os.makedirs(os.path.join(inputs, folder))
             write_session(os.path.join(inputs, folder, "bad.bag"), harm)
-            for command in ["label", "calibrate"]:
-                out = "{OUT}/labels" if command == "label" else "{OUT}/C.yaml"
+            # calibrate reads the streams (not the images) before anything else.
+            commands = ["label", "calibrate"] if name.startswith(STREAM_HARMS) else ["label"]
+            for command in commands:
+                out = "{OUT}" if command == "label" else "{OUT}.yaml"
                 cases.append({"id": f"stream/{command}/{name}", "in": folder, "expect": expect,
                               "args": [command, "--bag", "{IN}/bad.bag", "--rig", rig,
                                        "--out", out]})
     os.makedirs(os.path.join(inputs, "bag_directory", "d.bag"))
     cases.append({"id": "bag/label/directory", "in": "bag_directory", "expect": "d.bag",
                   "args": ["label", "--bag", "{IN}/d.bag", "--rig", "{FIX}/sim/rig_nominal.yaml",
-                           "--out", "{OUT}/labels"]})
+                           "--out", "{OUT}"]})
     return cases
 
 
@@ -259,7 +266,7 @@ def good_fixture_commands():
     """Commands on the unharmed fixtures that must succeed (so a case fails only for its harm)."""
     return [
         ["label", "--bag", "{FIX}/crafted.bag", "--rig", "{FIX}/crafted_rig.yaml",
-         "--out", "{OUT}/labels"],
+         "--out", "{OUT}"],
         ["label", "--bag", "{FIX}/crafted.bag", "--rig", "{FIX}/crafted_rig_camera_info.yaml",
-         "--out", "{OUT}/labels_ci"],
+         "--out", "{OUT}_ci"],
     ]

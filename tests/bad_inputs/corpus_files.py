@@ -14,6 +14,13 @@ def run(binary, args):
         raise SystemExit(f"fixture command failed: roughlabel {' '.join(args)}\n{proc.stderr}")
 
 
+# Crop and patch sizes that fit the fixtures' 160x90 images (the defaults are for 1024x544).
+SMALL_DATASET = ["--subimage_width", "120", "--subimage_height", "60", "--patch_size", "16",
+                 "--patch_stride", "8", "--patch_region_width", "60", "--patch_region_height",
+                 "20", "--patch_bottom_margin", "8", "--resize_width", "80",
+                 "--resize_height", "45"]
+
+
 def make_fixtures(binary, fix):
     """A good 8 s session, its labels, a good cloud, a good rig in our and Kalibr's form."""
     os.makedirs(fix)
@@ -159,7 +166,7 @@ def kalibr_variants():
 
 
 def label_args(rig_path):
-    return ["label", "--bag", "{FIX}/sim/session.bag", "--rig", rig_path, "--out", "{OUT}/labels"]
+    return ["label", "--bag", "{FIX}/sim/session.bag", "--rig", rig_path, "--out", "{OUT}"]
 
 
 def rig_cases(inputs):
@@ -179,7 +186,7 @@ def rig_cases(inputs):
     cases.append({"id": "rig/calibrate_duplicate_gravity", "in": "rig_for_calibrate",
                   "expect": "gravity_mps2",
                   "args": ["calibrate", "--bag", "{FIX}/sim/session.bag", "--rig", "{IN}/rig.yaml",
-                           "--out", "{OUT}/C.yaml"]})
+                           "--out", "{OUT}.yaml"]})
     cases.append({"id": "rig/missing_file", "expect": "nope.yaml",
                   "args": label_args("{FIX}/nope.yaml")})
     cases.append({"id": "rig/directory", "expect": "sim",
@@ -239,18 +246,18 @@ def cloud_cases(inputs):
         write(inputs, folder, filename, data)
         cases.append({"id": f"cloud/{name}", "in": folder, "expect": expect,
                       "args": ["roughness", "--input", "{IN}/" + filename,
-                               "--output", "{OUT}/rough.xyz"]})
+                               "--output", "{OUT}.xyz"]})
     os.makedirs(os.path.join(inputs, "cloud_directory", "d.xyz"))
     cases.append({"id": "cloud/directory", "in": "cloud_directory", "expect": "d.xyz",
-                  "args": ["roughness", "--input", "{IN}/d.xyz", "--output", "{OUT}/rough.xyz"]})
+                  "args": ["roughness", "--input", "{IN}/d.xyz", "--output", "{OUT}.xyz"]})
     cases.append({"id": "cloud/missing", "expect": "none.xyz",
-                  "args": ["roughness", "--input", "{FIX}/none.xyz", "--output", "{OUT}/r.xyz"]})
+                  "args": ["roughness", "--input", "{FIX}/none.xyz", "--output", "{OUT}.xyz"]})
     write(inputs, "cloud_same", "c.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n")
     cases.append({"id": "cloud/output_is_input", "in": "cloud_same", "expect": "c.xyz",
                   "args": ["roughness", "--input", "{IN}/c.xyz", "--output", "{IN}/c.xyz"]})
     cases.append({"id": "cloud/output_extension", "expect": "rough.foo",
                   "args": ["roughness", "--input", "{FIX}/cloud.xyz", "--output",
-                           "{OUT}/rough.foo"]})
+                           "{OUT}.foo"]})
     return cases
 
 
@@ -320,16 +327,17 @@ def label_folder_cases(fix, inputs):
                 with open(path, "wb") as f:
                     f.write(data)
         cases.append({"id": f"labels/dataset_{name}", "in": folder, "expect": expect,
-                      "args": ["dataset", "--labels", "{IN}/labels", "--out", "{OUT}/dataset"]})
+                      "args": ["dataset", "--labels", "{IN}/labels", "--out", "{OUT}"] + SMALL_DATASET})
         if not name.startswith("frames"):
             cases.append({"id": f"labels/evaluate_{name}", "in": folder, "expect": expect,
                           "args": ["evaluate", "--gt", "{IN}/labels", "--pred", "{FIX}/labels",
-                                   "--json_file", "{OUT}/eval.json"]})
+                                   "--json_file", "{OUT}.json"]})
     cases.append({"id": "labels/dataset_out_is_labels", "expect": "labels",
                   "unchanged": ["{FIX}/labels"],
-                  "args": ["dataset", "--labels", "{FIX}/labels", "--out", "{FIX}/labels"]})
+                  "args": ["dataset", "--labels", "{FIX}/labels", "--out", "{FIX}/labels"]
+                  + SMALL_DATASET})
     cases.append({"id": "labels/dataset_missing", "expect": "nowhere",
-                  "args": ["dataset", "--labels", "{FIX}/nowhere", "--out", "{OUT}/dataset"]})
+                  "args": ["dataset", "--labels", "{FIX}/nowhere", "--out", "{OUT}"] + SMALL_DATASET})
     return cases
 
 
@@ -387,7 +395,11 @@ def good_fixture_commands(fix):
         f.write(rig_text(good_rig()))
     with open(os.path.join(fix, "good_camchain-imucam.yaml"), "w") as f:
         f.write(kalibr_text())
-    return [label_args("{FIX}/good_rig.yaml"), label_args("{FIX}/good_camchain-imucam.yaml")]
+    return [label_args("{FIX}/good_rig.yaml"), label_args("{FIX}/good_camchain-imucam.yaml"),
+            ["dataset", "--labels", "{FIX}/labels", "--out", "{OUT}"] + SMALL_DATASET,
+            ["evaluate", "--gt", "{FIX}/labels", "--pred", "{FIX}/labels",
+             "--json_file", "{OUT}.json"],
+            ["roughness", "--input", "{FIX}/cloud.xyz", "--output", "{OUT}.xyz"]]
 
 
 def file_cases(fix, inputs, rng):
