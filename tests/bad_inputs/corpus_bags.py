@@ -158,7 +158,7 @@ def stream_harms():
         ("odom_jump_3h", shift("odom", 3 * 3600.0, start=150), "odom"),
         ("camera_hour_off", shift("image", 3600.0), "camera"),
         ("camera_same_stamp", same_stamp("image"), "image"),
-        ("image_bad_step", image_edit(bad_step), "step"),
+        ("image_bad_step", image_edit(bad_step), "image"),
         ("image_short_data", image_edit(short_data), "image"),
         ("image_bad_encoding", image_edit(bad_encoding), "weird16"),
         ("image_zero_size", image_edit(zero_size), "image"),

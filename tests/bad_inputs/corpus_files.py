@@ -255,7 +255,7 @@ def cloud_cases(inputs):
     write(inputs, "cloud_same", "c.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n")
     cases.append({"id": "cloud/output_is_input", "in": "cloud_same", "expect": "c.xyz",
                   "args": ["roughness", "--input", "{IN}/c.xyz", "--output", "{IN}/c.xyz"]})
-    cases.append({"id": "cloud/output_extension", "expect": "rough.foo",
+    cases.append({"id": "cloud/output_extension", "expect": "out.foo",
                   "args": ["roughness", "--input", "{FIX}/cloud.xyz", "--output",
                            "{OUT}.foo"]})
     return cases
