@@ -54,10 +54,11 @@ def rig_text(rig, extra=""):
 
 
 IDENTITY = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
-# Camera looking forward (x_robot = z_cam), 2 m up, 10 deg down, like the simulator's.
+# Camera at the robot origin looking forward (z_cam = x_robot), pitched 20 deg down, so the
+# path 2 m below (path_height_m) is in view 4-7 m ahead.
 CAM_FROM_ROBOT = [0, -1, 0, 0,
-                  -0.17364817766693033, 0, -0.984807753012208, 1.9696155060244163,
-                  0.984807753012208, 0, -0.17364817766693033, 0.3472963553338607,
+                  -0.3420201433256687, 0, -0.9396926207859084, 0,
+                  0.9396926207859084, 0, -0.3420201433256687, 0,
                   0, 0, 0, 1]
 
 
