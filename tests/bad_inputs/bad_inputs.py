@@ -5,7 +5,9 @@ its inputs untouched.
 
   bad_inputs.py make BIN WORK      good fixtures (a short simulated session, its labels, a
                                    cloud) in WORK/fixtures, then the cases in WORK/cases.jsonl
-  bad_inputs.py run BIN WORK K/N   runs the K-th of N shards of the cases (CTest runs N shards)
+  bad_inputs.py run BIN WORK K/N [PREFIX]
+                                   runs the K-th of N shards of the cases (CTest runs N
+                                   shards), or only the cases whose id starts with PREFIX
   bad_inputs.py list WORK          prints the case ids
 
 A case is one command line with placeholders {FIX} (the fixtures), {IN} (the case's own input
@@ -207,6 +209,8 @@ def main():
         shard, shards = (int(x) for x in sys.argv[4].split("/"))
         cases = load_cases(work)
         mine = [c for i, c in enumerate(cases) if i % shards == shard]
+        if len(sys.argv) > 5:  # an id prefix, to rerun one family by hand
+            mine = [c for c in mine if c["id"].startswith(sys.argv[5])]
         fixture_digest = tree_digest(os.path.join(work, "fixtures"))
         failures = []
         for case in mine:

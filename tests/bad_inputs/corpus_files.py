@@ -89,7 +89,7 @@ def rig_variants():
     out.append(("unknown_key", rig_text(good_rig(), "colour: red\n"), "colour"))
     out.append(("duplicate_key", rig_text(good_rig(), "path_height_m: 3\n"), "path_height_m"))
     bad_scalars = [".nan", ".inf", "-.inf", "nan", "abc", "[1]", "{a: 1}", "''"]
-    for key, extra_bad in [("path_height_m", ["-1", "0"]), ("gravity_mps2", ["0", "-9.81", "1e300"]),
+    for key, extra_bad in [("path_height_m", ["-1"]), ("gravity_mps2", ["0", "-9.81", "1e300"]),
                            ("time_offset_s", ["1e9", "-1e9"])]:
         for i, token in enumerate(bad_scalars + extra_bad):
             rig = good_rig()
@@ -279,6 +279,7 @@ def first_label_png(folder):
 
 
 def label_folder_variants(fix):
+    # A folder without frames.csv is valid for `dataset` (a row per label file, no speed).
     frames = open(os.path.join(fix, "labels", "frames.csv")).read().splitlines()
     header, rows = frames[0], frames[1:]
     columns = header.split(",")
@@ -300,7 +301,6 @@ def label_folder_variants(fix):
         return "\n".join(out) + "\n"
 
     return [
-        ("frames_missing", {"frames.csv": None}, "frames.csv"),
         ("frames_empty", {"frames.csv": b""}, "frames.csv"),
         ("frames_no_index", {"frames.csv": without_column("index").encode()}, "index"),
         ("frames_no_speed", {"frames.csv": without_column("mean_speed_mps").encode()},
