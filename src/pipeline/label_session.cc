@@ -532,6 +532,21 @@ Status CheckLabeledFraction(const FrameSetup& f, const LabelSummary& summary) {
   return Status::Error(m);
 }
 
+// Refuses camera stamps that do not advance (e.g. every image stamped alike): each such frame
+// would be synchronised to the same path sample. The IMU's limit (streams options) applies.
+Status CheckCameraStamps(const FrameSetup& f, const LabelSummary& summary) {
+  const StampStats& st = summary.image_stamps;
+  if (st.count < 2 || st.duplicates <= f.o.streams.max_duplicate_fraction * (st.count - 1)) {
+    return Status::Ok();
+  }
+  return Status::Error("camera topic " + f.s.rig.topics.image + " in " + f.o.bag_path + " has " +
+                       std::to_string(st.duplicates) + " of " + std::to_string(st.count) +
+                       " image stamps equal to the one before (more than " +
+                       Seconds(100.0 * f.o.streams.max_duplicate_fraction) +
+                       " %): the frames cannot be placed on the path; check that the camera "
+                       "driver stamps each image");
+}
+
 // Everything after PrepareOutFolder: signals, frames, frames.csv, the finished manifest.
 Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Session& s,
                     const std::optional<FrameSetup>& frames, const io::BagReader& bag,
@@ -544,6 +559,7 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
                                 LabelFrames(*frames, bag, summary));
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
+    ROUGHLABEL_RETURN_IF_ERROR(CheckCameraStamps(*frames, *summary));
     ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(*frames, *summary));
   }
   return io::WriteFileAtomic(out.Path(io::kManifestJson),

@@ -13,7 +13,9 @@ its inputs untouched.
 A case is one command line with placeholders {FIX} (the fixtures), {IN} (the case's own input
 folder, made by the generator) and {OUT} (an output path, maybe with an extension added; no
 path starting with it may exist after the run, nor its temporary siblings), the
-text the first stderr line must contain, and optionally a folder that must be unchanged.
+text the first stderr line must contain, and optionally a folder that must be unchanged. A
+`label` case whose harm can only be seen while the frames are read (`may_leave_incomplete`)
+may leave a resumable folder, but only one whose manifest says `"complete": false`.
 The generator is deterministic (fixed seed, sorted flags), so every run tests the same cases.
 """
 import hashlib
@@ -125,6 +127,15 @@ def tree_digest(path):
     return digest.hexdigest()
 
 
+def incomplete_label_folder(path):
+    """A label folder whose manifest says the run did not finish (docs/decisions.md)."""
+    try:
+        with open(os.path.join(path, "manifest.json")) as f:
+            return json.load(f).get("complete") is False
+    except (OSError, ValueError):
+        return False
+
+
 def run_case(binary, work, case):
     """Returns None when the case behaved, else what went wrong."""
     fix = os.path.join(work, "fixtures")
@@ -152,6 +163,8 @@ def run_case(binary, work, case):
     elif case["expect"].lower() not in first.lower():
         problems.append(f"first stderr line does not mention '{case['expect']}'")
     written = sorted(n for n in os.listdir(run_dir) if n.startswith("out"))
+    if written == ["out"] and case.get("may_leave_incomplete") and incomplete_label_folder(out):
+        written = []  # a failure found while reading the frames: resumable, marked incomplete
     if written:
         problems.append("wrote " + ", ".join(written))
     for path, digest in before.items():

@@ -77,6 +77,9 @@ def set_nan_accel(m):
 
 
 STREAM_HARMS = ("imu_", "gyro_", "odom_", "camera_hour")
+# Harms `label` can only see once it has read the frames (their stamps): it leaves a resumable
+# folder marked incomplete (docs/decisions.md, "Validate before writing").
+SEEN_WHILE_LABELING = ("camera_hour_off", "camera_same_stamp")
 
 
 def compressed(stamp, fmt, data):
@@ -252,9 +255,11 @@ def bag_cases(fix, inputs, rng):
             commands = ["label", "calibrate"] if name.startswith(STREAM_HARMS) else ["label"]
             for command in commands:
                 out = "{OUT}" if command == "label" else "{OUT}.yaml"
-                cases.append({"id": f"stream/{command}/{name}", "in": folder, "expect": expect,
-                              "args": [command, "--bag", "{IN}/bad.bag", "--rig", rig,
-                                       "--out", out]})
+                case = {"id": f"stream/{command}/{name}", "in": folder, "expect": expect,
+                        "args": [command, "--bag", "{IN}/bad.bag", "--rig", rig, "--out", out]}
+                if command == "label" and name in SEEN_WHILE_LABELING:
+                    case["may_leave_incomplete"] = True
+                cases.append(case)
     os.makedirs(os.path.join(inputs, "bag_directory", "d.bag"))
     cases.append({"id": "bag/label/directory", "in": "bag_directory", "expect": "d.bag",
                   "args": ["label", "--bag", "{IN}/d.bag", "--rig", "{FIX}/sim/rig_nominal.yaml",
