@@ -24,6 +24,7 @@
 #include "roughlabel/io/session_inputs.h"
 #include "roughlabel/labeling/frame_labeler.h"
 #include "roughlabel/labeling/render.h"
+#include "roughlabel/pointcloud/roughness.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -570,6 +571,10 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
 
 Status LabelOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("metric", metric.Check()));
+  // Parsed only when --p2p runs, but a misspelt mode is refused on every run.
+  if (const auto mode = pointcloud::ParseP2PMode(p2p_mode); !mode.ok()) {
+    return Status::Error("`p2p_mode`: " + mode.status().message());
+  }
   ROUGHLABEL_RETURN_IF_ERROR(InField("sync", sync.Check()));
   if (time_offset_override_s) {
     ROUGHLABEL_CHECK_FIELD(InRange(*time_offset_override_s, -86400.0, 86400.0),

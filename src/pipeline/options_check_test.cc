@@ -31,6 +31,13 @@ TEST(LabelOptionsCheck, DefaultsPass) {
   EXPECT_TRUE(o.Check().ok());
 }
 
+TEST(LabelOptionsCheck, AnUnknownP2PModeIsRefusedEvenWithoutP2P) {
+  LabelOptions o;
+  o.p2p_mode = "median";
+  EXPECT_EQ(Message(o.Check()),
+            "`p2p_mode`: unknown point-to-plane mode 'median': use abs, max or mean");
+}
+
 TEST(LabelOptionsCheck, NestedFieldsAreNamed) {
   LabelOptions o;
   o.labeler.start_width_px = 0;
