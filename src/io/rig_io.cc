@@ -93,7 +93,7 @@ Status CheckTopicName(const std::string& topic, const std::string& source, const
 }
 
 constexpr int kMaxImageSide = 100000;  // pixels; same bound as a CameraInfo (ros_messages.h)
-constexpr double kMaxFocalPx = 1e6;
+constexpr double kMaxFocalPx = PinholeCamera::kMaxFocalPx;
 constexpr double kMaxAbsTimeOffsetS = 10.0;
 
 // The camera block's values (fx = fy = cx = cy = 0 means "from CameraInfo"); `prefix` is

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace roughlabel::io {
 namespace {
 
@@ -40,6 +42,33 @@ TEST(ResolveCamera, ProjectionFirst) {
   EXPECT_EQ(r->camera.tx, -30);
   EXPECT_EQ(r->camera.width, 640);
   EXPECT_EQ(r->size_source, "CameraInfo on " + RigTopics().camera_info);
+}
+
+TEST(ResolveCamera, AnImplausibleCameraInfoIsRefused) {
+  auto huge = ResolveCamera(Info(1e300), RigWithCamera(), "s.bag");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.status().message(),
+            "CameraInfo on " + RigTopics().camera_info +
+                " in s.bag: its P gives focal lengths fx = 1e+300, fy = 1e+300 px must be in "
+                "(0, 1e6]; fix the camera driver's calibration (or read another topic with "
+                "--topic_camera_info)");
+  CameraInfoData info = Info(500);
+  info.P.setZero();
+  info.K(0, 2) = 1e9;  // cx far outside the 640-pixel image
+  auto far = ResolveCamera(info, RigWithCamera(), "s.bag");
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.status().message().find("its K gives principal point (1e+09, 241) px is far "
+                                        "outside the 640x480 image"),
+            std::string::npos);
+}
+
+TEST(PinholeCamera, PlausibleIntrinsics) {
+  EXPECT_EQ(PinholeCamera({640, 480, 500, 500, 320, 240}).Implausibility(), "");
+  EXPECT_EQ(PinholeCamera({640, 480, 1e6, 1, -640, 960}).Implausibility(), "");  // the edges
+  EXPECT_NE(PinholeCamera({640, 480, 1e6 + 1, 500, 320, 240}).Implausibility(), "");
+  EXPECT_NE(PinholeCamera({640, 480, 500, 0, 320, 240}).Implausibility(), "");
+  EXPECT_NE(PinholeCamera({640, 480, 500, 500, -641, 240}).Implausibility(), "");
+  EXPECT_NE(PinholeCamera({640, 480, 500, 500, 320, std::nan("")}).Implausibility(), "");
 }
 
 TEST(ResolveCamera, IntrinsicsWhenProjectionIsEmpty) {

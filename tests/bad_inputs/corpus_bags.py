@@ -182,10 +182,12 @@ def camera_info_harms():
         return harm
 
     def set_k(index, value):
+        """The entry of K and the same entry of P (the camera comes from P when it is valid)."""
         def fn(info):
-            k = list(info.K)
+            k, p = list(info.K), list(info.P)
             k[index] = value
-            info.K = k
+            p[{0: 0, 2: 2, 4: 5, 5: 6}[index]] = value
+            info.K, info.P = k, p
         return fn
 
     return [

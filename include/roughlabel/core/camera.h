@@ -4,6 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <sstream>
+#include <string>
 
 namespace roughlabel {
 
@@ -18,6 +21,29 @@ struct PinholeCamera {
   double ty = 0.0;
 
   bool valid() const { return width > 0 && height > 0 && fx > 0.0 && fy > 0.0; }
+
+  // The largest focal length a real camera has (px); the rig reader uses the same bound.
+  static constexpr double kMaxFocalPx = 1e6;
+  // Empty when the intrinsics are plausible: fx, fy in (0, kMaxFocalPx], cx in [-width,
+  // 2 width], cy in [-height, 2 height], all finite; otherwise what is wrong.
+  std::string Implausibility() const {
+    auto number = [](double v) {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    };
+    if (!(std::isfinite(fx) && fx > 0.0 && fx <= kMaxFocalPx && std::isfinite(fy) && fy > 0.0 &&
+          fy <= kMaxFocalPx)) {
+      return "focal lengths fx = " + number(fx) + ", fy = " + number(fy) +
+             " px must be in (0, 1e6]";
+    }
+    if (!(std::isfinite(cx) && cx >= -width && cx <= 2.0 * width && std::isfinite(cy) &&
+          cy >= -height && cy <= 2.0 * height)) {
+      return "principal point (" + number(cx) + ", " + number(cy) + ") px is far outside the " +
+             std::to_string(width) + "x" + std::to_string(height) + " image";
+    }
+    return "";
+  }
 
   // P = [fx 0 cx tx; 0 fy cy ty; 0 0 1 0].
   Eigen::Matrix<double, 3, 4> Projection() const {
