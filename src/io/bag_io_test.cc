@@ -259,6 +259,10 @@ long PeakRssKb() {
 // 120 VGA frames (~110 MB of pixels) stream through ForEachFrame while the process's peak
 // memory grows by far less than the bag: frames are decoded one window at a time.
 TEST(BagReader, StreamsImagesInBoundedMemory) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan keeps freed blocks in its quarantine (256 MB), so peak RSS measures ASan, not us.
+  GTEST_SKIP() << "peak memory is measured in the Release build";
+#endif
   const std::string path = TempPath("big.bag");
   constexpr int kFrames = 120;
   {
