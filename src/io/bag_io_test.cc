@@ -195,6 +195,30 @@ TEST(BagReader, TruncatedAndCorruptBagsAreErrors) {
   EXPECT_FALSE(BagReader::Open(garbage).ok());
 }
 
+TEST(BagReader, AHeaderFieldOverrunningItsRecordIsRefusedBeforeRosbagReadsIt) {
+  const std::string good = TempPath("fields.bag");
+  {
+    auto writer = BagWriter::Create(good);
+    ASSERT_TRUE(writer.ok());
+    ImuSample s;
+    s.t_s = 1.0;
+    ASSERT_TRUE((*writer)->WriteImu("/imu", s).ok());
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  ASSERT_TRUE(BagReader::Open(good).ok());
+  std::ifstream in(good, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Byte 13: the file header record's length; byte 17: its first field's length.
+  bytes[19] = '\x7f';  // the field now claims ~8 MB inside a header of a few dozen bytes
+  const std::string bad = TempPath("field_overrun.bag");
+  std::ofstream(bad, std::ios::binary) << bytes;
+  auto r = BagReader::Open(bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("the record at byte 13 has a header field past its end"),
+            std::string::npos)
+      << r.status().message();
+}
+
 TEST(BagReader, AbsentTopicAndWrongTypeNameWhatIsThere) {
   const std::string path = TempPath("topics.bag");
   {

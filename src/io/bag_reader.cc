@@ -125,6 +125,7 @@ StatusOr<std::unique_ptr<BagReader>> BagReader::Open(const std::string& path) {
     return Status::Error("bag " + path + " does not exist; check the path");
   }
   if (!S_ISREG(st.st_mode)) return Status::Error("bag " + path + " is not a regular file");
+  ROUGHLABEL_RETURN_IF_ERROR(internal::CheckRecordHeaders(path));
   auto impl = std::make_unique<Impl>();
   try {
     impl->bag.open(path, rosbag::bagmode::Read);

@@ -213,6 +213,49 @@ StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
   return out;
 }
 
+Status CheckRecordHeaders(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return Status::Error("cannot open " + path);
+  const uint64_t size = static_cast<uint64_t>(in.tellg());
+  in.seekg(0);
+  std::string magic(13, '\0');
+  in.read(magic.data(), 13);
+  if (!in || magic != "#ROSBAG V2.0\n") return Status::Ok();  // rosbag names the format
+  auto damaged = [&](uint64_t at, const std::string& what) {
+    return Status::Error(path + ": the record at byte " + std::to_string(at) + " " + what +
+                         ": the bag is damaged (try `rosbag reindex` on a copy)");
+  };
+  uint64_t at = 13;
+  while (at + 4 <= size) {
+    uint32_t header_len = 0;
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(reinterpret_cast<char*>(&header_len), 4);
+    if (!in) break;
+    if (at + 4 + header_len + 4 > size) return damaged(at, "claims a header past the file's end");
+    std::string header(header_len, '\0');
+    in.read(header.data(), header_len);
+    uint32_t data_len = 0;
+    in.read(reinterpret_cast<char*>(&data_len), 4);
+    if (!in) return damaged(at, "cannot be read");
+    // Fields: [len:4]["name=value"]; rosbag's parser reads past the header if one overruns.
+    for (size_t pos = 0; pos < header.size();) {
+      uint32_t field_len = 0;
+      if (pos + 4 > header.size()) return damaged(at, "has a header field cut short");
+      std::memcpy(&field_len, header.data() + pos, 4);
+      pos += 4;
+      if (field_len > header.size() - pos) return damaged(at, "has a header field past its end");
+      if (header.compare(pos, field_len, "") == 0 || header.find('=', pos) >= pos + field_len) {
+        return damaged(at, "has a header field without '='");
+      }
+      pos += field_len;
+    }
+    const uint64_t next = at + 4 + header_len + 4 + data_len;
+    if (next > size) break;  // a cut-off last record: rosbag reports the truncation
+    at = next;
+  }
+  return Status::Ok();
+}
+
 StatusOr<std::string> ScanChunkCompression(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::Error("cannot open " + path);

@@ -42,4 +42,9 @@ StatusOr<CameraInfoData> CameraInfoFromMessage(const sensor_msgs::CameraInfo& ms
 // the chunk record headers without decompressing anything.
 StatusOr<std::string> ScanChunkCompression(const std::string& path);
 
+// Walks the bag's top-level records (file header, chunks, index, connections) and refuses
+// one whose header fields overrun it: rosbag's own parser (ros::Header::parse) reads past
+// its buffer on such a record. Records inside chunks are left to rosbag.
+Status CheckRecordHeaders(const std::string& path);
+
 }  // namespace roughlabel::io::internal
