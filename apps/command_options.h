@@ -11,6 +11,7 @@
 #include "roughlabel/pipeline/build_dataset.h"
 #include "roughlabel/pipeline/calibrate_session.h"
 #include "roughlabel/pipeline/label_session.h"
+#include "roughlabel/pipeline/simulate_session.h"
 
 namespace roughlabel::apps {
 
@@ -31,5 +32,10 @@ StatusOr<pipeline::DatasetOptions> DatasetOptionsFromFlags();
 const FieldFlags& DatasetFieldFlags();
 // Every flag that can change a dataset byte, name -> value.
 std::map<std::string, std::string> DatasetIdentityFlags();
+
+// `simulate`'s flags (simulate_command.cc) as SimulationOptions; every flag defined there with
+// its current value (what a simulated session is made from).
+StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags();
+std::map<std::string, std::string> SimulationIdentityFlags();
 
 }  // namespace roughlabel::apps

@@ -19,6 +19,7 @@ int RunEvaluate(const Args& args);
 int RunDataset(const Args& args);
 int RunDemo(const Args& args);
 int RunBatch(const Args& args);
+int RunAblate(const Args& args);
 
 // Prints "roughlabel <command>: <message>" on stderr and returns 1.
 int Fail(const std::string& command, const std::string& message);

@@ -91,6 +91,11 @@ const std::map<std::string, Command>& Commands() {
         "calibrate and label every session, then one dataset and a report; every label, "
         "calibrate and dataset flag applies to each session",
         Shared({"out", "rig", "threads", "seed"}, true)}},
+      {"ablate",
+       {HEAVY(RunAblate),
+        "ablate --simulate_seeds 1,2,3 | --sessions F --variants A.flags,B.flags | DIR --out DIR: "
+        "every variant over every session, scored; results.csv, results.md, plots",
+        Shared({"out", "threads"}, true)}},
       {"demo",
        {HEAVY(RunDemo), "demo [--out DIR]: simulate, label and evaluate a short drive",
         Shared({"out", "overwrite", "seed", "threads"})}},

@@ -3,8 +3,11 @@
 // SimulationOptions' (option_flags.h).
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <string>
+#include <vector>
 
+#include "command_options.h"
 #include "commands.h"
 #include "flags.h"
 #include "option_flags.h"
@@ -143,14 +146,11 @@ void ApplyConvertedFlags(pipeline::SimulationOptions& options) {
 
 }  // namespace
 
-int RunSimulate(const Args& args) {
-  if (!args.empty())
-    return Fail("simulate", "unexpected argument '" + args[0] + "'; use --out DIR");
-  if (FLAGS_out.empty()) return Fail("simulate", "--out DIR is required");
+StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags() {
   // Up to 50 x keeps the tallest grain (rocks, 16 cm) within the world's 10 m bound.
   if (!InRange(FLAGS_roughness_scale, 0.0, 50.0)) {
-    return Fail("simulate", "--roughness_scale must be in [0, 50] (got " +
-                                std::to_string(FLAGS_roughness_scale) + ")");
+    return Status::Error("--roughness_scale must be in [0, 50] (got " +
+                         std::to_string(FLAGS_roughness_scale) + ")");
   }
   pipeline::SimulationOptions options;
   options.out_dir = FLAGS_out;
@@ -158,7 +158,29 @@ int RunSimulate(const Args& args) {
   SIMULATE_FLAGS(ROUGHLABEL_SET_FIELD)
   options.overwrite = FLAGS_overwrite;
   ApplyConvertedFlags(options);
-  const auto summary = pipeline::SimulateSession(options);
+  return options;
+}
+
+std::map<std::string, std::string> SimulationIdentityFlags() {
+  std::vector<gflags::CommandLineFlagInfo> all;
+  gflags::GetAllFlags(&all);
+  std::map<std::string, std::string> flags;
+  for (const auto& f : all) {
+    if (f.filename.size() >= 19 &&
+        f.filename.compare(f.filename.size() - 19, 19, "simulate_command.cc") == 0) {
+      flags[f.name] = f.current_value;
+    }
+  }
+  return flags;
+}
+
+int RunSimulate(const Args& args) {
+  if (!args.empty())
+    return Fail("simulate", "unexpected argument '" + args[0] + "'; use --out DIR");
+  if (FLAGS_out.empty()) return Fail("simulate", "--out DIR is required");
+  const auto options = SimulationOptionsFromFlags();
+  if (!options.ok()) return Fail("simulate", options.status().message());
+  const auto summary = pipeline::SimulateSession(*options);
   if (!summary.ok()) {
     return Fail("simulate", WithFlagNames(summary.status().message(), SimulateFieldFlags()));
   }

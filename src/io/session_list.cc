@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::set<std::string> kTopKeys = {"rig", "sessions"};
-const std::set<std::string> kSessionKeys = {"name", "bag", "rig", "calibrate", "skip"};
+const std::set<std::string> kSessionKeys = {"name", "bag", "rig", "trajectory", "calibrate", "skip"};
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -102,6 +102,11 @@ StatusOr<SessionEntry> ParseSession(const YAML::Node& node, size_t number,
   } else {
     return Status::Error(where + "no `rig`: give the session a `rig:` or the file a top-level " +
                          "`rig:` for every session");
+  }
+  if (node["trajectory"]) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string trajectory,
+                                GetPath(node["trajectory"], where, "trajectory"));
+    s.trajectory_path = Resolve(base_dir, trajectory);
   }
   if (const YAML::Node calibrate = node["calibrate"]) {
     bool value = true;

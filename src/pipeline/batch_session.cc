@@ -145,9 +145,13 @@ Status Stale(const char* step, BatchSessionResult* result) {
 }
 
 // Runs or reuses the calibration; the error is the session's failure reason.
-Status CalibrationStep(const BatchOptions& o, const io::SessionEntry& s, const SessionDirs& d,
+Status CalibrationStep(const BatchOptions& o, const io::SessionEntry& s, SessionDirs& d,
                        const io::FileFingerprint& bag, BatchSessionResult* result) {
   const Json identity = CalibrationIdentity(o, s, bag);
+  if (!o.calibration_cache_dir.empty()) {
+    d.UseCalibrationFolder(o.calibration_cache_dir + "/" + s.name + "/" +
+                           io::TextChecksum(identity.dump()));
+  }
   const StepRecord rec = ReadStepRecord(d.calibration_step, identity);
   if (rec.matches && rec.ok && io::FileExists(d.calibration_yaml) &&
       io::FileExists(d.trajectory_csv)) {
@@ -215,7 +219,7 @@ Status LabelStep(const BatchOptions& o, const io::SessionEntry& s, const Session
   l.out_dir = d.labels;
   l.frames_dir = l.no_images ? "" : d.frames;
   l.calibration_path = result->calibrated ? d.calibration_yaml : "";
-  l.trajectory_path = result->calibrated ? d.trajectory_csv : "";
+  l.trajectory_path = result->calibrated ? d.trajectory_csv : s.trajectory_path;
   // The batch decides when a folder is replaced: when its identity changed (below).
   l.overwrite = true;
   l.progress = false;
@@ -263,7 +267,7 @@ Status LabelStep(const BatchOptions& o, const io::SessionEntry& s, const Session
   return status.ok() ? written : status;
 }
 
-Status RunSteps(const BatchOptions& o, const io::SessionEntry& s, const SessionDirs& d,
+Status RunSteps(const BatchOptions& o, const io::SessionEntry& s, SessionDirs& d,
                 int label_threads, const std::function<void(const std::string&)>& step_done,
                 BatchSessionResult* result) {
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(d.root));
@@ -283,6 +287,7 @@ Status RunSteps(const BatchOptions& o, const io::SessionEntry& s, const SessionD
     result->calibration_json = excerpt.dump();
     ROUGHLABEL_RETURN_IF_ERROR(cal);
     result->calibrated = true;
+    result->calibration_path = d.calibration_yaml;
   }
   return LabelStep(o, s, d, label_threads, result);
 }
@@ -308,6 +313,14 @@ SessionDirs::SessionDirs(const std::string& out_dir, const std::string& name)
       label_step(root + "/" + kLabelStepJson),
       session_json(root + "/" + kSessionJson) {}
 
+void SessionDirs::UseCalibrationFolder(const std::string& folder) {
+  calibration = folder;
+  calibration_yaml = folder + "/C.yaml";
+  trajectory_csv = folder + "/trajectory.csv";
+  calibration_report_json = folder + "/calibration_report.json";
+  calibration_step = folder + "/" + kCalibrationStepJson;
+}
+
 const char* StepRunName(StepRun run) {
   switch (run) {
     case StepRun::kOff:
@@ -328,7 +341,8 @@ BatchSessionResult RunBatchSession(const BatchOptions& o, const io::SessionEntry
   BatchSessionResult result;
   result.name = s.name;
   result.bag_path = s.bag_path;
-  const SessionDirs d(o.out_dir, s.name);
+  SessionDirs d(o.out_dir, s.name);
+  if (!o.frames_cache_dir.empty()) d.frames = o.frames_cache_dir + "/" + s.name;
   if (!s.skip_reason.empty()) {
     // Listed but not run: its folder (if an earlier run made one) is left as it is.
     result.status = "skipped";

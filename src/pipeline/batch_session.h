@@ -26,6 +26,8 @@ inline constexpr char kLabelStepJson[] = "label_step.json";
 // Paths of one session's folder.
 struct SessionDirs {
   SessionDirs(const std::string& out_dir, const std::string& name);
+  // The calibration step's files (C.yaml, trajectory, reports, its record) in `folder`.
+  void UseCalibrationFolder(const std::string& folder);
   std::string root, calibration, frames, labels;
   std::string calibration_yaml, trajectory_csv, calibration_report_json;
   std::string calibration_step, label_step, session_json;

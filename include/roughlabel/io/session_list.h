@@ -5,6 +5,7 @@
 //     - {name: run_001, bag: bags/run_001.bag}
 //     - {name: run_002, bag: bags/run_002.bag, rig: rigs/husky_after_remount.yaml}
 //     - {name: run_003, bag: /data/run_003.bag, calibrate: false}
+//     - {name: sim_001, bag: sim/session.bag, trajectory: sim/truth/trajectory.csv, calibrate: false}
 //     - {name: run_004, bag: bags/run_004.bag, skip: "IMU cable loose"}   # listed, not run
 //
 // Neither reader opens the bags or rigs: a missing bag is one failed session in the batch,
@@ -22,6 +23,9 @@ struct SessionEntry {
   std::string name;      // a safe folder name (CheckSessionName), unique in the list
   std::string bag_path;  // relative paths resolved against the sessions.yaml folder
   std::string rig_path;  // the session's `rig`, else the top-level `rig`
+  // `trajectory`: a t,x,y,theta CSV (label --trajectory) that an uncalibrated session's labels
+  // use instead of dead reckoning (a calibrated session uses the calibration's). Optional.
+  std::string trajectory_path;
   bool calibrate = true;
   std::string skip_reason;  // non-empty: the batch reports the session as skipped, runs nothing
 };

@@ -50,6 +50,12 @@ struct BatchOptions {
   bool build_dataset = true;
   evaluation::ConsistencyOptions consistency;
   bool progress = true;  // a line per finished step and the ETA on stderr
+  // Shared caches (`roughlabel ablate`: many batches over the same sessions). When set, a
+  // session's calibration lives in <calibration_cache_dir>/<name>/<identity checksum>/, so
+  // batches whose calibration flags agree share one, and its frames in
+  // <frames_cache_dir>/<name>/. Empty: both in the session's own folder.
+  std::string calibration_cache_dir;
+  std::string frames_cache_dir;
 
   // The counts, the shard, the templates' own checks (label, calibration, dataset).
   Status Check() const;
@@ -66,6 +72,7 @@ struct BatchSessionResult {
   std::string bag_path;
   std::string bag_sha;  // the bag's size and sampled fingerprint (io/fingerprint.h)
   bool calibrated = false;
+  std::string calibration_path;  // its C.yaml when calibrated (this run only, not recorded)
   // time_offset_s, the rotation and translation parameters with sigmas, the verdicts, the
   // reprojection RMS: from calibration/calibration_report.json (null when not calibrated).
   std::string calibration_json = "null";
