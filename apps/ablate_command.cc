@@ -35,6 +35,9 @@ DEFINE_string(reference, "truth",
 DEFINE_string(sweep_x, "",
               "ablate: a metric (e.g. time_offset_error_ms) to plot every other metric against "
               "(plots/sweep_<metric>.png).");
+DEFINE_string(results_dir, "",
+              "ablate: where results.csv, results.md and plots/ go (default --out): "
+              "experiments over the same sessions share --out's runs and caches.");
 DEFINE_string(variant_rig, "nominal",
               "ablate variant: the rig the labels start from: nominal (the session's) | truth "
               "(simulated sessions).");
@@ -130,9 +133,9 @@ Status CheckFlagfile(const std::string& path, int depth = 0) {
       continue;
     }
     gflags::CommandLineFlagInfo info;
-    const bool known = gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
-                       (name.rfind("no", 0) == 0 &&
-                        gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info));
+    const bool known =
+        gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
+        (name.rfind("no", 0) == 0 && gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info));
     if (!known) {
       return Status::Error(path + ":" + std::to_string(number) + ": unknown flag --" + name);
     }
@@ -144,8 +147,9 @@ Status ApplyFlagfile(const std::string& path) {
   ROUGHLABEL_RETURN_IF_ERROR(CheckFlagfile(path));
   ROUGHLABEL_ASSIGN_OR_RETURN(const std::string text, io::ReadFile(path));
   if (!gflags::ReadFlagsFromString(text, "roughlabel ablate", /*errors_are_fatal=*/false)) {
-    return Status::Error(path + ": a flag has a bad value (run with --verbose for gflags' "
-                                "message)");
+    return Status::Error(path +
+                         ": a flag has a bad value (run with --verbose for gflags' "
+                         "message)");
   }
   return Status::Ok();
 }
@@ -181,7 +185,8 @@ StatusOr<pipeline::AblationVariant> VariantFromFlags(const std::string& path) {
   }
   v.time_offset_error_s = FLAGS_inject_time_offset_error_ms / 1000.0;
   v.rotation_error_deg = FLAGS_inject_rotation_error_deg;
-  v.sweep_member = FlagGiven("inject_time_offset_error_ms") || FlagGiven("inject_rotation_error_deg");
+  v.sweep_member =
+      FlagGiven("inject_time_offset_error_ms") || FlagGiven("inject_rotation_error_deg");
   return v;
 }
 
@@ -210,6 +215,7 @@ StatusOr<pipeline::AblateOptions> AblateOptionsFromFlags() {
   o.out_dir = FLAGS_out;
   o.jobs = FLAGS_jobs;
   o.threads = FlagGiven("threads") ? FLAGS_threads : 0;
+  o.results_dir = FLAGS_results_dir;
   o.reference = FLAGS_reference;
   o.sweep_x = FLAGS_sweep_x;
   o.progress = FLAGS_progress;
@@ -234,7 +240,7 @@ int RunAblate(const Args& args) {
   if (!options.ok()) return Fail(cmd, options.status().message());
   options->command_line = "roughlabel ablate";
   for (const char* flag : {"simulate_seeds", "simulate_flagfile", "sessions", "variants",
-                           "reference", "sweep_x", "out"}) {
+                           "reference", "sweep_x", "out", "results_dir"}) {
     if (FlagGiven(flag)) {
       std::string value;
       gflags::GetCommandLineOption(flag, &value);

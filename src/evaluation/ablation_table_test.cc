@@ -9,13 +9,11 @@ namespace {
 
 TEST(SummarizeAblation, MeanSampleSdAndBest) {
   // a: {0.6, 0.8} -> mean 0.7, sd sqrt(((-0.1)^2 + 0.1^2) / 1) = 0.1414...; b: {0.9} -> 0.9, 0.
-  const std::vector<AblationValue> values = {{"s1", "a", "acc", 0.6},
-                                             {"s2", "a", "acc", 0.8},
-                                             {"s1", "b", "acc", 0.9},
-                                             {"s1", "a", "err", 2.0},
-                                             {"s1", "b", "err", 1.0},
-                                             {"s1", "zz", "acc", 5.0},  // unlisted variant
-                                             {"s1", "a", "nan", std::nan("")}};
+  const std::vector<AblationValue> values = {
+      {"s1", "a", "acc", 0.6},         {"s2", "a", "acc", 0.8},
+      {"s1", "b", "acc", 0.9},         {"s1", "a", "err", 2.0},
+      {"s1", "b", "err", 1.0},         {"s1", "zz", "acc", 5.0},  // unlisted variant
+      {"s1", "a", "nan", std::nan("")}};
   const AblationTable t = SummarizeAblation(
       values, {"a", "b"},
       {{"acc", Better::kHigher, ""}, {"err", Better::kLower, ""}, {"nan", Better::kHigher, ""}});
@@ -33,9 +31,9 @@ TEST(SummarizeAblation, MeanSampleSdAndBest) {
 }
 
 TEST(SummarizeAblation, FirstOfEqualIsBestAndNeitherHasNone) {
-  const AblationTable t = SummarizeAblation(
-      {{"s", "a", "m", 1.0}, {"s", "b", "m", 1.0}, {"s", "a", "x", 3.0}}, {"a", "b"},
-      {{"m", Better::kHigher, ""}, {"x", Better::kNeither, ""}});
+  const AblationTable t =
+      SummarizeAblation({{"s", "a", "m", 1.0}, {"s", "b", "m", 1.0}, {"s", "a", "x", 3.0}},
+                        {"a", "b"}, {{"m", Better::kHigher, ""}, {"x", Better::kNeither, ""}});
   EXPECT_TRUE(t.Cell("a", "m").best);
   EXPECT_FALSE(t.Cell("b", "m").best);
   EXPECT_FALSE(t.Cell("a", "x").best);

@@ -99,8 +99,7 @@ cv::Mat RenderAblationBars(const AblationTable& table, const std::string& metric
       cv::line(img, {lo, yc - 5}, {lo, yc + 5}, internal::kBlack, 1, cv::LINE_AA);
       cv::line(img, {hi, yc - 5}, {hi, yc + 5}, internal::kBlack, 1, cv::LINE_AA);
     }
-    Text(img, internal::Format(cell.mean), {x1 + 8, yc + 5}, 0.42,
-         cell.best ? kOrange : kDarkGrey);
+    Text(img, internal::Format(cell.mean), {x1 + 8, yc + 5}, 0.42, cell.best ? kOrange : kDarkGrey);
   }
   cv::rectangle(img, {x0, y0}, {x1, y1}, kDarkGrey, 1);
   Text(img, "mean over sessions, bar = +-1 sd; orange = best", {x0, y1 + 34}, 0.4, kDarkGrey);
@@ -109,8 +108,8 @@ cv::Mat RenderAblationBars(const AblationTable& table, const std::string& metric
 
 cv::Mat RenderAblationSweep(const AblationTable& table, const std::string& x_metric,
                             const std::string& y_metric,
-                            const std::vector<std::string>& line_variants,
-                            const std::string& title, int width_px, int height_px) {
+                            const std::vector<std::string>& line_variants, const std::string& title,
+                            int width_px, int height_px) {
   cv::Mat img(std::max(300, height_px), std::max(400, width_px), CV_8UC3,
               cv::Scalar(255, 255, 255));
   Text(img, title, {10, 22}, 0.55);

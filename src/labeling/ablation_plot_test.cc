@@ -20,10 +20,13 @@ int Count(const cv::Mat& img, cv::Vec3b rgb) {
 }
 
 evaluation::AblationTable Table() {
-  return evaluation::SummarizeAblation(
-      {{"s1", "a", "acc", 0.5}, {"s2", "a", "acc", 0.7}, {"s1", "b", "acc", 0.9},
-       {"s1", "a", "err", 1.0}, {"s1", "b", "err", 3.0}},
-      {"a", "b"}, {{"acc", Better::kHigher, ""}, {"err", Better::kLower, ""}});
+  return evaluation::SummarizeAblation({{"s1", "a", "acc", 0.5},
+                                        {"s2", "a", "acc", 0.7},
+                                        {"s1", "b", "acc", 0.9},
+                                        {"s1", "a", "err", 1.0},
+                                        {"s1", "b", "err", 3.0}},
+                                       {"a", "b"},
+                                       {{"acc", Better::kHigher, ""}, {"err", Better::kLower, ""}});
 }
 
 TEST(RenderAblationBars, BestBarIsOrangeAndLongest) {

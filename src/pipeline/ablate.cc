@@ -60,7 +60,8 @@ StatusOr<Session> SimulatedSession(const AblateOptions& o, int seed) {
   sim.overwrite = true;
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(o.out_dir + "/sessions"));
   const auto simulated = SimulateSession(sim);
-  if (!simulated.ok()) return simulated.status().WithContext("simulate seed " + std::to_string(seed));
+  if (!simulated.ok())
+    return simulated.status().WithContext("simulate seed " + std::to_string(seed));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(record, identity.dump(2) + "\n"));
   return s;
 }
@@ -98,7 +99,8 @@ StatusOr<std::vector<io::SessionEntry>> VariantSessions(const AblateOptions& o,
       // Written only when it changed: the label step's record compares the rig's checksum.
       const std::string text = io::RigToYaml(InjectErrors(rig, v));
       const auto old = io::ReadFile(e.rig_path);
-      if (!old.ok() || *old != text) ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(e.rig_path, text));
+      if (!old.ok() || *old != text)
+        ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(e.rig_path, text));
     }
     out.push_back(e);
   }
@@ -125,10 +127,16 @@ BatchOptions BatchFor(const AblateOptions& o, const LabelOptions& label,
   return b;
 }
 
-// The truth reference's labeling: the variant's, from the true rig and trajectory with the
-// true time alignment (stamp sync with the rig's offset).
+// The truth reference's labeling: the variant's IMU labeling, from the true rig and trajectory
+// with the true time alignment (stamp sync with the rig's offset).
 LabelOptions ReferenceLabeling(const LabelOptions& variant) {
   LabelOptions r = variant;
+  // The reference scores the IMU labels only: no p2p labels (the costly part) for it.
+  r.p2p = false;
+  for (const char* flag :
+       {"p2p", "p2p_radius_m", "p2p_mode", "p2p_include_query", "p2p_neighbors"}) {
+    r.flags.erase(flag);
+  }
   r.sync = LabelOptions().sync;
   r.time_offset_override_s.reset();
   for (const char* flag :
@@ -153,8 +161,7 @@ const std::vector<evaluation::AblationMetric>& AblationMetrics() {
       {"p2p_class_avg_acc_pct", Better::kHigher,
        "p2p labels vs the true p2p classes: class-average accuracy, %"},
       {"rotation_error_deg", Better::kLower, "camera rotation of the rig used vs the truth, deg"},
-      {"translation_error_cm", Better::kLower,
-       "camera position of the rig used vs the truth, cm"},
+      {"translation_error_cm", Better::kLower, "camera position of the rig used vs the truth, cm"},
       {"time_offset_error_ms", Better::kLower, "|time offset used - true offset|, ms"},
       {"labeled_frames_pct", Better::kNeither, "frames that got labels, %"},
   };
@@ -167,8 +174,8 @@ Status AblateOptions::Check() const {
   if (sessions.empty() && simulate_seeds.empty()) {
     return Status::Error("no sessions: give a sessions list or simulate seeds");
   }
-  ROUGHLABEL_CHECK_FIELD(InRange(jobs, 1, kMaxThreads), "jobs", "in 1.." + std::to_string(kMaxThreads),
-                         jobs);
+  ROUGHLABEL_CHECK_FIELD(InRange(jobs, 1, kMaxThreads), "jobs",
+                         "in 1.." + std::to_string(kMaxThreads), jobs);
   ROUGHLABEL_CHECK_FIELD(InRange(threads, 0, kMaxThreads), "threads",
                          "in 0.." + std::to_string(kMaxThreads), threads);
   std::set<std::string> names;
@@ -194,9 +201,14 @@ Status AblateOptions::Check() const {
       return Status::Error("variant `" + v.name + "`: injected errors must be within 10 s and " +
                            "90 deg");
     }
-    ROUGHLABEL_RETURN_IF_ERROR(v.label.Check().WithContext("variant `" + v.name + "`"));
+    // The templates' paths are the batch's to fill in: checked with stand-ins.
+    LabelOptions l = v.label;
+    l.bag_path = l.rig_path = l.out_dir = "(per session)";
+    ROUGHLABEL_RETURN_IF_ERROR(l.Check().WithContext("variant `" + v.name + "`"));
     if (v.calibrate) {
-      ROUGHLABEL_RETURN_IF_ERROR(v.calibration.Check().WithContext("variant `" + v.name + "`"));
+      CalibrateSessionOptions c = v.calibration;
+      c.bag_path = c.rig_path = c.out_path = "(per session)";
+      ROUGHLABEL_RETURN_IF_ERROR(c.Check().WithContext("variant `" + v.name + "`"));
     }
   }
   if (reference != "truth" && names.count(reference) == 0) {

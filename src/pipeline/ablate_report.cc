@@ -1,11 +1,11 @@
 #include "ablate_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <algorithm>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include "roughlabel/io/files.h"
 #include "roughlabel/labeling/ablation_plot.h"
@@ -41,7 +41,8 @@ std::string Csv(const AblationSummary& s) {
   for (size_t i = 0; i < metrics.size(); ++i) metric_rank[metrics[i].name] = i;
   std::vector<evaluation::AblationValue> values = s.values;
   std::stable_sort(values.begin(), values.end(), [&](const auto& a, const auto& b) {
-    return std::make_tuple(session_rank[a.session], variant_rank[a.variant], metric_rank[a.metric]) <
+    return std::make_tuple(session_rank[a.session], variant_rank[a.variant],
+                           metric_rank[a.metric]) <
            std::make_tuple(session_rank[b.session], variant_rank[b.variant], metric_rank[b.metric]);
   });
   for (const auto& v : values) {
@@ -106,9 +107,11 @@ Status WritePng(const std::string& path, const cv::Mat& rgb) {
 }  // namespace
 
 Status WriteAblationResults(const AblateOptions& o, AblationSummary* s) {
-  s->results_csv = o.out_dir + "/results.csv";
-  s->results_md = o.out_dir + "/results.md";
-  s->plots_dir = o.out_dir + "/plots";
+  const std::string dir = o.results_dir.empty() ? o.out_dir : o.results_dir;
+  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(dir));
+  s->results_csv = dir + "/results.csv";
+  s->results_md = dir + "/results.md";
+  s->plots_dir = dir + "/plots";
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s->results_csv, Csv(*s)));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(s->results_md, Markdown(o, *s)));
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(s->plots_dir));
@@ -117,15 +120,15 @@ Status WriteAblationResults(const AblateOptions& o, AblationSummary* s) {
     if (v.sweep_member) line.push_back(v.name);
   }
   for (const auto& m : s->table.metrics) {
-    ROUGHLABEL_RETURN_IF_ERROR(WritePng(s->plots_dir + "/" + m.name + ".png",
-                                        labeling::RenderAblationBars(s->table, m.name,
-                                                                     m.name + ": " + m.description)));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        WritePng(s->plots_dir + "/" + m.name + ".png",
+                 labeling::RenderAblationBars(s->table, m.name, m.name + ": " + m.description)));
     // The sweep plots show what the swept error does to the labels: not the rig errors.
     if (o.sweep_x.empty() || m.better == evaluation::Better::kLower) continue;
-    ROUGHLABEL_RETURN_IF_ERROR(WritePng(
-        s->plots_dir + "/sweep_" + m.name + ".png",
-        labeling::RenderAblationSweep(s->table, o.sweep_x, m.name, line,
-                                      m.name + " against " + o.sweep_x)));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        WritePng(s->plots_dir + "/sweep_" + m.name + ".png",
+                 labeling::RenderAblationSweep(s->table, o.sweep_x, m.name, line,
+                                               m.name + " against " + o.sweep_x)));
   }
   return Status::Ok();
 }

@@ -121,7 +121,8 @@ StatusOr<std::vector<evaluation::AblationValue>> ScoreSessionVariant(const Score
     const Eigen::Vector3d position_error = truth.cam_from_robot.inverse().translation() -
                                            in.used_rig->cam_from_robot.inverse().translation();
     add("translation_error_cm", 100.0 * position_error.norm());
-    add("time_offset_error_ms", 1000.0 * std::fabs(in.used_rig->time_offset_s - truth.time_offset_s));
+    add("time_offset_error_ms",
+        1000.0 * std::fabs(in.used_rig->time_offset_s - truth.time_offset_s));
   }
   return out;
 }

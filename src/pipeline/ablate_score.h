@@ -12,12 +12,12 @@ namespace roughlabel::pipeline {
 
 struct ScoreInputs {
   std::string session, variant;
-  std::string labels_dir;     // the variant's `label` output
-  std::string reference_dir;  // the reference labels ("" = none)
-  std::string sim_dir;        // the simulated session ("" = recorded: no truth)
-  bool p2p = false;           // the variant wrote p2p labels
-  bool categorical = true;    // the variant wrote class PNGs (not continuous)
-  int no_information = 4;     // their unlabeled value (imu::NoInformationValue)
+  std::string labels_dir;         // the variant's `label` output
+  std::string reference_dir;      // the reference labels ("" = none)
+  std::string sim_dir;            // the simulated session ("" = recorded: no truth)
+  bool p2p = false;               // the variant wrote p2p labels
+  bool categorical = true;        // the variant wrote class PNGs (not continuous)
+  int no_information = 4;         // their unlabeled value (imu::NoInformationValue)
   const Rig* used_rig = nullptr;  // the rig the labels were made with (calibrated or injected)
   int frames = 0, labeled_frames = 0;
 };

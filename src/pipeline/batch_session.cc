@@ -267,8 +267,8 @@ Status LabelStep(const BatchOptions& o, const io::SessionEntry& s, const Session
   return status.ok() ? written : status;
 }
 
-Status RunSteps(const BatchOptions& o, const io::SessionEntry& s, SessionDirs& d,
-                int label_threads, const std::function<void(const std::string&)>& step_done,
+Status RunSteps(const BatchOptions& o, const io::SessionEntry& s, SessionDirs& d, int label_threads,
+                const std::function<void(const std::string&)>& step_done,
                 BatchSessionResult* result) {
   ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(d.root));
   auto bag = io::FingerprintFile(s.bag_path);

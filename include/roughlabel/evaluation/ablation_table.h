@@ -20,7 +20,7 @@ struct AblationValue {
 enum class Better { kHigher, kLower, kNeither };
 
 struct AblationMetric {
-  std::string name;         // e.g. "imu_agreement"
+  std::string name;  // e.g. "imu_agreement"
   Better better = Better::kHigher;
   std::string description;  // one line for the tables: what it is, unit
 };
@@ -33,8 +33,8 @@ struct AblationCell {
 };
 
 struct AblationTable {
-  std::vector<std::string> variants;     // in the order given
-  std::vector<AblationMetric> metrics;   // the given ones that have at least one value
+  std::vector<std::string> variants;    // in the order given
+  std::vector<AblationMetric> metrics;  // the given ones that have at least one value
   std::map<std::pair<std::string, std::string>, AblationCell> cells;  // (variant, metric)
 
   // The cell, or one with n == 0.

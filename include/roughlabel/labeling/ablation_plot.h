@@ -21,8 +21,7 @@ cv::Mat RenderAblationBars(const evaluation::AblationTable& table, const std::st
 // red diamond with its name (e.g. the calibrated result on a sweep of injected errors).
 cv::Mat RenderAblationSweep(const evaluation::AblationTable& table, const std::string& x_metric,
                             const std::string& y_metric,
-                            const std::vector<std::string>& line_variants,
-                            const std::string& title, int width_px = 760,
-                            int height_px = 480);
+                            const std::vector<std::string>& line_variants, const std::string& title,
+                            int width_px = 760, int height_px = 480);
 
 }  // namespace roughlabel::labeling

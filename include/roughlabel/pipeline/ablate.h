@@ -57,13 +57,16 @@ struct AblateOptions {
   std::vector<int> simulate_seeds;         // simulated sessions, DIR/sessions/seed_<n>
   SimulationOptions simulation;            // their template (out_dir and seed are set per seed)
   std::map<std::string, std::string> simulation_flags;  // what a cached simulation is compared on
-  std::vector<AblationVariant> variants;   // in report order
+  std::vector<AblationVariant> variants;                // in report order
   // "truth": the reference labels of simulated sessions (see above); or a variant's name: its
   // labels are the reference of every other variant's (recorded sessions need this).
   std::string reference = "truth";
   // A metric (e.g. "time_offset_error_ms") to plot every other metric against: sweep plots.
   std::string sweep_x;
   std::string out_dir;
+  // Where results.csv, results.md and plots/ go ("" = out_dir): experiments over the same
+  // sessions share out_dir's runs and caches and keep their own results.
+  std::string results_dir;
   int jobs = 1;     // sessions labeled at once
   int threads = 0;  // label threads of the whole run, 0 = every core
   bool progress = true;
