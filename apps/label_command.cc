@@ -107,6 +107,10 @@ DEFINE_string(path_clip, roughlabel::labeling::PathClipName(kDefaults.projection
 DEFINE_string(p2p_neighbors,
               roughlabel::pipeline::P2PNeighborsName(kDefaults.p2p_neighbors).c_str(),
               "labeled (thesis) | all_valid depth pixels.");
+// Not a LabelOptions field: the session always times its stages (LabelSummary::stages).
+DEFINE_bool(timing, false,
+            "Print the wall seconds of each stage (bag read and decode, IMU metric and path, "
+            "per-frame labels, encoding and writing, p2p) on stderr; changes no output.");
 // An optional field: empty = the rig's or the calibration's offset.
 DEFINE_string(time_offset_override_s, "",
               "Camera-IMU offset (t_imu = t_cam + offset) replacing the rig's; empty = rig.");
@@ -139,9 +143,9 @@ std::map<std::string, std::string> ManifestFlags() {
   std::vector<gflags::CommandLineFlagInfo> all;
   gflags::GetAllFlags(&all);
   for (const auto& f : all) {
-    // --overwrite and --verbose change no output byte: a replaced folder equals a clean
-    // run's, and --verbose only shows the libraries' log output.
-    if (f.name == "overwrite" || f.name == "verbose") continue;
+    // --overwrite, --verbose and --timing change no output byte: a replaced folder equals a
+    // clean run's, --verbose only shows the libraries' log output, --timing prints on stderr.
+    if (f.name == "overwrite" || f.name == "verbose" || f.name == "timing") continue;
     if (f.filename.find("label_command.cc") != std::string::npos ||
         f.filename.find("apps/flags.cc") != std::string::npos) {
       out[f.name] = f.current_value;
@@ -236,6 +240,7 @@ int RunLabel(const Args& args) {
     return Fail(cmd, WithFlagNames(summary.status().message(), LabelFieldFlags()));
   }
   std::cout << pipeline::FormatLabelSummary(*summary) << "\n";
+  if (FLAGS_timing) std::cerr << pipeline::FormatLabelStages(*summary) << std::flush;
   return 0;
 }
 

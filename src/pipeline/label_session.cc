@@ -39,6 +39,38 @@ double SecondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Seconds since the last Lap() (or the construction).
+class Laps {
+ public:
+  double Lap() {
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  Clock::time_point last_ = Clock::now();
+};
+
+// Seconds summed over the pool's threads.
+class AtomicSeconds {
+ public:
+  void Add(Clock::time_point t0) {
+    ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count(),
+                  std::memory_order_relaxed);
+  }
+  double seconds() const { return 1e-9 * static_cast<double>(ns_.load()); }
+
+ private:
+  std::atomic<int64_t> ns_{0};
+};
+
+// The worker seconds of one run's frame jobs (LabelStageTimes::job_*).
+struct JobTimes {
+  AtomicSeconds images, overlay, p2p;
+};
+
 // Everything computed before the frames are read.
 struct Session {
   Rig rig;
@@ -214,12 +246,6 @@ Status ComputePath(const LabelOptions& o, Session* s, LabelSummary* summary) {
         std::hypot(s->path[i].x_m - s->path[i - 1].x_m, s->path[i].y_m - s->path[i - 1].y_m);
   }
   return Status::Ok();
-}
-
-Status LoadInputs(const LabelOptions& o, const io::BagReader& bag, Session* s,
-                  LabelSummary* summary) {
-  ROUGHLABEL_RETURN_IF_ERROR(ReadSignals(o, bag, s, summary));
-  return ComputePath(o, s, summary);
 }
 
 // "calibration/trajectory.csv" for ".../run_1/calibration/trajectory.csv": a plot title that
@@ -492,10 +518,12 @@ Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files
   return files->Put(io::kP2PDistanceDir, ".tiff", p2p->distance_m);
 }
 
-Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int>* already_done) {
+Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int>* already_done,
+                       JobTimes* times) {
   const LabelOptions& o = f.o;
   const labeling::LabelResult& labels = *job.labels;
   FrameFiles files(f.out, job.index);
+  auto t0 = Clock::now();
   // zlib level 1: ~30 % faster than the default 3 for ~4 % more bytes. With a frames folder
   // images/ links to its copy (extract_frames.cc writes the same bytes).
   if (!f.frames) {
@@ -508,6 +536,8 @@ Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int
   ROUGHLABEL_RETURN_IF_ERROR(
       files.Put(io::kVelocityMaskDir, ".tiff",
                 labeling::VelocityMask(labels.metric, job.row->mean_speed_mps)));
+  times->images.Add(t0);
+  t0 = Clock::now();
   const std::string overlay_ext = "." + o.overlay_format;
   if (o.write_overlays && !files.Exists(io::kOverlaysDir, overlay_ext)) {
     cv::Mat image = job.image;
@@ -523,7 +553,12 @@ Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int
         files.Put(io::kOverlaysDir, overlay_ext,
                   labeling::RenderOverlay(image, labels.metric, o.classes, job.path_px)));
   }
-  if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(WriteP2PFiles(f, job, &files));
+  times->overlay.Add(t0);
+  if (f.p2p) {
+    t0 = Clock::now();
+    ROUGHLABEL_RETURN_IF_ERROR(WriteP2PFiles(f, job, &files));
+    times->p2p.Add(t0);
+  }
   if (files.written() == 0) ++*already_done;
   return Status::Ok();
 }
@@ -552,11 +587,17 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
   std::deque<io::FrameRow> rows;
   Progress progress(o.progress, f.s.path.front().t_s, f.s.path.back().t_s);
   std::atomic<int> already_done{0};
+  JobTimes job_times;
+  LabelStageTimes& times = summary->stages;
+  times.pool_threads = f.threads;
+  const auto loop_start = Clock::now();
+  double in_visitor_s = 0.0;  // the reading thread's time outside the bag reader
   JobPool pool(f.threads);
   // `width` x `height`: the colour frame's size (its pixels may be absent: frames folder).
-  auto label_frame = [&](const io::ImageFrame& frame, int width, int height,
-                         const io::ImageFrame* depth) -> Status {
+  auto decide_frame = [&](const io::ImageFrame& frame, int width, int height,
+                          const io::ImageFrame* depth) -> Status {
     if (o.max_frames > 0 && summary->frames >= o.max_frames) return Status::Ok();
+    Laps laps;
     ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(f, frame.index, width, height, depth));
     if (summary->frames == 0) summary->first_frame_stamp_s = frame.stamp_s;
     summary->last_frame_stamp_s = frame.stamp_s;
@@ -566,6 +607,7 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
     if (!label.labeled()) {
       ++summary->reasons[label.reason];
       progress.Update(summary->frames, frame.stamp_s);
+      times.frame_label_s += laps.Lap();
       return Status::Ok();
     }
     ++summary->frames_labeled;
@@ -574,9 +616,19 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
       job.image_path = io::FramesImagePath(f.frames->frames_dir, frame.index);
     }
     progress.Update(summary->frames, frame.stamp_s);
-    return pool.Submit([&f, &already_done, job = std::move(job)]() {
-      return WriteFrameFiles(f, job, &already_done);
+    times.frame_label_s += laps.Lap();
+    Status submitted = pool.Submit([&f, &already_done, &job_times, job = std::move(job)]() {
+      return WriteFrameFiles(f, job, &already_done, &job_times);
     });
+    times.frame_wait_s += laps.Lap();
+    return submitted;
+  };
+  auto label_frame = [&](const io::ImageFrame& frame, int width, int height,
+                         const io::ImageFrame* depth) -> Status {
+    const auto t0 = Clock::now();
+    Status status = decide_frame(frame, width, height, depth);
+    in_visitor_s += SecondsSince(t0);
+    return status;
   };
   Status read;
   if (f.frames && !f.p2p) {
@@ -598,7 +650,15 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
         },
         0.02, &summary->image_stamps);
   }
+  const double read_loop_s = SecondsSince(loop_start);
+  const auto finish_start = Clock::now();
   const Status written = pool.Finish();
+  times.frame_wait_s += SecondsSince(finish_start);
+  times.frame_read_s = read_loop_s - in_visitor_s;
+  times.frames_s = SecondsSince(loop_start);
+  times.job_images_s = job_times.images.seconds();
+  times.job_overlay_s = job_times.overlay.seconds();
+  times.job_p2p_s = job_times.p2p.seconds();
   ROUGHLABEL_RETURN_IF_ERROR(read);
   ROUGHLABEL_RETURN_IF_ERROR(written);
   summary->frames_already_done = already_done.load();
@@ -660,11 +720,15 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
                     const std::optional<FrameSetup>& frames, const io::BagReader& bag,
                     LabelSummary* summary) {
   const io::LabelLayout out(o.out_dir);
+  LabelStageTimes& times = summary->stages;
+  Laps laps;
   ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
+  times.signal_outputs_s = laps.Lap();
   if (frames) {
     ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(*frames));
     ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
                                 LabelFrames(*frames, bag, summary));
+    laps.Lap();  // LabelFrames timed its parts
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
     ROUGHLABEL_RETURN_IF_ERROR(CheckCameraStamps(*frames, *summary));
@@ -672,13 +736,17 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
   }
   // The checksum an extraction recorded for this bag (same size and sampled fingerprint) saves
   // a relabel the full read of the bag.
+  const double before_checksum_s = laps.Lap();
   const StatusOr<std::pair<std::string, std::string>> checksum =
       frames && frames->frames
           ? StatusOr<std::pair<std::string, std::string>>(
                 std::make_pair(frames->frames->bag_checksum_method, frames->frames->bag_checksum))
           : BagChecksum(o.bag_path);
-  return io::WriteFileAtomic(out.Path(io::kManifestJson),
-                             ManifestJson(o, s.rig, *summary, folder.identity, checksum));
+  times.checksum_s = laps.Lap();
+  const Status written = io::WriteFileAtomic(
+      out.Path(io::kManifestJson), ManifestJson(o, s.rig, *summary, folder.identity, checksum));
+  times.finish_s = before_checksum_s + times.checksum_s + laps.Lap();
+  return written;
 }
 
 }  // namespace
@@ -737,6 +805,7 @@ StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name) {
 
 StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   const auto t0 = Clock::now();
+  Laps laps;
   ROUGHLABEL_RETURN_IF_ERROR(CheckOptions(o));
   std::optional<P2PSettings> p2p;
   if (o.p2p) {
@@ -750,7 +819,11 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   summary.bag_bytes = bag->size_bytes();
   ROUGHLABEL_RETURN_IF_ERROR(LoadRig(o, &s.rig));
   ROUGHLABEL_ASSIGN_OR_RETURN(const OutFolderPlan folder, PlanOutFolder(o));
-  ROUGHLABEL_RETURN_IF_ERROR(LoadInputs(o, *bag, &s, &summary));
+  summary.stages.open_s = laps.Lap();
+  ROUGHLABEL_RETURN_IF_ERROR(ReadSignals(o, *bag, &s, &summary));
+  summary.stages.read_signals_s = laps.Lap();
+  ROUGHLABEL_RETURN_IF_ERROR(ComputePath(o, &s, &summary));
+  summary.stages.compute_path_s = laps.Lap();
   std::optional<FrameSetup> frames;
   if (!o.no_images) {
     ROUGHLABEL_ASSIGN_OR_RETURN(FrameSetup setup, SetUpFrames(o, *bag, s, p2p, &summary));
@@ -770,6 +843,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   }
   // Every input is checked: only now is the folder touched.
   ROUGHLABEL_RETURN_IF_ERROR(PrepareOutFolder(o, folder));
+  summary.stages.setup_frames_s = laps.Lap();
   // A failure from here on leaves the incomplete manifest: the next run resumes.
   ROUGHLABEL_RETURN_IF_ERROR(WriteOutputs(o, folder, s, frames, *bag, &summary));
   summary.seconds = SecondsSince(t0);
@@ -801,6 +875,36 @@ std::string FormatLabelSummary(const LabelSummary& s) {
     if (s.frames_extracted > 0) out << ", " << s.frames_extracted << " frames extracted";
   }
   out << " in " << s.seconds << " s -> " << s.out_dir;
+  return out.str();
+}
+
+std::string FormatLabelStages(const LabelSummary& s) {
+  const LabelStageTimes& t = s.stages;
+  std::ostringstream out;
+  const double frames = std::max(1, s.frames);
+  auto line = [&](const char* stage, double seconds, const char* what) {
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "timing: %-16s %9.4f s %9.3f ms/frame  %s\n", stage, seconds,
+                  1e3 * seconds / frames, what);
+    out << buf;
+  };
+  line("total", s.seconds, "wall");
+  line("open", t.open_s, "wall");
+  line("read_signals", t.read_signals_s, "wall");
+  line("compute_path", t.compute_path_s, "wall");
+  line("setup_frames", t.setup_frames_s, "wall");
+  line("signal_outputs", t.signal_outputs_s, "wall");
+  line("frames", t.frames_s, "wall");
+  line("frame_read", t.frame_read_s, "wall, reading thread");
+  line("frame_label", t.frame_label_s, "wall, reading thread");
+  line("frame_wait", t.frame_wait_s, "wall, reading thread");
+  line("job_images", t.job_images_s, "summed over the pool");
+  line("job_overlay", t.job_overlay_s, "summed over the pool");
+  line("job_p2p", t.job_p2p_s, "summed over the pool");
+  line("finish", t.finish_s, "wall");
+  line("checksum", t.checksum_s, "wall, part of finish");
+  out << "timing: " << s.frames << " frames, pool of " << t.pool_threads << " thread"
+      << (t.pool_threads == 1 ? " (inline)" : "s") << "\n";
   return out.str();
 }
 

@@ -116,6 +116,34 @@ struct LabelOptions {
   Status Check() const;
 };
 
+// Where a LabelSession's wall time went (issue 19), measured with steady_clock. Never written
+// to a file (every output stays byte-identical between runs); `label --timing` prints it
+// (FormatLabelStages). Serial stages are wall seconds of the calling thread; the frame loop's
+// pool jobs are summed over the threads that ran them (worker seconds), so a loop whose
+// `frames_s` is near its reading thread's `frame_read_s + frame_label_s` is bound by that
+// thread, and one near job_*_s / pool_threads by the jobs.
+struct LabelStageTimes {
+  // The calling thread, in order (wall seconds).
+  double open_s = 0.0;            // option checks, bag index, rig, the out folder's plan
+  double read_signals_s = 0.0;    // IMU and odometry messages, stream and mounting checks
+  double compute_path_s = 0.0;    // IMU metric, speed normalisation, dead reckoning / trajectory
+  double setup_frames_s = 0.0;    // CameraInfo, frames folder, first-frame probe, out folder
+  double signal_outputs_s = 0.0;  // path.csv, metric.csv, plots
+  double frames_s = 0.0;          // the frame loop, until the pool's last job is done
+  double finish_s = 0.0;          // frames.csv, the bag checksum, manifest.json
+  double checksum_s = 0.0;        // of finish_s: the bag checksum (FNV-1a over the bag)
+  // Parts of frames_s on the reading thread.
+  double frame_read_s = 0.0;   // bag parsing and image decoding (BagReader::ForEachFrame)
+  double frame_label_s = 0.0;  // sync, path projection, row-wise labels (per frame)
+  double frame_wait_s = 0.0;   // in the pool: a free queue slot, the last jobs; with one
+                               // thread the jobs themselves (they run inline)
+  // Summed over the pool's jobs (worker seconds).
+  double job_images_s = 0.0;   // encode + write images/, labels_imu/, value and velocity TIFFs
+  double job_overlay_s = 0.0;  // render + encode overlays/
+  double job_p2p_s = 0.0;      // point-to-plane labels + their files
+  int pool_threads = 1;        // workers of the frame pool (1 = inline)
+};
+
 struct LabelSummary {
   std::string out_dir;
   int imu_samples = 0;
@@ -134,6 +162,7 @@ struct LabelSummary {
   double first_frame_stamp_s = 0.0, last_frame_stamp_s = 0.0;  // camera clock
   uint64_t bag_bytes = 0;
   double seconds = 0.0;             // wall time of LabelSession
+  LabelStageTimes stages;           // where `seconds` went (never in an output file)
   bool used_camera_info = false;    // P from CameraInfo (else from the rig's camera:)
   double imu_sample_rate_hz = 0.0;  // 1 / median IMU stamp interval
   // With speed_normalization: the exponent used (given or fitted) and the fit, if fitted.
@@ -153,5 +182,9 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& options);
 
 // One line for people, e.g. "labeled 87 of 90 frames (3 path_not_in_view) in 4.2 s".
 std::string FormatLabelSummary(const LabelSummary& summary);
+
+// The stage times, one "timing: STAGE SECONDS s MS ms/frame" line each (ms per frame seen),
+// for `label --timing` and scripts/bench_label_stages.sh.
+std::string FormatLabelStages(const LabelSummary& summary);
 
 }  // namespace roughlabel::pipeline
