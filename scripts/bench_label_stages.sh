@@ -58,15 +58,14 @@ run() {
 }
 median() { sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
 
-for i in $(seq "$REPS"); do
+for _ in $(seq "$REPS"); do
   for cfg in "${CONFIGS[@]}"; do run "$cfg"; done
 done
 
 # One thread or two: the same bytes (the manifest records --threads).
-for pair in "t1 t2" "p2p_t1 p2p_t2"; do
-  set -- $pair
-  diff -r -x manifest.json "$WORK/out_$1" "$WORK/out_$2" > /dev/null ||
-    { echo "bench_label_stages: $1 and $2 outputs differ" >&2; exit 1; }
+for base in t1 p2p_t1; do
+  diff -r -x manifest.json "$WORK/out_$base" "$WORK/out_${base%t1}t2" > /dev/null ||
+    { echo "bench_label_stages: $base and ${base%t1}t2 outputs differ" >&2; exit 1; }
 done
 
 STAGES=(total open read_signals compute_path setup_frames signal_outputs frames frame_read

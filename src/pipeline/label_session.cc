@@ -9,10 +9,12 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <vector>
 
 #include "label_job_pool.h"
 #include "label_out_folder.h"
@@ -580,9 +582,11 @@ FrameJob MakeFrameJob(const io::ImageFrame& frame, const io::ImageFrame* depth,
 }
 
 // Reads every frame, decides its label on this thread and hands the labeled ones to the
-// pool; returns the rows of frames.csv.
-StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::BagReader& bag,
-                                               LabelSummary* summary) {
+// pool; returns the rows of frames.csv. `side_jobs` need no frame: they go to the pool first,
+// so that with two or more threads they run beside the frames instead of before or after them.
+StatusOr<std::deque<io::FrameRow>> LabelFrames(
+    const FrameSetup& f, const io::BagReader& bag,
+    const std::vector<std::function<Status()>>& side_jobs, LabelSummary* summary) {
   const LabelOptions& o = f.o;
   std::deque<io::FrameRow> rows;
   Progress progress(o.progress, f.s.path.front().t_s, f.s.path.back().t_s);
@@ -593,6 +597,12 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
   const auto loop_start = Clock::now();
   double in_visitor_s = 0.0;  // the reading thread's time outside the bag reader
   JobPool pool(f.threads);
+  Status read;
+  for (const auto& job : side_jobs) {
+    if (read.ok()) read = pool.Submit(job);
+  }
+  const auto read_start = Clock::now();
+  times.frame_wait_s += std::chrono::duration<double>(read_start - loop_start).count();
   // `width` x `height`: the colour frame's size (its pixels may be absent: frames folder).
   auto decide_frame = [&](const io::ImageFrame& frame, int width, int height,
                           const io::ImageFrame* depth) -> Status {
@@ -630,8 +640,9 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
     in_visitor_s += SecondsSince(t0);
     return status;
   };
-  Status read;
-  if (f.frames && !f.p2p) {
+  if (!read.ok()) {
+    // A side job failed (with one thread): no frame is read.
+  } else if (f.frames && !f.p2p) {
     // IMU labels from the frames folder's index: no image is decoded.
     io::ImageFrame frame;
     for (const io::FramesIndexRow& r : f.frames->rows) {
@@ -650,7 +661,7 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(const FrameSetup& f, const io::Ba
         },
         0.02, &summary->image_stamps);
   }
-  const double read_loop_s = SecondsSince(loop_start);
+  const double read_loop_s = SecondsSince(read_start);
   const auto finish_start = Clock::now();
   const Status written = pool.Finish();
   times.frame_wait_s += SecondsSince(finish_start);
@@ -721,31 +732,47 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
                     LabelSummary* summary) {
   const io::LabelLayout out(o.out_dir);
   LabelStageTimes& times = summary->stages;
-  Laps laps;
-  ROUGHLABEL_RETURN_IF_ERROR(WriteSignalOutputs(o, out, s));
-  times.signal_outputs_s = laps.Lap();
+  // The signal files and plots and the bag's checksum (a full read of it, ~1 s for 0.8 GB)
+  // need no frame: with a pool of two or more threads they run beside the frames (issue 19:
+  // serial they were ~12 % of a default session's wall time). Either way they are done, each
+  // on one thread, before the manifest is written: the same bytes.
+  std::vector<std::function<Status()>> side_jobs;
+  side_jobs.push_back([&] {
+    const auto t0 = Clock::now();
+    Status written = WriteSignalOutputs(o, out, s);
+    times.signal_outputs_s = SecondsSince(t0);
+    return written;
+  });
+  // The checksum an extraction recorded for this bag (same size and sampled fingerprint) saves
+  // a relabel the full read of the bag.
+  StatusOr<std::pair<std::string, std::string>> checksum = Status::Error("not computed");
+  if (frames && frames->frames) {
+    checksum = std::make_pair(frames->frames->bag_checksum_method, frames->frames->bag_checksum);
+  } else {
+    side_jobs.push_back([&] {
+      const auto t0 = Clock::now();
+      checksum = BagChecksum(o.bag_path);  // an error leaves it out of the manifest
+      times.checksum_s = SecondsSince(t0);
+      return Status::Ok();
+    });
+  }
   if (frames) {
     ROUGHLABEL_RETURN_IF_ERROR(MakeFrameDirs(*frames));
     ROUGHLABEL_ASSIGN_OR_RETURN(const std::deque<io::FrameRow> rows,
-                                LabelFrames(*frames, bag, summary));
-    laps.Lap();  // LabelFrames timed its parts
+                                LabelFrames(*frames, bag, side_jobs, summary));
+    Laps laps;
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteFramesCsv(out, std::vector<io::FrameRow>(rows.begin(), rows.end()), o.p2p));
     ROUGHLABEL_RETURN_IF_ERROR(CheckCameraStamps(*frames, *summary));
     ROUGHLABEL_RETURN_IF_ERROR(CheckLabeledFraction(*frames, *summary));
+    times.finish_s = laps.Lap();
+  } else {
+    for (const auto& job : side_jobs) ROUGHLABEL_RETURN_IF_ERROR(job());
   }
-  // The checksum an extraction recorded for this bag (same size and sampled fingerprint) saves
-  // a relabel the full read of the bag.
-  const double before_checksum_s = laps.Lap();
-  const StatusOr<std::pair<std::string, std::string>> checksum =
-      frames && frames->frames
-          ? StatusOr<std::pair<std::string, std::string>>(
-                std::make_pair(frames->frames->bag_checksum_method, frames->frames->bag_checksum))
-          : BagChecksum(o.bag_path);
-  times.checksum_s = laps.Lap();
+  const auto t0 = Clock::now();
   const Status written = io::WriteFileAtomic(
       out.Path(io::kManifestJson), ManifestJson(o, s.rig, *summary, folder.identity, checksum));
-  times.finish_s = before_checksum_s + times.checksum_s + laps.Lap();
+  times.finish_s += SecondsSince(t0);
   return written;
 }
 
@@ -893,16 +920,16 @@ std::string FormatLabelStages(const LabelSummary& s) {
   line("read_signals", t.read_signals_s, "wall");
   line("compute_path", t.compute_path_s, "wall");
   line("setup_frames", t.setup_frames_s, "wall");
-  line("signal_outputs", t.signal_outputs_s, "wall");
   line("frames", t.frames_s, "wall");
   line("frame_read", t.frame_read_s, "wall, reading thread");
   line("frame_label", t.frame_label_s, "wall, reading thread");
   line("frame_wait", t.frame_wait_s, "wall, reading thread");
+  line("signal_outputs", t.signal_outputs_s, "pool job");
+  line("checksum", t.checksum_s, "pool job");
   line("job_images", t.job_images_s, "summed over the pool");
   line("job_overlay", t.job_overlay_s, "summed over the pool");
   line("job_p2p", t.job_p2p_s, "summed over the pool");
   line("finish", t.finish_s, "wall");
-  line("checksum", t.checksum_s, "wall, part of finish");
   out << "timing: " << s.frames << " frames, pool of " << t.pool_threads << " thread"
       << (t.pool_threads == 1 ? " (inline)" : "s") << "\n";
   return out.str();

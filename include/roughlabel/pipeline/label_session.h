@@ -124,24 +124,25 @@ struct LabelOptions {
 // thread, and one near job_*_s / pool_threads by the jobs.
 struct LabelStageTimes {
   // The calling thread, in order (wall seconds).
-  double open_s = 0.0;            // option checks, bag index, rig, the out folder's plan
-  double read_signals_s = 0.0;    // IMU and odometry messages, stream and mounting checks
-  double compute_path_s = 0.0;    // IMU metric, speed normalisation, dead reckoning / trajectory
-  double setup_frames_s = 0.0;    // CameraInfo, frames folder, first-frame probe, out folder
-  double signal_outputs_s = 0.0;  // path.csv, metric.csv, plots
-  double frames_s = 0.0;          // the frame loop, until the pool's last job is done
-  double finish_s = 0.0;          // frames.csv, the bag checksum, manifest.json
-  double checksum_s = 0.0;        // of finish_s: the bag checksum (FNV-1a over the bag)
+  double open_s = 0.0;          // option checks, bag index, rig, the out folder's plan
+  double read_signals_s = 0.0;  // IMU and odometry messages, stream and mounting checks
+  double compute_path_s = 0.0;  // IMU metric, speed normalisation, dead reckoning / trajectory
+  double setup_frames_s = 0.0;  // CameraInfo, frames folder, first-frame probe, out folder
+  double frames_s = 0.0;        // the frame loop, until the pool's last job is done
+  double finish_s = 0.0;        // frames.csv, the frame checks, manifest.json
   // Parts of frames_s on the reading thread.
   double frame_read_s = 0.0;   // bag parsing and image decoding (BagReader::ForEachFrame)
   double frame_label_s = 0.0;  // sync, path projection, row-wise labels (per frame)
   double frame_wait_s = 0.0;   // in the pool: a free queue slot, the last jobs; with one
                                // thread the jobs themselves (they run inline)
-  // Summed over the pool's jobs (worker seconds).
-  double job_images_s = 0.0;   // encode + write images/, labels_imu/, value and velocity TIFFs
-  double job_overlay_s = 0.0;  // render + encode overlays/
-  double job_p2p_s = 0.0;      // point-to-plane labels + their files
-  int pool_threads = 1;        // workers of the frame pool (1 = inline)
+  // Pool jobs, summed over the threads that ran them (worker seconds). The first two run
+  // beside the frames (first, inline, with one thread); without camera on the calling thread.
+  double signal_outputs_s = 0.0;  // path.csv, metric.csv, plots
+  double checksum_s = 0.0;        // the bag checksum (FNV-1a over the bag; 0 with a frames folder)
+  double job_images_s = 0.0;      // encode + write images/, labels_imu/, value and velocity TIFFs
+  double job_overlay_s = 0.0;     // render + encode overlays/
+  double job_p2p_s = 0.0;         // point-to-plane labels + their files
+  int pool_threads = 1;           // workers of the frame pool (1 = inline)
 };
 
 struct LabelSummary {
