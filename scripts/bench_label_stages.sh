@@ -13,7 +13,12 @@
 # ratio ~1.0 and a large share is serial; job_* ratios ~1.0 are expected (summed work), the
 # `frames` line shows whether the pool spread it.
 #
-#   scripts/bench_label_stages.sh [BUILD_DIR] [REPS]        (defaults: build, 3)
+#   scripts/bench_label_stages.sh [BUILD_DIR] [REPS] [OLD_BUILD_DIR]   (defaults: build, 3)
+#
+# With OLD_BUILD_DIR (another build of roughlabel, e.g. before a change) each repetition also
+# runs old_t2 (its `label --threads 2 --timing`) and the report compares old_t2 with t2 stage by
+# stage (ratio old_t2 / t2: how much faster the change made each stage), after checking that
+# both wrote the same bytes.
 #
 # Needs the roughlabel target built. Set LABEL_STAGES_SESSION=DIR to use an existing
 # `roughlabel simulate` folder instead of simulating one (~20 s). The bag is read from the page
@@ -22,6 +27,7 @@ set -euo pipefail
 
 BUILD=${1:-build}
 REPS=${2:-3}
+OLD=${3:-}
 RL="$BUILD/apps/roughlabel"
 [ -x "$RL" ] || { echo "bench_label_stages: $RL not built (cmake --build $BUILD --target roughlabel)" >&2; exit 1; }
 WORK=$(mktemp -d /tmp/roughlabel_bench_label_stages.XXXXXX)
@@ -34,10 +40,14 @@ fi
 LABEL=("$RL" label --bag "$SESSION/session.bag" --rig "$SESSION/rig_nominal.yaml" --progress=false
        --timing)
 CONFIGS=(t1 t2 p2p_t1 p2p_t2)
+if [ -n "$OLD" ]; then
+  [ -x "$OLD/apps/roughlabel" ] || { echo "bench_label_stages: $OLD/apps/roughlabel not built" >&2; exit 1; }
+  CONFIGS=(t1 old_t2 t2 p2p_t1 p2p_t2)
+fi
 args_of() {
   case "$1" in
     t1) echo "--threads 1" ;;
-    t2) echo "--threads 2" ;;
+    t2 | old_t2) echo "--threads 2" ;;
     p2p_t1) echo "--threads 1 --p2p --max_frames 40" ;;
     p2p_t2) echo "--threads 2 --p2p --max_frames 40" ;;
   esac
@@ -47,10 +57,12 @@ args_of() {
 # "wall cpu" of the whole process to $WORK/CONFIG.process.txt.
 run() {
   local cfg=$1
+  local cmd=("${LABEL[@]}")
+  [ "$cfg" = old_t2 ] && cmd[0]="$OLD/apps/roughlabel"
   rm -rf "$WORK/out_$cfg"
   # shellcheck disable=SC2046
   /usr/bin/time -f "%e %U %S" -o "$WORK/$cfg.time" \
-    "${LABEL[@]}" --out "$WORK/out_$cfg" $(args_of "$cfg") > "$WORK/$cfg.log" 2> "$WORK/$cfg.err"
+    "${cmd[@]}" --out "$WORK/out_$cfg" $(args_of "$cfg") > "$WORK/$cfg.log" 2> "$WORK/$cfg.err"
   awk '{printf "%.3f %.3f\n", $1, $2 + $3}' "$WORK/$cfg.time" >> "$WORK/$cfg.process.txt"
   awk -v dir="$WORK" -v cfg="$cfg" '$1 == "timing:" && $4 == "s" {
     print $3 >> (dir "/" cfg "." $2 ".txt") }
@@ -67,6 +79,13 @@ for base in t1 p2p_t1; do
   diff -r -x manifest.json "$WORK/out_$base" "$WORK/out_${base%t1}t2" > /dev/null ||
     { echo "bench_label_stages: $base and ${base%t1}t2 outputs differ" >&2; exit 1; }
 done
+if [ -n "$OLD" ]; then
+  diff -r -x manifest.json "$WORK/out_old_t2" "$WORK/out_t2" > /dev/null ||
+    { echo "bench_label_stages: old_t2 and t2 outputs differ" >&2; exit 1; }
+  # The manifests differ in --out only.
+  diff <(sed 's/out_old_t2/out_t2/g' "$WORK/out_old_t2/manifest.json") "$WORK/out_t2/manifest.json" > /dev/null ||
+    { echo "bench_label_stages: old_t2 and t2 manifests differ" >&2; exit 1; }
+fi
 
 STAGES=(total open read_signals compute_path setup_frames signal_outputs frames frame_read
         frame_label frame_wait job_images job_overlay job_p2p finish checksum)
@@ -91,4 +110,5 @@ report() {  # report A B TITLE
 }
 report t1 t2 "label --threads 1 vs 2"
 report p2p_t1 p2p_t2 "label --p2p --max_frames 40, --threads 1 vs 2"
+[ -z "$OLD" ] || report old_t2 t2 "label --threads 2, $OLD vs $BUILD"
 echo "bench_label_stages: load after $(cut -d' ' -f1-3 /proc/loadavg); raw numbers in $WORK"

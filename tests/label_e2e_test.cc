@@ -327,9 +327,11 @@ TEST(LabelE2E, RerunSkipsFinishedFramesAndGivesIdenticalBytes) {
   const std::string victim = out + "/labels_imu/000003.png";
   ASSERT_TRUE(io::FileExists(victim));
   std::filesystem::remove(victim);
-  const auto again = RunRoughlabel(args);
+  // --timing prints the stages on stderr and changes no byte (the manifest does not name it).
+  const auto again = RunRoughlabel(args + " --timing");
   ASSERT_EQ(again.exit_code, 0) << again.stderr_text;
   EXPECT_NE(again.stdout_text.find("already done"), std::string::npos) << again.stdout_text;
+  EXPECT_NE(again.stderr_text.find("timing: frames "), std::string::npos) << again.stderr_text;
   EXPECT_EQ(Checksums(out), first);
 }
 
