@@ -734,7 +734,7 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
   LabelStageTimes& times = summary->stages;
   // The signal files and plots and the bag's checksum (a full read of it, ~1 s for 0.8 GB)
   // need no frame: with a pool of two or more threads they run beside the frames (issue 19:
-  // serial they were ~12 % of a default session's wall time). Either way they are done, each
+  // serial they were ~21 % of a default session's two-thread run). Either way they are done, each
   // on one thread, before the manifest is written: the same bytes.
   std::vector<std::function<Status()>> side_jobs;
   side_jobs.push_back([&] {
