@@ -71,6 +71,21 @@ TEST(SessionList, ReadResolvesAgainstTheFilesFolderAndNeedsNoBags) {
   EXPECT_TRUE(Contains(missing.status().message(), "nope.yaml"));
 }
 
+TEST(SessionList, TrajectoryIsResolvedAndOptional) {
+  const auto r = ParseSessionList(
+      "rig: r.yaml\nsessions:\n  - {name: a, bag: a.bag, trajectory: t/a.csv}\n"
+      "  - {name: b, bag: b.bag}\n  - {name: c, bag: c.bag, trajectory: /abs/c.csv}\n",
+      "sessions.yaml", "/base");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ((*r)[0].trajectory_path, "/base/t/a.csv");
+  EXPECT_EQ((*r)[1].trajectory_path, "");
+  EXPECT_EQ((*r)[2].trajectory_path, "/abs/c.csv");
+  const auto bad = ParseSessionList(
+      "rig: r\nsessions:\n  - {name: a, bag: a.bag, trajectory: [x]}\n", "sessions.yaml", "/base");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(Contains(bad.status().message(), "`trajectory`")) << bad.status().message();
+}
+
 TEST(SessionList, UnknownKeysNameFileSessionAndKey) {
   const std::string e =
       Error("rig: r.yaml\nsessions:\n  - {name: a, bag: a.bag}\n  - {name: b, bga: b.bag}\n");
