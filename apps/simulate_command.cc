@@ -14,6 +14,7 @@
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/session_inputs.h"
 #include "roughlabel/pipeline/simulate_session.h"
+#include "roughlabel/sim/simulator.h"
 
 namespace {
 const roughlabel::pipeline::SimulationOptions kDefaults;
@@ -81,7 +82,14 @@ const roughlabel::pipeline::SimulationOptions kDefaults;
     "simulate: colour from N x N samples per pixel (1: the pixel centre only, which aliases "     \
     "texture finer than a pixel).")                                                               \
   X(string, image_encoding, image_encoding,                                                       \
-    "simulate: rgb8 (sensor_msgs/Image) or jpeg / png (CompressedImage).")                        \
+    "simulate: camera image as sensor_msgs/Image rgb8, bgr8, rgba8, bgra8, mono8, mono16, "       \
+    "bayer_rggb8, bayer_bggr8, bayer_gbrg8, bayer_grbg8, or CompressedImage jpeg / png.")         \
+  X(string, depth_encoding, depth_encoding,                                                       \
+    "simulate: depth as 32FC1 (m), 16UC1 (mm) or compressedDepth (16UC1 in a PNG, "               \
+    "compressed_depth_image_transport).")                                                         \
+  X(double, imu_rate_hz, sim.imu.rate_hz, "simulate: IMU rate (Hz).")                             \
+  X(double, odom_rate_hz, sim.odometry.rate_hz, "simulate: odometry rate (Hz).")                  \
+  X(double, camera_rate_hz, sim.camera_timing.rate_hz, "simulate: camera rate (Hz).")             \
   X(int32, truth_label_rows, sim.label_rows,                                                      \
     "simulate: rows from the bottom covered by truth/terrain_p2p_class (SPEC §6).")               \
   X(double, truth_p2p_radius_m, sim.truth_radius_m,                                               \
@@ -141,6 +149,9 @@ void ApplyConvertedFlags(pipeline::SimulationOptions& options) {
     *a *= FLAGS_roughness_scale;
   }
   options.sim.render.threads = ThreadsFlag(options.sim.render.threads);
+  // A sensor rate whose period is not a whole number of 1 ms steps (400 Hz) gets a finer step.
+  options.sim.drive.step_s = sim::SimulationStepFor(
+      options.sim.imu.rate_hz, options.sim.odometry.rate_hz, options.sim.drive.step_s);
   io::ApplyTopicOverrides(TopicOverrideFlags(), &options.topics);
 }
 

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -249,7 +250,7 @@ TEST(DecodeImage, UnknownEncodingAndTruncatedDataAreErrors) {
   msg.data.assign(16, 0);
   auto unknown = internal::DecodeImage(msg, "/cam");
   ASSERT_FALSE(unknown.ok());
-  EXPECT_NE(unknown.status().message().find("unsupported image encoding 'yuv422'"),
+  EXPECT_NE(unknown.status().message().find("unsupported camera image encoding 'yuv422'"),
             std::string::npos);
   msg.encoding = "rgb8";
   msg.step = 12;
@@ -371,6 +372,121 @@ TEST(BagWriter, FullDiskIsAnErrorAndLeavesNoBag) {
   }
   setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, previous);
+}
+
+sensor_msgs::Image RawImage(const std::string& encoding, int width, int height,
+                            const std::vector<uint8_t>& data) {
+  sensor_msgs::Image msg;
+  msg.encoding = encoding;
+  msg.width = width;
+  msg.height = height;
+  msg.step = static_cast<uint32_t>(data.size() / height);
+  msg.data = data;
+  return msg;
+}
+
+TEST(DecodeImage, FourChannelAndMono16) {
+  // rgba8 / bgra8: two pixels, alpha dropped.
+  const std::vector<uint8_t> bytes = {10, 20, 30, 255, 40, 50, 60, 0};
+  auto rgba = internal::DecodeImage(RawImage("rgba8", 2, 1, bytes), "/cam");
+  ASSERT_TRUE(rgba.ok()) << rgba.status().message();
+  EXPECT_EQ(rgba->type(), CV_8UC3);
+  EXPECT_EQ(rgba->at<cv::Vec3b>(0, 1), cv::Vec3b(40, 50, 60));
+  auto bgra = internal::DecodeImage(RawImage("bgra8", 2, 1, bytes), "/cam");
+  ASSERT_TRUE(bgra.ok());
+  EXPECT_EQ(bgra->at<cv::Vec3b>(0, 0), cv::Vec3b(30, 20, 10));
+  // mono16 0x1234 = 4660: a camera image keeps the high byte (4660 / 256 = 18.2 -> 18), depth
+  // reads millimetres (4.66 m).
+  const std::vector<uint8_t> mono16 = {0x34, 0x12};  // little-endian
+  auto grey = internal::DecodeImage(RawImage("mono16", 1, 1, mono16), "/cam");
+  ASSERT_TRUE(grey.ok());
+  EXPECT_EQ(grey->type(), CV_8UC1);
+  EXPECT_EQ(grey->at<uint8_t>(0, 0), 18);
+  auto depth =
+      internal::DecodeImage(RawImage("mono16", 1, 1, mono16), "/d", internal::ImageRole::kDepth);
+  ASSERT_TRUE(depth.ok());
+  EXPECT_FLOAT_EQ(depth->at<float>(0, 0), 4.66f);
+  // A colour encoding on the depth topic is refused, naming what is supported.
+  auto wrong =
+      internal::DecodeImage(RawImage("rgba8", 2, 1, bytes), "/d", internal::ImageRole::kDepth);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.status().message().find("unsupported depth image encoding 'rgba8'"),
+            std::string::npos);
+}
+
+TEST(DecodeImage, BayerPatternsGiveTheFilteredColours) {
+  // A uniform colour (200, 100, 50) seen through each filter pattern: every demosaiced pixel
+  // is that colour again (interpolating equal neighbours).
+  const cv::Vec3b colour(200, 100, 50);
+  for (const std::string pattern : {"rggb", "bggr", "gbrg", "grbg"}) {
+    std::vector<uint8_t> mosaic(8 * 8);
+    for (int r = 0; r < 8; ++r) {
+      for (int c = 0; c < 8; ++c) {
+        const char f = pattern[2 * (r % 2) + c % 2];
+        mosaic[r * 8 + c] = colour[f == 'r' ? 0 : f == 'g' ? 1 : 2];
+      }
+    }
+    auto rgb = internal::DecodeImage(RawImage("bayer_" + pattern + "8", 8, 8, mosaic), "/cam");
+    ASSERT_TRUE(rgb.ok()) << rgb.status().message();
+    ASSERT_EQ(rgb->type(), CV_8UC3);
+    for (int r = 1; r < 7; ++r) {
+      for (int c = 1; c < 7; ++c) EXPECT_EQ(rgb->at<cv::Vec3b>(r, c), colour) << pattern;
+    }
+  }
+}
+
+TEST(BagIo, CompressedDepthRoundTrip) {
+  const std::string path = TempPath("compressed_depth.bag");
+  cv::Mat depth(6, 8, CV_32FC1, cv::Scalar(2.0f));
+  depth.at<float>(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(1, 1) = 1.5f;
+  depth.at<float>(2, 2) = 45.0f;  // beyond depth_max (40 m) for 32FC1
+  {
+    auto writer = BagWriter::Create(path);
+    ASSERT_TRUE(writer.ok()) << writer.status().message();
+    ASSERT_TRUE((*writer)
+                    ->WriteImage("/rgb", 1.0, cv::Mat(6, 8, CV_8UC3, cv::Scalar(1, 2, 3)), "rgb8")
+                    .ok());
+    ASSERT_TRUE((*writer)
+                    ->WriteImage("/rgb", 2.0, cv::Mat(6, 8, CV_8UC3, cv::Scalar(1, 2, 3)), "rgb8")
+                    .ok());
+    ASSERT_TRUE((*writer)->WriteCompressedDepth("/depth", 1.0, depth, "16UC1", 40.0).ok());
+    ASSERT_TRUE((*writer)->WriteCompressedDepth("/depth", 2.0, depth, "32FC1", 40.0).ok());
+    ASSERT_TRUE((*writer)->Close().ok());
+  }
+  auto reader = BagReader::Open(path);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  int seen = 0;
+  const Status visited =
+      (*reader)->ForEachFrame("/rgb", "/depth", [&](const ImageFrame& image, const ImageFrame* d) {
+        EXPECT_NE(d, nullptr);
+        if (d == nullptr) return Status::Ok();
+        ++seen;
+        EXPECT_EQ(d->encoding, "compressedDepth");
+        const cv::Mat& z = d->image;
+        EXPECT_TRUE(std::isnan(z.at<float>(0, 0)));
+        if (image.index == 0) {  // millimetres: exact
+          EXPECT_FLOAT_EQ(z.at<float>(1, 1), 1.5f);
+          EXPECT_FLOAT_EQ(z.at<float>(3, 3), 2.0f);
+          EXPECT_FLOAT_EQ(z.at<float>(2, 2), 45.0f);
+        } else {
+          // Inverse depth v = A / z + B truncated to an integer, A = 100 * 101: the error is at
+          // most one step, dz = z^2 / A (4e-4 m at 2 m).
+          EXPECT_NEAR(z.at<float>(3, 3), 2.0f, 2.0 * 2.0 / 10100.0);
+          EXPECT_NEAR(z.at<float>(1, 1), 1.5f, 1.5 * 1.5 / 10100.0);
+          EXPECT_TRUE(std::isnan(z.at<float>(2, 2)));  // beyond depth_max
+        }
+        return Status::Ok();
+      });
+  ASSERT_TRUE(visited.ok()) << visited.message();
+  EXPECT_EQ(seen, 2);
+  // On the camera topic a compressedDepth message is refused with a reason.
+  const Status as_image = (*reader)->ForEachFrame(
+      "/depth", "", [](const ImageFrame&, const ImageFrame*) { return Status::Ok(); });
+  ASSERT_FALSE(as_image.ok());
+  EXPECT_NE(as_image.message().find("compressedDepth message on the camera image topic"),
+            std::string::npos)
+      << as_image.message();
 }
 
 }  // namespace

@@ -378,7 +378,7 @@ StatusOr<std::vector<double>> BagReader::ReadStamps(const std::string& topic,
 namespace {
 
 StatusOr<ImageFrame> DecodeFrame(const rosbag::MessageInstance& m, StampStats* stats,
-                                 std::vector<uint8_t>* buffer) {
+                                 std::vector<uint8_t>* buffer, internal::ImageRole role) {
   ImageFrame frame;
   const std::string where = m.getTopic();
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto img, ReadMessage<sensor_msgs::Image>(m, buffer));
@@ -387,11 +387,13 @@ StatusOr<ImageFrame> DecodeFrame(const rosbag::MessageInstance& m, StampStats* s
   if (img) {
     frame.stamp_s = StampOrReceive(img->header.stamp, m, stats);
     frame.encoding = img->encoding;
-    ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeImage(*img, where));
+    ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeImage(*img, where, role));
   } else if (comp) {
     frame.stamp_s = StampOrReceive(comp->header.stamp, m, stats);
-    frame.encoding = comp->format.find("png") != std::string::npos ? "png" : "jpeg";
-    ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeCompressedImage(*comp, where));
+    frame.encoding = comp->format.find("compressedDepth") != std::string::npos ? "compressedDepth"
+                     : comp->format.find("png") != std::string::npos           ? "png"
+                                                                               : "jpeg";
+    ROUGHLABEL_ASSIGN_OR_RETURN(frame.image, internal::DecodeCompressedImage(*comp, where, role));
   } else {
     return Status::Error(where + ": message is neither sensor_msgs/Image nor CompressedImage");
   }
@@ -412,7 +414,7 @@ Status BagReader::ForEachFrame(const std::string& image_topic, const std::string
   const std::vector<std::string> image_types = {"sensor_msgs/Image", "sensor_msgs/CompressedImage"};
   ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(image_topic, image_types));
   const bool use_depth = !depth_topic.empty();
-  if (use_depth) ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(depth_topic, {"sensor_msgs/Image"}));
+  if (use_depth) ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(depth_topic, image_types));
 
   StampStats local;
   std::deque<ImageFrame> images;  // held back to restore stamp order
@@ -449,8 +451,10 @@ Status BagReader::ForEachFrame(const std::string& image_topic, const std::string
     std::vector<uint8_t> buffer;
     for (const rosbag::MessageInstance& m : view) {
       const bool is_image = m.getTopic() == image_topic;
-      ROUGHLABEL_ASSIGN_OR_RETURN(ImageFrame frame,
-                                  DecodeFrame(m, is_image ? &local : nullptr, &buffer));
+      ROUGHLABEL_ASSIGN_OR_RETURN(
+          ImageFrame frame,
+          DecodeFrame(m, is_image ? &local : nullptr, &buffer,
+                      is_image ? internal::ImageRole::kColour : internal::ImageRole::kDepth));
       if (is_image) {
         ++local.count;
         InsertByStamp(&images, std::move(frame));

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
@@ -135,12 +136,13 @@ Status BagWriter::WriteImage(const std::string& topic, double stamp_s, const cv:
                              double receive_s) {
   int expected_type = -1;
   if (encoding == "rgb8" || encoding == "bgr8") expected_type = CV_8UC3;
-  if (encoding == "mono8") expected_type = CV_8UC1;
+  if (encoding == "rgba8" || encoding == "bgra8") expected_type = CV_8UC4;
+  if (encoding == "mono8" || encoding.rfind("bayer_", 0) == 0) expected_type = CV_8UC1;
   if (encoding == "32FC1") expected_type = CV_32FC1;
-  if (encoding == "16UC1") expected_type = CV_16UC1;
+  if (encoding == "16UC1" || encoding == "mono16") expected_type = CV_16UC1;
   if (expected_type < 0) {
     return Status::Error(topic + ": cannot write encoding '" + encoding +
-                         "' (rgb8, bgr8, mono8, 32FC1, 16UC1)");
+                         "' (rgb8, bgr8, rgba8, bgra8, mono8, bayer_*8, 32FC1, 16UC1, mono16)");
   }
   if (image.type() != expected_type || image.empty()) {
     return Status::Error(topic + ": image type does not match encoding " + encoding);
@@ -181,6 +183,51 @@ Status BagWriter::WriteCompressedImage(const std::string& topic, double stamp_s,
   msg.format = (rgb.channels() == 3 ? "rgb8; " : "mono8; ") + format + " compressed " +
                (rgb.channels() == 3 ? "bgr8" : "mono8");
   msg.data = std::move(bytes);
+  return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
+}
+
+Status BagWriter::WriteCompressedDepth(const std::string& topic, double stamp_s,
+                                       const cv::Mat& depth_m, const std::string& encoding,
+                                       double depth_max_m, const std::string& frame_id,
+                                       double receive_s) {
+  if (depth_m.empty() || depth_m.type() != CV_32FC1) {
+    return Status::Error(topic + ": compressedDepth needs a CV_32FC1 depth image");
+  }
+  if (encoding != "16UC1" && encoding != "32FC1") {
+    return Status::Error(topic + ": compressedDepth encoding must be 16UC1 or 32FC1");
+  }
+  if (!(depth_max_m > 0.0)) return Status::Error(topic + ": depth_max_m must be > 0");
+  constexpr float kQuantisation = 100.0f;  // compressed_depth_image_transport's default
+  const float a = kQuantisation * (kQuantisation + 1.0f);
+  const float b = 1.0f - a / static_cast<float>(depth_max_m);
+  cv::Mat v(depth_m.rows, depth_m.cols, CV_16UC1);
+  for (int r = 0; r < depth_m.rows; ++r) {
+    const float* z = depth_m.ptr<float>(r);
+    uint16_t* out = v.ptr<uint16_t>(r);
+    for (int c = 0; c < depth_m.cols; ++c) {
+      const float zc = z[c];
+      if (!(zc > 0.0f) || !std::isfinite(zc)) {
+        out[c] = 0;
+      } else if (encoding == "16UC1") {
+        const long mm = std::lround(zc * 1000.0);
+        out[c] = mm >= 1 && mm <= 65535 ? static_cast<uint16_t>(mm) : 0;
+      } else {
+        const float q = zc < depth_max_m ? a / zc + b : 0.0f;
+        out[c] = q >= 1.0f && q <= 65535.0f ? static_cast<uint16_t>(q) : 0;
+      }
+    }
+  }
+  std::vector<uint8_t> png;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const bool encoded, internal::ImEncode(".png", v, {}, &png));
+  if (!encoded) return Status::Error(topic + ": could not encode the depth as PNG");
+  sensor_msgs::CompressedImage msg;
+  msg.format = encoding + "; compressedDepth png";
+  msg.data.resize(12);
+  const int32_t inverse_depth = 0;  // compressed_depth_image_transport's INV_DEPTH
+  const float params[2] = {encoding == "32FC1" ? a : 0.0f, encoding == "32FC1" ? b : 0.0f};
+  std::memcpy(msg.data.data(), &inverse_depth, 4);
+  std::memcpy(msg.data.data() + 4, params, 8);
+  msg.data.insert(msg.data.end(), png.begin(), png.end());
   return impl_->Write(topic, stamp_s, receive_s, &msg, frame_id);
 }
 

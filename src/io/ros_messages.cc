@@ -29,8 +29,10 @@ ros::Time ToRosTime(double seconds) {
 
 namespace {
 
-// Copies `rows` x `cols` elements of `elem_size` bytes from a message buffer with `step`.
-Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::string& where) {
+// Checks that the buffer holds `rows` x `cols` pixels of `elem_size` bytes (channels of
+// `channel_bytes` each) with `step`.
+Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, int channel_bytes,
+                   const std::string& where) {
   if (msg.width == 0 || msg.height == 0) {
     return Status::Error(where + ": image has zero size (" + std::to_string(msg.width) + "x" +
                          std::to_string(msg.height) + ")");
@@ -43,7 +45,6 @@ Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::stri
   }
   const size_t row_bytes = static_cast<size_t>(msg.width) * elem_size;
   // cv::Mat needs the row step in whole channel values (4 bytes for 32FC1, 2 for 16UC1).
-  const int channel_bytes = elem_size == 3 ? 1 : elem_size;
   if (msg.step % channel_bytes != 0) {
     return Status::Error(where + ": step " + std::to_string(msg.step) + " is not a multiple of " +
                          std::to_string(channel_bytes) + " bytes for " + msg.encoding +
@@ -60,7 +61,7 @@ Status CheckLayout(const sensor_msgs::Image& msg, int elem_size, const std::stri
                          std::to_string(msg.height) + " = " + std::to_string(needed) +
                          " (truncated or corrupt message?)");
   }
-  if (msg.is_bigendian && elem_size > 1 && msg.encoding != "rgb8" && msg.encoding != "bgr8") {
+  if (msg.is_bigendian && channel_bytes > 1) {
     return Status::Error(where + ": big-endian " + msg.encoding + " images are not supported");
   }
   return Status::Ok();
@@ -71,24 +72,64 @@ cv::Mat WrapMessage(const sensor_msgs::Image& msg, int type) {
                  const_cast<uint8_t*>(msg.data.data()), msg.step);
 }
 
+// OpenCV's Bayer names count from the second row's second pixel: ROS rggb is OpenCV's BG.
+int BayerToRgbCode(const std::string& enc) {
+  if (enc == "bayer_rggb8") return cv::COLOR_BayerBG2RGB;
+  if (enc == "bayer_bggr8") return cv::COLOR_BayerRG2RGB;
+  if (enc == "bayer_gbrg8") return cv::COLOR_BayerGR2RGB;
+  if (enc == "bayer_grbg8") return cv::COLOR_BayerGB2RGB;
+  return -1;
+}
+
+// Millimetres -> metres, 0 -> NaN.
+cv::Mat MillimetresToMetres(const cv::Mat& mm) {
+  cv::Mat out(mm.rows, mm.cols, CV_32FC1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int r = 0; r < mm.rows; ++r) {
+    const uint16_t* in = mm.ptr<uint16_t>(r);
+    float* row = out.ptr<float>(r);
+    for (int c = 0; c < mm.cols; ++c) row[c] = in[c] == 0 ? nan : in[c] * 1e-3f;
+  }
+  return out;
+}
+
+constexpr char kSupported[] =
+    "camera: rgb8, bgr8, rgba8, bgra8, mono8, mono16, bayer_rggb8/bggr8/gbrg8/grbg8; depth: "
+    "32FC1, 16UC1, mono16";
+
 }  // namespace
 
-StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& where) {
+StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& where,
+                              ImageRole role) {
   const std::string& enc = msg.encoding;
+  const bool depth = role == ImageRole::kDepth;
   cv::Mat out;
-  if (enc == "rgb8" || enc == "bgr8") {
-    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 3, where));
+  if (!depth && (enc == "rgb8" || enc == "bgr8")) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 3, 1, where));
     const cv::Mat view = WrapMessage(msg, CV_8UC3);
     if (enc == "rgb8") {
       out = view.clone();
     } else {
       cv::cvtColor(view, out, cv::COLOR_BGR2RGB);
     }
-  } else if (enc == "mono8" || enc == "8UC1") {
-    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 1, where));
+  } else if (!depth && (enc == "rgba8" || enc == "bgra8")) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 4, 1, where));
+    cv::cvtColor(WrapMessage(msg, CV_8UC4), out,
+                 enc == "rgba8" ? cv::COLOR_RGBA2RGB : cv::COLOR_BGRA2RGB);
+  } else if (!depth && BayerToRgbCode(enc) >= 0) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 1, 1, where));
+    if (msg.width < 2 || msg.height < 2) {
+      return Status::Error(where + ": a Bayer image needs at least 2 x 2 pixels");
+    }
+    cv::cvtColor(WrapMessage(msg, CV_8UC1), out, BayerToRgbCode(enc));
+  } else if (!depth && (enc == "mono8" || enc == "8UC1")) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 1, 1, where));
     out = WrapMessage(msg, CV_8UC1).clone();
+  } else if (!depth && enc == "mono16") {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 2, 2, where));
+    WrapMessage(msg, CV_16UC1).convertTo(out, CV_8UC1, 1.0 / 256.0);
   } else if (enc == "32FC1") {
-    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 4, where));
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 4, 4, where));
     out = WrapMessage(msg, CV_32FC1).clone();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int r = 0; r < out.rows; ++r) {
@@ -97,19 +138,12 @@ StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& 
         if (!(row[c] > 0.0f) || std::isinf(row[c])) row[c] = nan;
       }
     }
-  } else if (enc == "16UC1" || enc == "mono16") {
-    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 2, where));
-    const cv::Mat view = WrapMessage(msg, CV_16UC1);
-    out.create(view.rows, view.cols, CV_32FC1);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (int r = 0; r < view.rows; ++r) {
-      const uint16_t* in = view.ptr<uint16_t>(r);
-      float* row = out.ptr<float>(r);
-      for (int c = 0; c < view.cols; ++c) row[c] = in[c] == 0 ? nan : in[c] * 1e-3f;
-    }
+  } else if (enc == "16UC1" || (depth && enc == "mono16")) {
+    ROUGHLABEL_RETURN_IF_ERROR(CheckLayout(msg, 2, 2, where));
+    out = MillimetresToMetres(WrapMessage(msg, CV_16UC1));
   } else {
-    return Status::Error(where + ": unsupported image encoding '" + enc +
-                         "' (supported: rgb8, bgr8, mono8, 32FC1, 16UC1)");
+    return Status::Error(where + ": unsupported " + (depth ? "depth" : "camera") +
+                         " image encoding '" + enc + "' (supported: " + kSupported + ")");
   }
   return out;
 }
@@ -168,13 +202,84 @@ StatusOr<CameraInfoData> CameraInfoFromMessage(const sensor_msgs::CameraInfo& ms
   return info;
 }
 
-StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
+namespace {
+
+// compressed_depth_image_transport's message: "<encoding>; compressedDepth[ png]", a 12-byte
+// header (int32 format, float A, float B; little-endian) and a 16-bit PNG.
+StatusOr<cv::Mat> DecodeCompressedDepth(const sensor_msgs::CompressedImage& msg,
                                         const std::string& where) {
   const std::string& format = msg.format;
-  if (format.find("compressedDepth") != std::string::npos) {
+  const std::string encoding = format.substr(0, format.find(';'));
+  const std::string codec = format.substr(format.find("compressedDepth") + 15);
+  if (codec.find("rvl") != std::string::npos) {
     return Status::Error(where +
-                         ": compressedDepth images are not supported; record depth as "
-                         "sensor_msgs/Image 32FC1 or 16UC1");
+                         ": compressedDepth rvl is not supported (only png); republish "
+                         "the depth with `format: png`");
+  }
+  if (encoding != "16UC1" && encoding != "mono16" && encoding != "32FC1") {
+    return Status::Error(where + ": compressedDepth of '" + encoding +
+                         "' is not supported (16UC1 or 32FC1)");
+  }
+  constexpr size_t kHeaderBytes = 12;
+  if (msg.data.size() <= kHeaderBytes + 8) {
+    return Status::Error(where + ": compressedDepth message of " + std::to_string(msg.data.size()) +
+                         " bytes holds no image (truncated?)");
+  }
+  float quant[2];
+  std::memcpy(quant, msg.data.data() + 4, sizeof(quant));
+  const uint8_t* png = msg.data.data() + kHeaderBytes;
+  const size_t png_bytes = msg.data.size() - kHeaderBytes;
+  if (png_bytes > static_cast<size_t>(INT32_MAX)) {
+    return Status::Error(where + ": compressedDepth larger than 2 GB");
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(
+      CheckEncodedImage(png, png_bytes, "png", where + " (compressedDepth)"));
+  const cv::Mat buffer(1, static_cast<int>(png_bytes), CV_8UC1, const_cast<uint8_t*>(png));
+  cv::Mat v;
+  try {
+    ROUGHLABEL_ASSIGN_OR_RETURN(v, ImDecode(buffer, cv::IMREAD_UNCHANGED));
+  } catch (const cv::Exception& e) {
+    return Status::Error(where + ": could not decode the compressedDepth PNG: " + e.what());
+  }
+  if (v.empty() || v.type() != CV_16UC1) {
+    return Status::Error(where + ": the compressedDepth PNG is not a 16-bit single-channel image");
+  }
+  if (encoding != "32FC1") return MillimetresToMetres(v);
+  if (!std::isfinite(quant[0]) || !std::isfinite(quant[1]) || !(quant[0] > 0.0f)) {
+    return Status::Error(where +
+                         ": compressedDepth 32FC1 header has no valid quantisation "
+                         "(A = " +
+                         std::to_string(quant[0]) + ")");
+  }
+  cv::Mat out(v.rows, v.cols, CV_32FC1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int r = 0; r < v.rows; ++r) {
+    const uint16_t* in = v.ptr<uint16_t>(r);
+    float* row = out.ptr<float>(r);
+    for (int c = 0; c < v.cols; ++c) {
+      const float z = in[c] == 0 ? nan : quant[0] / (static_cast<float>(in[c]) - quant[1]);
+      row[c] = z > 0.0f && std::isfinite(z) ? z : nan;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
+                                        const std::string& where, ImageRole role) {
+  const std::string& format = msg.format;
+  if (format.find("compressedDepth") != std::string::npos) {
+    if (role != ImageRole::kDepth) {
+      return Status::Error(where +
+                           ": a compressedDepth message on the camera image topic; "
+                           "give it as the rig's depth topic");
+    }
+    return DecodeCompressedDepth(msg, where);
+  }
+  if (role == ImageRole::kDepth) {
+    return Status::Error(where + ": depth as CompressedImage must be compressedDepth (format '" +
+                         format + "')");
   }
   const bool known = format.find("jpeg") != std::string::npos ||
                      format.find("jpg") != std::string::npos ||

@@ -21,12 +21,23 @@ inline double ToSeconds(const ros::Time& t) { return t.toSec(); }
 // Nearest ros::Time to `seconds` (>= 0).
 ros::Time ToRosTime(double seconds);
 
-// Decodes a sensor_msgs/Image (rgb8, bgr8, mono8, 32FC1, 16UC1) into the conventions of
-// ImageFrame. `where` names the topic/message for error messages.
-StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& where);
-// Decodes a jpeg/png sensor_msgs/CompressedImage into RGB (or mono) 8 bit.
+// What an image message is read as: a camera image (RGB or mono 8 bit) or depth (CV_32FC1
+// metres, NaN where invalid).
+enum class ImageRole { kColour, kDepth };
+
+// Decodes a sensor_msgs/Image into the conventions of ImageFrame. Camera images: rgb8, bgr8,
+// rgba8, bgra8 (-> RGB), bayer_rggb8 / bggr8 / gbrg8 / grbg8 (demosaiced -> RGB), mono8,
+// mono16 (-> mono8, the high byte). Depth: 32FC1 (m), 16UC1 / mono16 (mm); 0, negative, inf
+// -> NaN. `where` names the topic/message for error messages.
+StatusOr<cv::Mat> DecodeImage(const sensor_msgs::Image& msg, const std::string& where,
+                              ImageRole role = ImageRole::kColour);
+// Decodes a jpeg/png sensor_msgs/CompressedImage into RGB (or mono) 8 bit; as depth, also
+// compressed_depth_image_transport's "16UC1; compressedDepth [png]" (PNG of millimetres) and
+// "32FC1; compressedDepth [png]" (PNG of quantised inverse depth, z = A / (v - B) with A, B
+// in the 12-byte header before the PNG; v = 0 is invalid). RVL is refused with a reason.
 StatusOr<cv::Mat> DecodeCompressedImage(const sensor_msgs::CompressedImage& msg,
-                                        const std::string& where);
+                                        const std::string& where,
+                                        ImageRole role = ImageRole::kColour);
 
 // The accelerometer and gyro of a sensor_msgs/Imu (t_s = its header stamp).
 ImuSample ImuFromMessage(const sensor_msgs::Imu& msg);

@@ -425,7 +425,9 @@ Status ProbeFirstFrame(const FrameSetup& f, const io::BagReader& bag) {
   const RigTopics& t = f.s.rig.topics;
   ROUGHLABEL_RETURN_IF_ERROR(
       bag.RequireTopic(t.image, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
-  if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(bag.RequireTopic(t.depth, {"sensor_msgs/Image"}));
+  if (f.p2p)
+    ROUGHLABEL_RETURN_IF_ERROR(
+        bag.RequireTopic(t.depth, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
   bool seen = false;
   const Status read =
       bag.ForEachFrame(t.image, f.p2p ? t.depth : "",

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "roughlabel/core/options_check.h"
@@ -55,13 +57,70 @@ StatusOr<cv::Mat> DepthTruthClass(const cv::Mat& true_depth, const sim::Simulato
   return classes;
 }
 
+// The RGB render as a camera driver would publish it in `encoding` (raw encodings only).
+cv::Mat EncodeCameraImage(const cv::Mat& rgb, const std::string& encoding) {
+  cv::Mat out;
+  if (encoding == "rgb8") return rgb;
+  if (encoding == "bgr8") {
+    cv::cvtColor(rgb, out, cv::COLOR_RGB2BGR);
+  } else if (encoding == "rgba8") {
+    cv::cvtColor(rgb, out, cv::COLOR_RGB2RGBA);
+  } else if (encoding == "bgra8") {
+    cv::cvtColor(rgb, out, cv::COLOR_RGB2BGRA);
+  } else if (encoding == "mono8" || encoding == "mono16") {
+    cv::cvtColor(rgb, out, cv::COLOR_RGB2GRAY);
+    if (encoding == "mono16") out.convertTo(out, CV_16UC1, 256.0);
+  } else {
+    // Bayer: each pixel keeps the one colour of its filter; the pattern names the top-left
+    // 2 x 2 block (rggb: R G / G B).
+    const std::string p = encoding.substr(6, 4);
+    out.create(rgb.rows, rgb.cols, CV_8UC1);
+    auto channel = [](char c) { return c == 'r' ? 0 : c == 'g' ? 1 : 2; };
+    for (int r = 0; r < rgb.rows; ++r) {
+      const cv::Vec3b* in = rgb.ptr<cv::Vec3b>(r);
+      uint8_t* row = out.ptr<uint8_t>(r);
+      for (int c = 0; c < rgb.cols; ++c) row[c] = in[c][channel(p[2 * (r % 2) + c % 2])];
+    }
+  }
+  return out;
+}
+
+Status WriteDepth(io::BagWriter* bag, const std::string& topic, double stamp,
+                  const cv::Mat& depth_m, const SimulationOptions& o, double receive) {
+  if (o.depth_encoding == "32FC1") {
+    return bag->WriteImage(topic, stamp, depth_m, "32FC1", "camera", receive);
+  }
+  if (o.depth_encoding == "compressedDepth") {
+    // As a RealSense with compressed_depth_image_transport: millimetres in a PNG.
+    return bag->WriteCompressedDepth(topic, stamp, depth_m, "16UC1", o.sim.depth.max_range_m,
+                                     "camera", receive);
+  }
+  cv::Mat mm(depth_m.rows, depth_m.cols, CV_16UC1);
+  for (int r = 0; r < depth_m.rows; ++r) {
+    const float* z = depth_m.ptr<float>(r);
+    uint16_t* out = mm.ptr<uint16_t>(r);
+    for (int c = 0; c < depth_m.cols; ++c) {
+      const long v = std::isfinite(z[c]) && z[c] > 0.0f ? std::lround(z[c] * 1000.0) : 0;
+      out[c] = v >= 1 && v <= 65535 ? static_cast<uint16_t>(v) : 0;
+    }
+  }
+  return bag->WriteImage(topic, stamp, mm, "16UC1", "camera", receive);
+}
+
 }  // namespace
 
 Status SimulationOptions::Check() const {
   if (out_dir.empty()) return Status::Error("`out_dir` is required: the session's directory");
+  const std::set<std::string> images = {"rgb8",        "bgr8",        "rgba8",       "bgra8",
+                                        "mono8",       "mono16",      "bayer_rggb8", "bayer_bggr8",
+                                        "bayer_gbrg8", "bayer_grbg8", "jpeg",        "png"};
+  ROUGHLABEL_CHECK_FIELD(images.count(image_encoding) > 0, "image_encoding",
+                         "rgb8, bgr8, rgba8, bgra8, mono8, mono16, bayer_rggb8, bayer_bggr8, "
+                         "bayer_gbrg8, bayer_grbg8, jpeg or png",
+                         "'" + image_encoding + "'");
   ROUGHLABEL_CHECK_FIELD(
-      image_encoding == "rgb8" || image_encoding == "jpeg" || image_encoding == "png",
-      "image_encoding", "rgb8, jpeg or png", "'" + image_encoding + "'");
+      depth_encoding == "32FC1" || depth_encoding == "16UC1" || depth_encoding == "compressedDepth",
+      "depth_encoding", "32FC1, 16UC1 or compressedDepth", "'" + depth_encoding + "'");
   ROUGHLABEL_CHECK_FIELD(truth_p2p_source == "heightmap" || truth_p2p_source == "depth",
                          "truth_p2p_source", "heightmap or depth", "'" + truth_p2p_source + "'");
   // A ROS time is > 0 and below 2^32 s; the camera stamps precede the IMU clock by up to the
@@ -158,15 +217,15 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
     }
     summary.render_s += Seconds(t_render);
     auto t_write = std::chrono::steady_clock::now();
-    if (o.image_encoding == "rgb8") {
-      ROUGHLABEL_RETURN_IF_ERROR(
-          bag->WriteImage(topics.image, stamp, made.rgb, "rgb8", "camera", receive));
-    } else {
+    if (o.image_encoding == "jpeg" || o.image_encoding == "png") {
       ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCompressedImage(topics.image, stamp, made.rgb,
                                                            o.image_encoding, "camera", receive));
+    } else {
+      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteImage(topics.image, stamp,
+                                                 EncodeCameraImage(made.rgb, o.image_encoding),
+                                                 o.image_encoding, "camera", receive));
     }
-    ROUGHLABEL_RETURN_IF_ERROR(
-        bag->WriteImage(topics.depth, stamp, made.depth, "32FC1", "camera", receive));
+    ROUGHLABEL_RETURN_IF_ERROR(WriteDepth(bag.get(), topics.depth, stamp, made.depth, o, receive));
     ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(topics.camera_info, stamp, K.width, K.height,
                                                     K_matrix, P, "camera", receive));
     ROUGHLABEL_RETURN_IF_ERROR(

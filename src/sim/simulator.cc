@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +64,19 @@ Status ImuMount::Check() const {
   return CheckMount(x_m, y_m, z_m, roll_deg, pitch_deg, yaw_deg, "pitch_deg");
 }
 
+double SimulationStepFor(double imu_rate_hz, double odom_rate_hz, double max_step_s) {
+  for (int k = 1; k <= 20; ++k) {
+    const double step = max_step_s / k;
+    bool fits = true;
+    for (double rate : {imu_rate_hz, odom_rate_hz}) {
+      const double steps = 1.0 / (rate * step);
+      fits = fits && rate > 0.0 && std::fabs(steps - std::round(steps)) <= 1e-6;
+    }
+    if (fits) return step;
+  }
+  return max_step_s;
+}
+
 Status SimulatorOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("drive", drive.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("imu", imu.Check()));
@@ -70,6 +84,18 @@ Status SimulatorOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("camera_timing", camera_timing.Check()));
   if (imu.rate_hz * drive.step_s > 1.0 || odometry.rate_hz * drive.step_s > 1.0) {
     return Status::Error("sensor rates must be at most the simulation rate (1 kHz)");
+  }
+  for (const auto& [name, rate] : {std::pair<const char*, double>{"imu.rate_hz", imu.rate_hz},
+                                   {"odometry.rate_hz", odometry.rate_hz}}) {
+    const double steps = 1.0 / (rate * drive.step_s);
+    if (std::fabs(steps - std::round(steps)) > 1e-6) {
+      char message[256];
+      std::snprintf(message, sizeof(message),
+                    "`%s` %g Hz: its period is not a whole number of simulation steps of %g s "
+                    "(SimulationStepFor picks a step that fits)",
+                    name, rate, drive.step_s);
+      return Status::Error(message);
+    }
   }
   ROUGHLABEL_RETURN_IF_ERROR(InField("depth", depth.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("world", world.Check()));

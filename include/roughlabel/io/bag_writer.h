@@ -31,8 +31,9 @@ class BagWriter {
                        const std::string& frame_id = "odom", double receive_s = -1.0);
   Status WriteTwistStamped(const std::string& topic, const SpeedSample& sample,
                            const std::string& frame_id = "base_link", double receive_s = -1.0);
-  // sensor_msgs/Image. `image` must match `encoding`: rgb8/bgr8 CV_8UC3 (bytes written as
-  // given), mono8 CV_8UC1, 32FC1 CV_32FC1, 16UC1 CV_16UC1.
+  // sensor_msgs/Image. `image` must match `encoding` (bytes written as given): rgb8/bgr8
+  // CV_8UC3, rgba8/bgra8 CV_8UC4, mono8 and bayer_rggb8/bggr8/gbrg8/grbg8 CV_8UC1, 32FC1
+  // CV_32FC1, 16UC1/mono16 CV_16UC1.
   Status WriteImage(const std::string& topic, double stamp_s, const cv::Mat& image,
                     const std::string& encoding, const std::string& frame_id = "camera",
                     double receive_s = -1.0);
@@ -40,6 +41,13 @@ class BagWriter {
   Status WriteCompressedImage(const std::string& topic, double stamp_s, const cv::Mat& rgb,
                               const std::string& format, const std::string& frame_id = "camera",
                               double receive_s = -1.0);
+  // compressed_depth_image_transport's CompressedImage of a CV_32FC1 depth image (m, NaN =
+  // invalid) as `encoding` "16UC1" (PNG of millimetres; beyond 65.535 m invalid) or "32FC1"
+  // (PNG of inverse depth, v = A / z + B with A = q (q + 1), B = 1 - A / depth_max_m, q = 100
+  // as the ROS default; depth at or beyond depth_max_m invalid).
+  Status WriteCompressedDepth(const std::string& topic, double stamp_s, const cv::Mat& depth_m,
+                              const std::string& encoding, double depth_max_m,
+                              const std::string& frame_id = "camera", double receive_s = -1.0);
   Status WriteCameraInfo(const std::string& topic, double stamp_s, int width, int height,
                          const Eigen::Matrix3d& K, const Eigen::Matrix<double, 3, 4>& P,
                          const std::string& frame_id = "camera", double receive_s = -1.0);

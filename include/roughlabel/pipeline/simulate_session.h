@@ -31,7 +31,12 @@ struct SimulationOptions {
   sim::SimulatorOptions sim;
   RigTopics topics;                     // defaults = configs/rig_sim.yaml
   double start_time_s = 1500000000.0;   // IMU-clock time of the session start (2017-07-14)
-  std::string image_encoding = "rgb8";  // rgb8 (sensor_msgs/Image), jpeg or png (Compressed)
+  // The camera image as sensor_msgs/Image rgb8, bgr8, rgba8, bgra8, mono8, mono16,
+  // bayer_rggb8 / bggr8 / gbrg8 / grbg8, or as CompressedImage jpeg or png.
+  std::string image_encoding = "rgb8";
+  // Depth as sensor_msgs/Image 32FC1 (m) or 16UC1 (mm, as a RealSense), or as
+  // compressed_depth_image_transport's compressedDepth (16UC1 in a PNG).
+  std::string depth_encoding = "32FC1";
   double camera_latency_s = 0.04;       // bag receive time = capture + latency
   // DIR holding an earlier session's files is refused unless set; then those files (and only
   // those: SimulationLayout) are replaced. Other files in DIR are always kept.

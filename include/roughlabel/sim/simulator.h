@@ -85,6 +85,10 @@ struct Scenario {
 // Checks the options (SimulatorOptions::Check) and builds the scenario.
 StatusOr<Scenario> BuildScenario(const SimulatorOptions& options);
 
+// The largest simulation step max_step_s / k (k = 1..20) of which both sensor periods are whole
+// multiples (400 Hz with a 1 ms step: 0.5 ms); max_step_s when none is (Check then says why).
+double SimulationStepFor(double imu_rate_hz, double odom_rate_hz, double max_step_s = 0.001);
+
 struct SimulatedFrame {
   cv::Mat rgb;          // CV_8UC3 RGB
   cv::Mat depth;        // CV_32FC1 stereo-like depth (noisy, NaN invalid)
