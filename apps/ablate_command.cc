@@ -183,6 +183,16 @@ StatusOr<pipeline::AblationVariant> VariantFromFlags(const std::string& path) {
     return Status::Error("--variant_trajectory '" + FLAGS_variant_trajectory +
                          "' is not dead_reckoning or truth");
   }
+  if (!std::isfinite(FLAGS_inject_time_offset_error_ms) ||
+      std::fabs(FLAGS_inject_time_offset_error_ms) > 10000.0) {
+    return Status::Error("--inject_time_offset_error_ms must be within +-10000 ms (got " +
+                         std::to_string(FLAGS_inject_time_offset_error_ms) + ")");
+  }
+  if (!std::isfinite(FLAGS_inject_rotation_error_deg) ||
+      std::fabs(FLAGS_inject_rotation_error_deg) > 90.0) {
+    return Status::Error("--inject_rotation_error_deg must be within +-90 deg (got " +
+                         std::to_string(FLAGS_inject_rotation_error_deg) + ")");
+  }
   v.time_offset_error_s = FLAGS_inject_time_offset_error_ms / 1000.0;
   v.rotation_error_deg = FLAGS_inject_rotation_error_deg;
   v.sweep_member =

@@ -49,6 +49,7 @@ BASE_ARGS = {
     "demo": ["--out", "{OUT}"],
     "batch": ["--sessions", "{FIX}/sessions.yaml", "--calibrate=false", "--out", "{OUT}"]
     + corpus_files.SMALL_DATASET,
+    "ablate": ["--simulate_seeds", "1", "--variants", "{FIX}/variants", "--out", "{OUT}"],
 }
 
 # Flags for which a value the sweep would try is legitimately valid (with the reason).
@@ -62,8 +63,9 @@ ENUM_FLAGS = {
               "p2p_mode", "p2p_neighbors", "path_clip", "sync", "time_offset_override_s",
               "yaw_rate_source"],
     "roughness": ["mode"],
-    "simulate": ["image_encoding", "truth_p2p_source"],
+    "simulate": ["depth_encoding", "image_encoding", "truth_p2p_source"],
     "dataset": ["split_by"],
+    "ablate": ["reference", "sweep_x", "variant_rig", "variant_trajectory"],
 }
 
 

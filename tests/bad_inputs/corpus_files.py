@@ -28,6 +28,9 @@ def make_fixtures(binary, fix):
                  "--camera_width", "160", "--camera_height", "90"])
     run(binary, ["label", "--bag", f"{fix}/sim/session.bag", "--rig", f"{fix}/sim/rig_nominal.yaml",
                  "--out", f"{fix}/labels"])
+    os.makedirs(f"{fix}/variants")
+    with open(f"{fix}/variants/nominal.flags", "w") as f:
+        f.write("--calibrate=false\n")
     with open(f"{fix}/cloud.xyz", "w") as f:
         for i in range(20):
             for j in range(20):
