@@ -53,7 +53,13 @@ AblationTable SummarizeAblation(const std::vector<AblationValue>& values,
         best_mean = m;
       }
     }
-    table.cells[{*best, metric.name}].best = true;
+    // A metric on which every variant scores the same has no best.
+    bool all_equal = true;
+    for (const std::string& variant : variants) {
+      const auto it = table.cells.find({variant, metric.name});
+      if (it != table.cells.end()) all_equal = all_equal && it->second.mean == best_mean;
+    }
+    if (!all_equal) table.cells[{*best, metric.name}].best = true;
   }
   return table;
 }

@@ -30,7 +30,7 @@ TEST(SummarizeAblation, MeanSampleSdAndBest) {
   EXPECT_EQ(t.Cell("zz", "acc").n, 0);
 }
 
-TEST(SummarizeAblation, FirstOfEqualIsBestAndNeitherHasNone) {
+TEST(SummarizeAblation, FirstOfEqualIsBestNeitherAndAllEqualHaveNone) {
   const AblationTable t =
       SummarizeAblation({{"s", "a", "m", 1.0}, {"s", "b", "m", 1.0}, {"s", "a", "x", 3.0}},
                         {"a", "b"}, {{"m", Better::kHigher, ""}, {"x", Better::kNeither, ""}});

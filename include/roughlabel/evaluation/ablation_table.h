@@ -29,7 +29,9 @@ struct AblationCell {
   int n = 0;          // sessions with a value
   double mean = 0.0;  // over them
   double sd = 0.0;    // sample standard deviation (n - 1); 0 when n == 1
-  bool best = false;  // the best mean of its metric (the first of equal ones); never for kNeither
+  // The best mean of its metric (the first of equal ones); none for kNeither or when every
+  // variant has the same mean.
+  bool best = false;
 };
 
 struct AblationTable {
