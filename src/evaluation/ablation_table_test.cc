@@ -31,12 +31,20 @@ TEST(SummarizeAblation, MeanSampleSdAndBest) {
 }
 
 TEST(SummarizeAblation, FirstOfEqualIsBestNeitherAndAllEqualHaveNone) {
-  const AblationTable t =
-      SummarizeAblation({{"s", "a", "m", 1.0}, {"s", "b", "m", 1.0}, {"s", "a", "x", 3.0}},
-                        {"a", "b"}, {{"m", Better::kHigher, ""}, {"x", Better::kNeither, ""}});
+  const AblationTable t = SummarizeAblation(
+      {{"s", "a", "m", 2.0},
+       {"s", "b", "m", 2.0},
+       {"s", "c", "m", 1.0},
+       {"s", "a", "x", 3.0},
+       {"s", "a", "same", 5.0},
+       {"s", "b", "same", 5.0}},
+      {"a", "b", "c"},
+      {{"m", Better::kHigher, ""}, {"x", Better::kNeither, ""}, {"same", Better::kHigher, ""}});
   EXPECT_TRUE(t.Cell("a", "m").best);
   EXPECT_FALSE(t.Cell("b", "m").best);
   EXPECT_FALSE(t.Cell("a", "x").best);
+  EXPECT_FALSE(t.Cell("a", "same").best);  // all equal: no best
+  EXPECT_FALSE(t.Cell("b", "same").best);
 }
 
 }  // namespace
