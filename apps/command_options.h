@@ -33,8 +33,8 @@ const FieldFlags& DatasetFieldFlags();
 // Every flag that can change a dataset byte, name -> value.
 std::map<std::string, std::string> DatasetIdentityFlags();
 
-// `simulate`'s flags (simulate_command.cc) as SimulationOptions; every flag defined there with
-// its current value (what a simulated session is made from).
+// `simulate`'s flags (simulate_command.cc) as SimulationOptions; the ones given, with the
+// version (what a simulated session is made from: the others are the version's defaults).
 StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags();
 std::map<std::string, std::string> SimulationIdentityFlags();
 

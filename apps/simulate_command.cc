@@ -12,6 +12,7 @@
 #include "flags.h"
 #include "option_flags.h"
 #include "roughlabel/core/options_check.h"
+#include "roughlabel/core/version.h"
 #include "roughlabel/io/session_inputs.h"
 #include "roughlabel/pipeline/simulate_session.h"
 #include "roughlabel/sim/simulator.h"
@@ -175,9 +176,11 @@ StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags() {
 std::map<std::string, std::string> SimulationIdentityFlags() {
   std::vector<gflags::CommandLineFlagInfo> all;
   gflags::GetAllFlags(&all);
-  std::map<std::string, std::string> flags;
+  // The flags given (a flag left at its default is the version's default: the version says it,
+  // and a new flag does not make every earlier simulation stale).
+  std::map<std::string, std::string> flags = {{"roughlabel_version", kVersion}};
   for (const auto& f : all) {
-    if (f.filename.size() >= 19 &&
+    if (!f.is_default && f.filename.size() >= 19 &&
         f.filename.compare(f.filename.size() - 19, 19, "simulate_command.cc") == 0) {
       flags[f.name] = f.current_value;
     }
