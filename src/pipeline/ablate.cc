@@ -12,6 +12,7 @@
 #include "ablate_score.h"
 #include "batch_session.h"
 #include "roughlabel/core/options_check.h"
+#include "roughlabel/core/stopwatch.h"
 #include "roughlabel/imu/roughness_metric.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/rig_io.h"
@@ -22,10 +23,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // One session of the ablation: its batch entry (the nominal rig) and, when simulated, its
 // folder with the truth.

@@ -12,6 +12,7 @@
 #include "batch_session.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/core/parallel.h"
+#include "roughlabel/core/stopwatch.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/output_dir.h"
 
@@ -19,10 +20,6 @@ namespace roughlabel::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 std::string Duration(double s) {
   char buf[32];

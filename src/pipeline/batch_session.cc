@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "label_out_folder.h"
+#include "roughlabel/core/stopwatch.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/fingerprint.h"
 #include "roughlabel/io/label_layout.h"
@@ -18,10 +19,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 Status WriteJson(const std::string& path, const Json& j) {
   return io::WriteFileAtomic(path, j.dump(2) + "\n");

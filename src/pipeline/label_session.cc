@@ -21,6 +21,7 @@
 #include "label_outputs.h"
 #include "label_p2p.h"
 #include "roughlabel/core/options_check.h"
+#include "roughlabel/core/stopwatch.h"
 #include "roughlabel/io/bag_reader.h"
 #include "roughlabel/io/calibration_verdict.h"
 #include "roughlabel/io/files.h"
@@ -36,10 +37,6 @@ namespace roughlabel::pipeline {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // Seconds since the last Lap() (or the construction).
 class Laps {
