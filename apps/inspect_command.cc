@@ -23,6 +23,11 @@ int RunInspect(const Args& args) {
     const auto gravity = pipeline::InspectRigGravity(FLAGS_rig, rig_only ? "" : args[0]);
     if (!gravity.ok()) return Fail("inspect", gravity.status().message());
     std::cout << pipeline::FormatRigGravity(*gravity);
+    if (!rig_only) {
+      const auto topics = pipeline::InspectRigTopics(FLAGS_rig, args[0]);
+      if (!topics.ok()) return Fail("inspect", topics.status().message());
+      std::cout << pipeline::FormatRigTopics(*topics);
+    }
   }
   return 0;
 }

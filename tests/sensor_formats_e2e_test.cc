@@ -81,11 +81,32 @@ TEST(SensorFormats, CameraEncodingsLabelLikeRgb8AndDepthEncodingsAgree) {
     EXPECT_GT(acc, 0.98) << depth;
     EXPECT_LT(acc, 1.0) << depth;  // it is read as millimetres, not as the float image
   }
-  // The compressedDepth session publishes its depth as a CompressedImage topic.
-  const auto inspect = RunRoughlabel("inspect " + dir + "/compressedDepth/session.bag");
+  // inspect --rig decodes the first message of each image topic and checks it against the rig.
+  const std::string cd = dir + "/compressedDepth";
+  const auto inspect =
+      RunRoughlabel("inspect " + cd + "/session.bag --rig " + cd + "/truth/rig.yaml");
   ASSERT_EQ(inspect.exit_code, 0) << inspect.stderr_text;
-  EXPECT_NE(inspect.stdout_text.find("sensor_msgs/CompressedImage"), std::string::npos)
+  EXPECT_NE(
+      inspect.stdout_text.find(
+          "sensor_msgs/CompressedImage, 80 messages at 10.00 Hz; compressedDepth -> 256x136 depth"),
+      std::string::npos)
       << inspect.stdout_text;
+  EXPECT_NE(inspect.stdout_text.find("rig topics: ok"), std::string::npos) << inspect.stdout_text;
+  const auto bayer = RunRoughlabel("inspect " + dir + "/bayer_grbg8/session.bag --rig " + dir +
+                                   "/bayer_grbg8/truth/rig.yaml");
+  EXPECT_NE(bayer.stdout_text.find("bayer_grbg8 -> 256x136 RGB"), std::string::npos)
+      << bayer.stdout_text;
+  // A rig naming a depth topic the bag does not have: a problem, named.
+  std::string rig = Read(cd + "/truth/rig.yaml");
+  rig.replace(rig.find("depth: /camera/depth"), 20, "depth: /camera/nodepth");
+  std::ofstream(dir + "/wrong_rig.yaml") << rig;
+  const auto wrong =
+      RunRoughlabel("inspect " + cd + "/session.bag --rig " + dir + "/wrong_rig.yaml");
+  EXPECT_NE(wrong.stdout_text.find("/camera/nodepth"), std::string::npos) << wrong.stdout_text;
+  EXPECT_NE(wrong.stdout_text.find("PROBLEM not in the bag"), std::string::npos)
+      << wrong.stdout_text;
+  EXPECT_NE(wrong.stdout_text.find("rig topics: 1 problem(s)"), std::string::npos)
+      << wrong.stdout_text;
 }
 
 TEST(SensorFormats, OtherRatesAreSimulatedExactlyAndLabeled) {

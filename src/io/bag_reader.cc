@@ -408,6 +408,26 @@ void InsertByStamp(std::deque<ImageFrame>* queue, ImageFrame frame) {
 
 }  // namespace
 
+StatusOr<std::optional<ImageFrame>> BagReader::FirstFrame(const std::string& topic,
+                                                          bool depth) const {
+  ROUGHLABEL_RETURN_IF_ERROR(
+      RequireTopic(topic, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
+  try {
+    rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
+    std::vector<uint8_t> buffer;
+    for (const rosbag::MessageInstance& m : view) {
+      ROUGHLABEL_ASSIGN_OR_RETURN(
+          ImageFrame frame,
+          DecodeFrame(m, nullptr, &buffer,
+                      depth ? internal::ImageRole::kDepth : internal::ImageRole::kColour));
+      return std::optional<ImageFrame>(std::move(frame));
+    }
+  } catch (const std::exception& e) {
+    return Status::Error("error reading " + topic + " from " + path_ + ": " + Describe(e));
+  }
+  return std::optional<ImageFrame>();
+}
+
 Status BagReader::ForEachFrame(const std::string& image_topic, const std::string& depth_topic,
                                const FrameVisitor& visit, double max_pair_dt_s,
                                StampStats* stats) const {

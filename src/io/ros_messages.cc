@@ -192,6 +192,8 @@ StatusOr<CameraInfoData> CameraInfoFromMessage(const sensor_msgs::CameraInfo& ms
     for (int c = 0; c < 3; ++c) info.K(r, c) = msg.K[r * 3 + c];
     for (int c = 0; c < 4; ++c) info.P(r, c) = msg.P[r * 4 + c];
   }
+  info.distortion_model = msg.distortion_model;
+  info.D.assign(msg.D.begin(), msg.D.end());
   if (info.P(0, 0) <= 0.0) {  // some drivers leave P empty: use [K | 0]
     info.P.setZero();
     info.P.leftCols<3>() = info.K;

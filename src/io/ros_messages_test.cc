@@ -133,6 +133,25 @@ TEST(DecodeImage, DataMustBeStepTimesHeight) {
   EXPECT_NE(huge.status().message().find("more than the limit"), std::string::npos);
 }
 
+TEST(CameraInfoFromMessage, KeepsTheDistortionModel) {
+  sensor_msgs::CameraInfo msg;
+  msg.width = 64;
+  msg.height = 48;
+  msg.K = {100, 0, 31.5, 0, 100, 23.5, 0, 0, 1};
+  msg.distortion_model = "plumb_bob";
+  msg.D = {0, 0, 0, 0, 0};
+  auto rectified = CameraInfoFromMessage(msg, "/info");
+  ASSERT_TRUE(rectified.ok()) << rectified.status().message();
+  EXPECT_FALSE(rectified->distorted());
+  msg.distortion_model = "equidistant";
+  msg.D = {0, -0.01, 0, 0};
+  auto fisheye = CameraInfoFromMessage(msg, "/info");
+  ASSERT_TRUE(fisheye.ok());
+  EXPECT_TRUE(fisheye->distorted());
+  EXPECT_EQ(fisheye->distortion_model, "equidistant");
+  EXPECT_EQ(fisheye->D, std::vector<double>({0, -0.01, 0, 0}));
+}
+
 TEST(CameraInfoFromMessage, RefusesNonFiniteValuesAndAbsurdSizes) {
   sensor_msgs::CameraInfo msg;
   msg.width = 640;

@@ -1,5 +1,6 @@
 #include "roughlabel/pipeline/inspect_bag.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -118,6 +119,143 @@ std::string FormatRigGravity(const RigGravity& g) {
       g.imu_topic.c_str(), f.x(), f.y(), f.z(), imu::NearestAxisName(f).c_str(),
       m.angle_from_up_deg, m.samples, g.mounting.ok() ? "ok" : "WRONG");
   if (!g.mounting.ok()) out += "imu gravity: " + g.mounting.message() + "\n";
+  return out;
+}
+
+namespace {
+
+const io::TopicSummary* FindTopic(const io::BagSummary& bag, const std::string& name) {
+  for (const auto& t : bag.topics) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+// Found, of one of `types`: "type, N messages at R Hz"; else a problem.
+RigTopicCheck TopicPresence(const io::BagSummary& bag, const std::string& role,
+                            const std::string& topic, const std::vector<std::string>& types) {
+  RigTopicCheck c{role, topic, "", true};
+  const io::TopicSummary* t = FindTopic(bag, topic);
+  if (t == nullptr) {
+    c.ok = false;
+    c.detail = "not in the bag (set it in the rig's topics or with --topic_" + role + ")";
+    return c;
+  }
+  bool known = false;
+  std::string list;
+  for (const auto& type : types) {
+    known = known || t->type == type;
+    list += (list.empty() ? "" : " or ") + type;
+  }
+  c.detail = Printf("%s, %d messages at %.2f Hz", t->type.c_str(), t->count, t->rate_hz);
+  if (!known) {
+    c.ok = false;
+    c.detail += " (expected " + list + ")";
+  } else if (t->stamps.zero_stamps > 0) {
+    c.detail += Printf("; %d zero header stamps (bag receive time used)", t->stamps.zero_stamps);
+  }
+  return c;
+}
+
+// The first message decoded: encoding, size, and for depth the valid fraction.
+void DecodeFirst(const io::BagReader& reader, bool depth, RigTopicCheck* c, cv::Size* size) {
+  const auto frame = reader.FirstFrame(c->topic, depth);
+  if (!frame.ok()) {
+    c->ok = false;
+    c->detail += "; first message: " + frame.status().message();
+    return;
+  }
+  if (!frame->has_value()) return;
+  const cv::Mat& image = (*frame)->image;
+  *size = image.size();
+  c->detail += "; " + (*frame)->encoding + Printf(" -> %dx%d ", image.cols, image.rows);
+  if (!depth) {
+    c->detail += image.channels() == 3 ? "RGB" : "mono";
+    return;
+  }
+  int valid = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int col = 0; col < image.cols; ++col) valid += std::isfinite(image.at<float>(r, col));
+  }
+  c->detail += Printf("depth, %.0f %% valid", 100.0 * valid / std::max(1, image.rows * image.cols));
+}
+
+}  // namespace
+
+StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
+                                           const std::string& bag_path) {
+  auto rig = io::LoadRig(rig_path);
+  if (!rig.ok()) return rig.status().WithContext("--rig");
+  ROUGHLABEL_ASSIGN_OR_RETURN(auto reader, io::BagReader::Open(bag_path));
+  ROUGHLABEL_ASSIGN_OR_RETURN(const io::BagSummary bag, reader->Summarize());
+  RigTopicsReport report;
+  report.rig_path = rig_path;
+  const RigTopics& t = rig->topics;
+  report.checks.push_back(TopicPresence(bag, "imu", t.imu, {"sensor_msgs/Imu"}));
+  report.checks.push_back(
+      TopicPresence(bag, "odom", t.odom, {"nav_msgs/Odometry", "geometry_msgs/TwistStamped"}));
+  const std::vector<std::string> images = {"sensor_msgs/Image", "sensor_msgs/CompressedImage"};
+  cv::Size image_size, depth_size;
+  RigTopicCheck image = TopicPresence(bag, "image", t.image, images);
+  if (image.ok) DecodeFirst(*reader, false, &image, &image_size);
+  report.checks.push_back(image);
+  if (!t.depth.empty()) {
+    RigTopicCheck depth = TopicPresence(bag, "depth", t.depth, images);
+    if (depth.ok) DecodeFirst(*reader, true, &depth, &depth_size);
+    if (depth.ok && !image_size.empty() && !depth_size.empty() && depth_size != image_size) {
+      depth.ok = false;
+      depth.detail += Printf(" (the image is %dx%d: depth must be aligned with it)",
+                             image_size.width, image_size.height);
+    }
+    report.checks.push_back(depth);
+  }
+  RigTopicCheck info{"camera_info", t.camera_info, "", true};
+  const auto camera_info = reader->ReadCameraInfo(t.camera_info);
+  if (!camera_info.ok()) {
+    info.ok = false;
+    info.detail = camera_info.status().message();
+  } else if (!camera_info->has_value()) {
+    info.detail = "none: the rig's camera is used (" + Printf("%dx%d fx %.1f fy %.1f)",
+                                                              rig->camera.width, rig->camera.height,
+                                                              rig->camera.fx, rig->camera.fy);
+  } else {
+    const io::CameraInfoData& c = **camera_info;
+    info.detail = Printf("%dx%d fx %.2f fy %.2f cx %.2f cy %.2f", c.width, c.height, c.P(0, 0),
+                         c.P(1, 1), c.P(0, 2), c.P(1, 2));
+    if (!image_size.empty() && (c.width != image_size.width || c.height != image_size.height)) {
+      info.ok = false;
+      info.detail += Printf(" but the image is %dx%d", image_size.width, image_size.height);
+    }
+    const PinholeCamera& r = rig->camera;
+    if (r.valid() && (std::fabs(r.fx - c.P(0, 0)) > 0.5 || std::fabs(r.fy - c.P(1, 1)) > 0.5 ||
+                      std::fabs(r.cx - c.P(0, 2)) > 0.5 || std::fabs(r.cy - c.P(1, 2)) > 0.5 ||
+                      r.width != c.width || r.height != c.height)) {
+      info.detail += Printf(
+          "; the rig's camera differs (%dx%d fx %.2f fy %.2f cx %.2f cy %.2f): "
+          "CameraInfo is used",
+          r.width, r.height, r.fx, r.fy, r.cx, r.cy);
+    }
+    if (c.distorted()) {
+      info.ok = false;
+      std::string d;
+      for (double v : c.D) d += (d.empty() ? "" : ", ") + Printf("%g", v);
+      info.detail += "; distortion " + c.distortion_model + " [" + d +
+                     "]: roughlabel assumes rectified images and does not undistort yet; "
+                     "record the rectified topic (image_rect)";
+    }
+  }
+  report.checks.push_back(info);
+  for (const auto& c : report.checks) report.problems += c.ok ? 0 : 1;
+  return report;
+}
+
+std::string FormatRigTopics(const RigTopicsReport& r) {
+  std::string out = "rig topics (" + r.rig_path + "):\n";
+  for (const auto& c : r.checks) {
+    out += Printf("  %-11s %-36s %s %s\n", c.role.c_str(), c.topic.c_str(),
+                  c.ok ? "ok     " : "PROBLEM", c.detail.c_str());
+  }
+  out += r.problems == 0 ? "rig topics: ok\n" : Printf("rig topics: %d problem(s)\n", r.problems);
   return out;
 }
 

@@ -33,6 +33,15 @@ struct CameraInfoData {
   int height = 0;
   Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
+  std::string distortion_model;  // as published ("plumb_bob", "equidistant", "" ...)
+  std::vector<double> D;         // its coefficients
+  // Any non-zero coefficient: the image is not rectified (roughlabel assumes it is).
+  bool distorted() const {
+    for (double d : D) {
+      if (d != 0.0) return true;
+    }
+    return false;
+  }
 };
 
 // What `inspect` reports for one topic.
@@ -87,6 +96,9 @@ class BagReader {
                                                StampStats* stats = nullptr) const;
   // The first sensor_msgs/CameraInfo on `topic`; nullopt when the bag has no such topic.
   StatusOr<std::optional<CameraInfoData>> ReadCameraInfo(const std::string& topic) const;
+  // The first message of an image topic, decoded as a camera image (or as depth); nullopt when
+  // the topic has no message; an error naming the topic when it cannot be decoded.
+  StatusOr<std::optional<ImageFrame>> FirstFrame(const std::string& topic, bool depth) const;
   // Stamps of the messages on an image topic, in stamp order, without decoding pixels.
   StatusOr<std::vector<double>> ReadStamps(const std::string& topic,
                                            StampStats* stats = nullptr) const;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "roughlabel/core/status.h"
 #include "roughlabel/imu/mounting_check.h"
@@ -31,5 +32,24 @@ struct RigGravity {
 };
 StatusOr<RigGravity> InspectRigGravity(const std::string& rig_path, const std::string& bag_path);
 std::string FormatRigGravity(const RigGravity& gravity);
+
+// `inspect BAG --rig R`: the bag against the rig before a long run (issue 18). For each topic
+// the rig names (imu, odometry, image, depth, camera_info): found, its type, count and rate;
+// the first image and depth message decoded (encoding, size, valid depth); CameraInfo against
+// the image size and the rig's camera; a distortion roughlabel does not correct.
+struct RigTopicCheck {
+  std::string role;    // imu, odometry, image, depth, camera_info
+  std::string topic;   // as the rig names it
+  std::string detail;  // what was found, for people
+  bool ok = true;
+};
+struct RigTopicsReport {
+  std::string rig_path;
+  std::vector<RigTopicCheck> checks;
+  int problems = 0;
+};
+StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
+                                           const std::string& bag_path);
+std::string FormatRigTopics(const RigTopicsReport& report);
 
 }  // namespace roughlabel::pipeline
