@@ -19,6 +19,7 @@
 #include "roughlabel/io/output_dir.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/pointcloud/roughness.h"
+#include "roughlabel/sim/footprint.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -152,7 +153,11 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
 
   const std::string truth_dir = dir + "/truth";
   const std::string class_dir = truth_dir + "/terrain_p2p_class";
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(class_dir));
+  const std::string footprint_dir = dir + "/" + kTruthFootprintDir;
+  const std::string range_dir = dir + "/" + kTruthRangeDir;
+  for (const std::string& d : {class_dir, footprint_dir, range_dir}) {
+    ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(d));
+  }
 
   // Trajectory truth, on the IMU clock.
   Path truth = scenario.truth_path;
@@ -179,6 +184,11 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
   sim::RenderOptions render_options = o.sim.render;
   sim::Renderer renderer(scenario.world, K, render_options);
   sim::TerrainRoughness roughness(scenario.world, o.sim.truth_radius_m);
+  // Footprint truth (issue 20): the driven centreline is the recorded true path.
+  std::vector<Eigen::Vector2d> centre_points;
+  centre_points.reserve(scenario.truth_path.size());
+  for (const PathSample& p : scenario.truth_path) centre_points.emplace_back(p.x_m, p.y_m);
+  sim::CentrelineDistance centreline(centre_points);
 
   size_t next_imu = 0, next_odom = 0;
   auto write_sensors_until = [&](double receive_s) -> Status {
@@ -215,6 +225,8 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
     if (o.truth_p2p_source == "depth") {
       ROUGHLABEL_ASSIGN_OR_RETURN(made.truth_class, DepthTruthClass(made.true_depth, o.sim));
     }
+    const sim::FootprintImages footprint =
+        sim::FootprintTruth(made.true_depth, K, made.world_from_cam, o.sim.label_rows, &centreline);
     summary.render_s += Seconds(t_render);
     auto t_write = std::chrono::steady_clock::now();
     if (o.image_encoding == "jpeg" || o.image_encoding == "png") {
@@ -230,6 +242,10 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
                                                     K_matrix, P, "camera", receive));
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteImageAtomic(class_dir + "/" + io::FrameFileName(index, ".png"), made.truth_class));
+    ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
+        footprint_dir + "/" + io::FrameFileName(index, ".tiff"), footprint.distance_m));
+    ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
+        range_dir + "/" + io::FrameFileName(index, ".tiff"), footprint.range_m));
     for (int v = 0; v < made.truth_class.rows; ++v) {
       const uint8_t* row = made.truth_class.ptr<uint8_t>(v);
       for (int u = 0; u < made.truth_class.cols; ++u) ++summary.truth_class_pixels[row[u]];
@@ -293,6 +309,8 @@ io::OutputLayout SimulationLayout() {
     layout.File(f);
   }
   layout.FrameFiles("truth/terrain_p2p_class", ".png");
+  layout.FrameFiles(kTruthFootprintDir, ".tiff");
+  layout.FrameFiles(kTruthRangeDir, ".tiff");
   return layout;
 }
 

@@ -13,6 +13,10 @@
 //   DIR/truth/terrain_p2p_class/<index>.png true point-to-plane class per pixel (4 = none)
 //   DIR/truth/terrain.csv                   t,surface,front_axle,rear_axle at the IMU stamps:
 //                                           the surface under the robot origin and the axles
+//   DIR/truth/footprint/<index>.tiff        float32, label rows: ground-plane distance (m) of
+//                                           the seen ground point to the driven centreline
+//                                           (sim/footprint.h; +inf beyond 10 m, NaN for sky)
+//   DIR/truth/range/<index>.tiff            float32, label rows: the seen point's camera z (m)
 #pragma once
 
 #include <array>
@@ -25,6 +29,10 @@
 #include "roughlabel/sim/simulator.h"
 
 namespace roughlabel::pipeline {
+
+// Footprint truth folders (issue 20), relative to the session's directory.
+inline constexpr char kTruthFootprintDir[] = "truth/footprint";
+inline constexpr char kTruthRangeDir[] = "truth/range";
 
 struct SimulationOptions {
   std::string out_dir;
