@@ -25,6 +25,10 @@ const roughlabel::pipeline::EvaluateOptions kDefaults;
   X(int32, ignore, confusion.ignore_value,                                                         \
     "evaluate/dataset: ground-truth value left out of the metrics; -1 = num_classes (no "          \
     "information).")                                                                               \
+  X(double, vehicle_width_m, vehicle_width_m,                                                      \
+    "evaluate: vehicle width (m) for footprint precision/recall when --gt is a simulate folder "   \
+    "with truth/footprint and --pred a label folder; a pixel is on the driven path within half "   \
+    "of it from the driven centreline (1.4 = the simulated track).")                               \
   X(bool, allow_unpaired, allow_unpaired,                                                          \
     "evaluate: skip files present on one side only instead of failing.")                           \
   X(bool, skip_unpredicted, confusion.skip_unpredicted,                                            \

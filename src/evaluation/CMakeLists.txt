@@ -1,5 +1,5 @@
 roughlabel_library(NAME evaluation SRCS confusion.cc metrics.cc calibration_consistency.cc
-  terrain_separation.cc ablation_table.cc DEPS roughlabel::core opencv_core)
+  terrain_separation.cc ablation_table.cc footprint.cc DEPS roughlabel::core opencv_core)
 roughlabel_test(NAME evaluation_metrics_test SRCS metrics_test.cc DEPS roughlabel::evaluation)
 roughlabel_test(NAME evaluation_calibration_consistency_test SRCS calibration_consistency_test.cc
   DEPS roughlabel::evaluation)
@@ -7,3 +7,4 @@ roughlabel_test(NAME evaluation_terrain_separation_test SRCS terrain_separation_
   DEPS roughlabel::evaluation)
 roughlabel_test(NAME evaluation_ablation_table_test SRCS ablation_table_test.cc
   DEPS roughlabel::evaluation)
+roughlabel_test(NAME evaluation_footprint_test SRCS footprint_test.cc DEPS roughlabel::evaluation)

@@ -48,6 +48,11 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
     row.p2p_global_acc = result.metrics.global_accuracy.value_or(-1.0);
     row.p2p_mean_iou = result.metrics.mean_iou.value_or(-1.0);
   }
+  if (HasFootprintInputs(session_dir, label_options.out_dir)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        row.footprint,
+        EvaluateFootprint(session_dir, label_options.out_dir, EvaluateOptions{}.vehicle_width_m));
+  }
   return row;
 }
 
@@ -213,6 +218,34 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
       report << "-";
     }
     report << "\n";
+  }
+  report << "\nfootprint precision / recall (%; a label on ground within "
+         << EvaluateOptions{}.vehicle_width_m / 2 << " m of the driven centreline), per range:\n";
+  report << "labels made from            ";
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    char cell[32];
+    std::snprintf(cell, sizeof(cell), "%-14s", (evaluation::FootprintBinName(b) + " m").c_str());
+    report << cell;
+  }
+  report << "all\n";
+  for (const DemoRow& row : summary.rows) {
+    if (!row.footprint) continue;
+    char line[64];
+    std::snprintf(line, sizeof(line), "%-27s ", row.name.c_str());
+    report << line;
+    auto cell = [&](const evaluation::FootprintCell& c) {
+      auto pct = [](const std::optional<double>& x) {
+        char b[16];
+        if (!x) return std::string("  -");
+        std::snprintf(b, sizeof(b), "%5.1f", 100.0 * *x);
+        return std::string(b);
+      };
+      char b[32];
+      std::snprintf(b, sizeof(b), "%s/%s   ", pct(c.precision()).c_str(), pct(c.recall()).c_str());
+      return std::string(b);
+    };
+    for (const evaluation::FootprintCell& c : row.footprint->bins) report << cell(c);
+    report << cell(row.footprint->All()) << "\n";
   }
   report << "\n" << summary.calibration_note << "\n";
   report << "IMU agreement: pixels with the same class / pixels labeled by either set.\n";

@@ -8,6 +8,7 @@
 
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/io/files.h"
+#include "roughlabel/pipeline/simulate_session.h"
 
 namespace roughlabel::pipeline {
 namespace fs = std::filesystem;
@@ -72,9 +73,70 @@ nlohmann::json Optional(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+nlohmann::json FootprintCellJson(const evaluation::FootprintCell& c) {
+  return {{"precision", Optional(c.precision())},
+          {"recall", Optional(c.recall())},
+          {"labeled", c.labeled},
+          {"labeled_on_path", c.labeled_on_path},
+          {"driven", c.driven},
+          {"driven_labeled", c.driven_labeled}};
+}
+
+nlohmann::json FootprintToJson(const evaluation::FootprintCounts& f, double vehicle_width_m) {
+  nlohmann::json j;
+  j["vehicle_width_m"] = vehicle_width_m;
+  j["images"] = f.images;
+  j["labeled_unscored"] = f.labeled_unscored;
+  j["bins"] = nlohmann::json::array();
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    nlohmann::json bin = FootprintCellJson(f.bins[b]);
+    bin["range"] = evaluation::FootprintBinName(b);
+    bin["low_m"] = evaluation::kFootprintBinLowM[b];
+    j["bins"].push_back(bin);
+  }
+  j["all"] = FootprintCellJson(f.All());
+  return j;
+}
+
 }  // namespace
 
-Status EvaluateOptions::Check() const { return InField("confusion", confusion.Check()); }
+Status EvaluateOptions::Check() const {
+  ROUGHLABEL_CHECK_FIELD(vehicle_width_m > 0.0 && vehicle_width_m <= 20.0, "vehicle_width_m",
+                         "in (0, 20] m", vehicle_width_m);
+  return InField("confusion", confusion.Check());
+}
+
+bool HasFootprintInputs(const std::string& sim_dir, const std::string& label_dir) {
+  return IsDirectory(sim_dir + "/" + kTruthFootprintDir) &&
+         IsDirectory(sim_dir + "/" + kTruthRangeDir) &&
+         IsDirectory(label_dir + "/" + io::kLabelsImuValueDir);
+}
+
+StatusOr<evaluation::FootprintCounts> EvaluateFootprint(const std::string& sim_dir,
+                                                        const std::string& label_dir,
+                                                        double vehicle_width_m) {
+  const std::string value_dir = label_dir + "/" + io::kLabelsImuValueDir;
+  ROUGHLABEL_ASSIGN_OR_RETURN(std::vector<std::string> files, io::ListFiles(value_dir, ".tiff"));
+  std::sort(files.begin(), files.end());
+  evaluation::FootprintCounts counts;
+  for (const std::string& name : files) {
+    const std::string file = fs::path(name).filename().string();
+    const std::string label_path = value_dir + "/" + file;
+    const std::string distance_path = sim_dir + "/" + kTruthFootprintDir + "/" + file;
+    const std::string range_path = sim_dir + "/" + kTruthRangeDir + "/" + file;
+    if (!io::FileExists(distance_path) || !io::FileExists(range_path)) {
+      return Status::Error(label_path + " has no footprint truth " + distance_path +
+                           "; evaluate labels of this simulated session against its own folder");
+    }
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat label, io::ReadImage(label_path));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat distance, io::ReadImage(distance_path));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat range, io::ReadImage(range_path));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        evaluation::AccumulateFootprint(label, distance, range, 0.5 * vehicle_width_m, &counts)
+            .WithContext(label_path));
+  }
+  return counts;
+}
 
 StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
   ROUGHLABEL_RETURN_IF_ERROR(options.Check());
@@ -132,6 +194,12 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
     result.images.push_back(image);
   }
   result.metrics = evaluation::ComputeMetrics(result.confusion);
+  result.vehicle_width_m = options.vehicle_width_m;
+  if (HasFootprintInputs(options.gt_dir, options.pred_dir)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        result.footprint,
+        EvaluateFootprint(options.gt_dir, options.pred_dir, options.vehicle_width_m));
+  }
   return result;
 }
 
@@ -141,7 +209,9 @@ std::string FormatEvaluation(const EvaluationResult& r) {
   if (!r.unpaired.empty()) out += ", " + std::to_string(r.unpaired.size()) + " unpaired skipped";
   out += ", " + std::to_string(r.num_classes) + " classes, ignore value " +
          std::to_string(r.ignore_value) + "\n";
-  return out + evaluation::FormatMetricsReport(r.metrics);
+  out += evaluation::FormatMetricsReport(r.metrics);
+  if (r.footprint) out += "\n" + evaluation::FormatFootprintTable(*r.footprint, r.vehicle_width_m);
+  return out;
 }
 
 std::string EvaluationToJson(const EvaluationResult& r) {
@@ -189,6 +259,7 @@ std::string EvaluationToJson(const EvaluationResult& r) {
                               {"unpredicted", image.counts.unpredicted}});
   }
   j["unpaired"] = r.unpaired;
+  if (r.footprint) j["footprint"] = FootprintToJson(*r.footprint, r.vehicle_width_m);
   return j.dump(2) + "\n";
 }
 

@@ -8,10 +8,12 @@
 // DIR/calibration.yaml, DIR/calibrated_trajectory.csv, DIR/report.txt.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/evaluation/footprint.h"
 #include "roughlabel/io/output_dir.h"
 
 namespace roughlabel::pipeline {
@@ -41,6 +43,8 @@ struct DemoRow {
   double imu_agreement = 0.0;  // vs the truth-rig IMU labels, over pixels labeled by either
   double p2p_global_acc = -1;  // p2p labels vs the true terrain classes (-1 = not run)
   double p2p_mean_iou = -1;
+  // Footprint precision / recall against the simulator's truth (issue 20, evaluate_dirs.h).
+  std::optional<evaluation::FootprintCounts> footprint;
 };
 
 struct DemoSummary {

@@ -3,11 +3,13 @@
 // nominal rig against labels made with the true rig): same call.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "roughlabel/core/status.h"
 #include "roughlabel/evaluation/confusion.h"
+#include "roughlabel/evaluation/footprint.h"
 #include "roughlabel/evaluation/metrics.h"
 #include "roughlabel/io/label_layout.h"
 
@@ -25,8 +27,14 @@ struct EvaluateOptions {
   // Files are paired by name (numeric names by value: 42.png pairs with 000042.png). By default
   // a name on one side only is an error; with this set such files are skipped and listed.
   bool allow_unpaired = false;
+  // Footprint precision / recall (issue 20, evaluation/footprint.h), computed when gt_dir is a
+  // `roughlabel simulate` folder with truth/footprint/ and pred_dir a label folder with
+  // labels_imu_value/. A pixel is on the driven path within vehicle_width_m / 2 of the driven
+  // centreline; 1.4 m is the simulated vehicle's track (sim/vehicle.h).
+  double vehicle_width_m = 1.4;
 
-  // `confusion.num_classes` in 1..65535, `confusion.ignore_value` >= -1.
+  // `confusion.num_classes` in 1..65535, `confusion.ignore_value` >= -1, vehicle_width_m in
+  // (0, 20] m.
   Status Check() const;
 };
 
@@ -46,7 +54,18 @@ struct EvaluationResult {
   evaluation::EvaluationMetrics metrics;
   std::vector<ImageEvaluation> images;  // in pairing order
   std::vector<std::string> unpaired;    // paths present on one side only (allow_unpaired)
+  std::optional<evaluation::FootprintCounts> footprint;  // see EvaluateOptions
+  double vehicle_width_m = 0.0;
 };
+
+// True when `sim_dir` has footprint truth and `label_dir` a labels_imu_value/ folder.
+bool HasFootprintInputs(const std::string& sim_dir, const std::string& label_dir);
+// Footprint counts over every labeled frame of `label_dir` (its labels_imu_value/NNNNNN.tiff:
+// NaN = no label) against `sim_dir`'s truth/footprint/ and truth/range/ of the same index. A
+// labeled frame without truth is an error naming the file.
+StatusOr<evaluation::FootprintCounts> EvaluateFootprint(const std::string& sim_dir,
+                                                        const std::string& label_dir,
+                                                        double vehicle_width_m);
 
 // Errors name the file: unreadable images, mismatched sizes, values outside the class range,
 // missing pairs, no pairs at all.
@@ -58,7 +77,9 @@ std::string FormatEvaluation(const EvaluationResult& result);
 // JSON with the keys of SPEC §12: "global_acc", "class_avg_acc", "mean_iou", "per_class_iou",
 // "confusion", "confusion_normalized", "pixels" (undefined values are null), plus
 // "per_class_acc", "absent_classes", "unpredicted", "unpredicted_per_class", "num_classes",
-// "ignore", "gt_dir", "pred_dir", "images", "per_image", "unpaired".
+// "ignore", "gt_dir", "pred_dir", "images", "per_image", "unpaired", and "footprint" (when
+// computed: vehicle_width_m, images, labeled_unscored, bins [{range, low_m, precision, recall,
+// labeled, labeled_on_path, driven, driven_labeled}], all).
 std::string EvaluationToJson(const EvaluationResult& result);
 
 }  // namespace roughlabel::pipeline
