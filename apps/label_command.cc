@@ -72,6 +72,15 @@ std::string ShortNumber(double v) {
   X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                  \
   X(int32, max_frames, max_frames, "Label at most this many frames (0 = all).")                  \
   X(bool, progress, progress, "Progress on stderr (frames, frames/s, ETA).")                     \
+  X(bool, occlusion_check, occlusion_check,                                                      \
+    "Where the bag has depth, clear labeled pixels whose depth is shorter than the painting "    \
+    "path point's camera z by more than the tolerance (issue 20); false = the thesis's labels.") \
+  X(double, occlusion_tolerance_m, occlusion.min_tolerance_m,                                    \
+    "Occlusion check: smallest depth deficit (m) that counts as occluded.")                      \
+  X(double, occlusion_tolerance_per_m2, occlusion.tolerance_per_m2,                              \
+    "Occlusion check: tolerance grows as this * z^2 (1/m; stereo noise, 3 sigma of the sim's).") \
+  X(double, occlusion_tolerance_fraction, occlusion.tolerance_fraction,                          \
+    "Occlusion check: tolerance at least this fraction of z (the flat-ground model's error).")   \
   X(bool, p2p, p2p, "Also write point-to-plane labels on the IMU mask (SPEC §7).")               \
   X(double, p2p_radius_m, p2p_radius_m, "Point-to-plane kernel radius (m).")                     \
   X(string, p2p_mode, p2p_mode, "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).")             \

@@ -1,6 +1,6 @@
 roughlabel_library(NAME labeling
   SRCS path_projection.cc perspective_labeler.cc plot_axes.cc render.cc parameter_plot.cc
-    frame_labeler.cc ablation_plot.cc
+    frame_labeler.cc ablation_plot.cc occlusion.cc
   DEPS roughlabel::core roughlabel::geometry roughlabel::imu roughlabel::evaluation opencv_core
     opencv_imgproc)
 roughlabel_test(NAME labeling_path_projection_test SRCS path_projection_test.cc
@@ -15,3 +15,4 @@ roughlabel_test(NAME labeling_frame_labeler_test SRCS frame_labeler_test.cc
   DEPS roughlabel::labeling)
 roughlabel_test(NAME labeling_ablation_plot_test SRCS ablation_plot_test.cc
   DEPS roughlabel::labeling)
+roughlabel_test(NAME labeling_occlusion_test SRCS occlusion_test.cc DEPS roughlabel::labeling)

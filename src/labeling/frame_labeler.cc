@@ -31,7 +31,7 @@ FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
   std::vector<LabelPoint> points;
   points.reserve(out.projected.size());
   for (const ProjectedPathPoint& p : out.projected) {
-    points.push_back({p.u, p.v, metric[p.path_index]});
+    points.push_back({p.u, p.v, metric[p.path_index], p.z_cam});
   }
   LabelerOptions labeler = options.labeler;
   labeler.width = camera.width;

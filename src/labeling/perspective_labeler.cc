@@ -66,6 +66,7 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
       r.centre_px = static_cast<double>(centre);
       r.half_width_px = static_cast<double>(h);
       r.metric = p.metric;
+      r.range_m = p.z_cam_m;
       row_point[row] = i;
     }
   }
@@ -84,6 +85,7 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
           g.centre_px = a.centre_px + alpha * (b.centre_px - a.centre_px);
           g.half_width_px = a.half_width_px + alpha * (b.half_width_px - a.half_width_px);
           g.metric = a.metric + alpha * (b.metric - a.metric);
+          g.range_m = 1.0 / (1.0 / a.range_m + alpha * (1.0 / b.range_m - 1.0 / a.range_m));
           PaintRow(result, options.classes, r, std::lround(g.centre_px),
                    std::lround(g.half_width_px), g.metric);
         }

@@ -194,6 +194,12 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["min_speed_mps"] = o.min_speed_mps;
   settings["camera_model"] = o.no_images ? "none" : s.used_camera_info ? "CameraInfo" : "rig";
   settings["p2p"] = o.p2p;
+  settings["occlusion_check"] = o.occlusion_check;
+  if (o.occlusion_check) {
+    settings["occlusion_min_tolerance_m"] = o.occlusion.min_tolerance_m;
+    settings["occlusion_tolerance_per_m2"] = o.occlusion.tolerance_per_m2;
+    settings["occlusion_tolerance_fraction"] = o.occlusion.tolerance_fraction;
+  }
   j["settings"] = settings;
   nlohmann::ordered_json counts;
   counts["imu_samples"] = s.imu_samples;
@@ -224,6 +230,11 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   if (std::isfinite(s.imu_gravity.angle_from_up_deg)) {
     counts["imu_gravity_angle_from_robot_up_deg"] = s.imu_gravity.angle_from_up_deg;
   }
+  counts["occlusion"] = {{"active", s.occlusion_active},
+                         {"note", s.occlusion_note},
+                         {"frames_checked", s.occlusion_frames_checked},
+                         {"frames_without_depth", s.occlusion_frames_without_depth},
+                         {"pixels_removed", s.occluded_pixels}};
   j["counts"] = counts;
   j["run_identity"] = run_identity;
   return j.dump(2) + "\n";

@@ -315,7 +315,8 @@ struct FrameSetup {
   bool categorical = true;
   int p2p_no_information = 4;  // value of labels_p2p where there is no point-to-plane class
   std::optional<P2PSettings> p2p;
-  int threads = 1;  // of the job pool
+  bool occlusion = false;  // the occlusion check runs (requested and the bag has depth)
+  int threads = 1;         // of the job pool
   // With frames_dir: the extraction (its index, image stamps, the bag's checksum).
   std::optional<ExtractedFrames> frames;
 };
@@ -345,6 +346,20 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.p2p = p2p;
   // The pool already runs frames in parallel.
   if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
+  if (o.occlusion_check) {
+    const std::string& depth = s.rig.topics.depth;
+    if (depth.empty()) {
+      summary->occlusion_note = "off: the rig names no depth topic";
+    } else if (!bag.RequireTopic(depth, {"sensor_msgs/Image"}).ok()) {
+      summary->occlusion_note = "off: the bag has no sensor_msgs/Image depth topic " + depth;
+    } else {
+      f.occlusion = true;
+      summary->occlusion_active = true;
+      summary->occlusion_note = "on: depth from " + depth;
+    }
+  } else {
+    summary->occlusion_note = "off: occlusion_check is false";
+  }
   return f;
 }
 
@@ -454,6 +469,29 @@ labeling::FrameLabel DecideFrame(const FrameSetup& f, const io::ImageFrame& fram
   row->labeled_pixels = label.labeled_pixels;
   row->reason = label.reason;
   return label;
+}
+
+// The occlusion check of a labeled frame (labeling/occlusion.h), on the reading thread: its
+// counts and whether the frame keeps a label are decided before its files are written.
+void CheckOcclusion(const FrameSetup& f, const io::ImageFrame* depth, labeling::FrameLabel* label,
+                    io::FrameRow* row, LabelSummary* summary) {
+  if (depth == nullptr || depth->image.size() != label->labels.metric.size() ||
+      depth->image.type() != CV_32FC1) {
+    ++summary->occlusion_frames_without_depth;
+    return;
+  }
+  ++summary->occlusion_frames_checked;
+  const int no_information =
+      f.categorical ? static_cast<int>(imu::NoInformationValue(f.o.classes)) : 0;
+  const int cleared =
+      labeling::ClearOccludedPixels(depth->image, f.o.occlusion, no_information, &label->labels);
+  summary->occluded_pixels += cleared;
+  label->labeled_pixels = label->labels.labeled_pixels;
+  row->labeled_pixels = label->labeled_pixels;
+  if (label->labeled_pixels == 0) {
+    label->reason = labeling::kReasonPathOccluded;
+    row->reason = label->reason;
+  }
 }
 
 // A labeled frame's images, written by a pool worker.
@@ -607,12 +645,15 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
                           const io::ImageFrame* depth) -> Status {
     if (o.max_frames > 0 && summary->frames >= o.max_frames) return Status::Ok();
     Laps laps;
-    ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(f, frame.index, width, height, depth));
+    // Only --p2p needs depth registered to the image; the occlusion check skips other sizes.
+    ROUGHLABEL_RETURN_IF_ERROR(
+        CheckFrameSizes(f, frame.index, width, height, f.p2p ? depth : nullptr));
     if (summary->frames == 0) summary->first_frame_stamp_s = frame.stamp_s;
     summary->last_frame_stamp_s = frame.stamp_s;
     ++summary->frames;
     rows.emplace_back();
     labeling::FrameLabel label = DecideFrame(f, frame, &rows.back());
+    if (label.labeled() && f.occlusion) CheckOcclusion(f, depth, &label, &rows.back(), summary);
     if (!label.labeled()) {
       ++summary->reasons[label.reason];
       progress.Update(summary->frames, frame.stamp_s);
@@ -641,7 +682,7 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
   };
   if (!read.ok()) {
     // A side job failed (with one thread): no frame is read.
-  } else if (f.frames && !f.p2p) {
+  } else if (f.frames && !f.p2p && !f.occlusion) {
     // IMU labels from the frames folder's index: no image is decoded.
     io::ImageFrame frame;
     for (const io::FramesIndexRow& r : f.frames->rows) {
@@ -652,7 +693,7 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     }
     summary->image_stamps = f.frames->image_stamps;
   } else {
-    const std::string depth_topic = f.p2p ? f.s.rig.topics.depth : "";
+    const std::string depth_topic = f.p2p || f.occlusion ? f.s.rig.topics.depth : "";
     read = bag.ForEachFrame(
         f.s.rig.topics.image, depth_topic,
         [&](const io::ImageFrame& frame, const io::ImageFrame* depth) {
@@ -793,6 +834,7 @@ Status LabelOptions::Check() const {
   }
   ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("occlusion", occlusion.Check()));
   ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
                          min_speed_mps);
   ROUGHLABEL_CHECK_FIELD(overlay_format == "jpg" || overlay_format == "png", "overlay_format",
@@ -863,8 +905,10 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
       ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(setup, static_cast<int>(first.index),
                                                  first.width_px, first.height_px, nullptr));
     }
-    // With a frames folder the bag's images are read only for --p2p.
-    if (!setup.frames || p2p) ROUGHLABEL_RETURN_IF_ERROR(ProbeFirstFrame(setup, *bag));
+    // With a frames folder the bag's images are read only for --p2p and the occlusion check.
+    if (!setup.frames || p2p || setup.occlusion) {
+      ROUGHLABEL_RETURN_IF_ERROR(ProbeFirstFrame(setup, *bag));
+    }
     frames.emplace(std::move(setup));
   }
   // Every input is checked: only now is the folder touched.
@@ -899,6 +943,13 @@ std::string FormatLabelSummary(const LabelSummary& s) {
     }
     if (s.frames_already_done > 0) out << ", " << s.frames_already_done << " already done";
     if (s.frames_extracted > 0) out << ", " << s.frames_extracted << " frames extracted";
+    if (s.occlusion_active) {
+      out << "; occlusion check removed " << s.occluded_pixels << " pixels in "
+          << s.occlusion_frames_checked << " frames";
+      if (s.occlusion_frames_without_depth > 0) {
+        out << " (" << s.occlusion_frames_without_depth << " labeled frames without depth)";
+      }
+    }
   }
   out << " in " << s.seconds << " s -> " << s.out_dir;
   return out.str();

@@ -21,6 +21,8 @@ inline constexpr char kReasonNoImu[] = "no_imu";  // no path sample near the fra
 inline constexpr char kReasonRobotStopped[] = "robot_stopped";
 inline constexpr char kReasonPathNotInView[] = "path_not_in_view";
 inline constexpr char kReasonPathAboveLabelRows[] = "path_above_label_rows";
+// Every labeled pixel was cleared by the occlusion check (labeling/occlusion.h).
+inline constexpr char kReasonPathOccluded[] = "path_occluded";
 
 struct FrameLabelerOptions {
   ProjectionOptions projection;

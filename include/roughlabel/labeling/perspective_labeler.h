@@ -1,6 +1,7 @@
 // Row-wise perspective labeler (SPEC §6; thesis §4.3). Pure: points in, images out.
 #pragma once
 
+#include <limits>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -13,6 +14,8 @@ struct LabelPoint {
   double u = 0.0;       // column
   double v = 0.0;       // row
   double metric = 0.0;  // IMU roughness metric m (SPEC §3), before categorisation
+  // Camera-frame z of the path point (m); NaN = unknown. Only the occlusion check uses it.
+  double z_cam_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LabelerOptions {
@@ -39,6 +42,9 @@ struct RowLabel {
   double centre_px = 0.0;     // round(u) of the (last) point that labeled the row
   double half_width_px = 0.0;
   double metric = 0.0;
+  // Camera-frame z (m) of the path point that painted the row (the last one); on a gap row
+  // 1 / z is interpolated linearly in the row index (exact for a ground plane). NaN = unknown.
+  double range_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LabelResult {

@@ -23,6 +23,7 @@
 #include "roughlabel/imu/mounting_check.h"
 #include "roughlabel/imu/roughness_metric.h"
 #include "roughlabel/imu/speed_normalization.h"
+#include "roughlabel/labeling/occlusion.h"
 #include "roughlabel/labeling/path_projection.h"
 #include "roughlabel/labeling/perspective_labeler.h"
 #include "roughlabel/trajectory/dead_reckoning.h"
@@ -98,6 +99,14 @@ struct LabelOptions {
   // first (never any other file). The same run's outputs are resumed either way.
   bool overwrite = false;
 
+  // Occlusion check (issue 20, labeling/occlusion.h): where the bag has depth (the rig's depth
+  // topic, sensor_msgs/Image), a labeled pixel whose depth is shorter than the camera z of the
+  // path point that painted its row by more than the tolerance gets no label (no-information /
+  // NaN). Without a depth topic it does nothing (the manifest says so); false reproduces the
+  // thesis's labels byte for byte. A frame left with no labeled pixel gets `path_occluded`.
+  bool occlusion_check = true;
+  labeling::OcclusionOptions occlusion;
+
   // Point-to-plane labels on the IMU mask (SPEC §7).
   bool p2p = false;
   double p2p_radius_m = 0.2;
@@ -111,8 +120,8 @@ struct LabelOptions {
   std::map<std::string, std::string> flags;
 
   // Every numeric field and the nested options (`metric.`, `speed_normalization.`, `sync.`,
-  // `projection.`, `labeler.`), finite and in range; overlay_format; the p2p_* fields when p2p is
-  // set.
+  // `projection.`, `labeler.`, `occlusion.`), finite and in range; overlay_format; the p2p_*
+  // fields when p2p is set.
   Status Check() const;
 };
 
@@ -169,6 +178,13 @@ struct LabelSummary {
   // With speed_normalization: the exponent used (given or fitted) and the fit, if fitted.
   double speed_exponent = 0.0;
   std::optional<imu::SpeedExponentFit> speed_fit;
+  // Occlusion check: whether it ran (and why not), labeled frames checked against depth,
+  // labeled frames without a depth frame of their size, pixels it cleared.
+  bool occlusion_active = false;
+  std::string occlusion_note;
+  int occlusion_frames_checked = 0;
+  int occlusion_frames_without_depth = 0;
+  int64_t occluded_pixels = 0;
 };
 
 // Parsers for the command-line spellings.

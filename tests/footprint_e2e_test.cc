@@ -1,0 +1,145 @@
+// End-to-end tests of issue 20's footprint truth and occlusion check: `simulate` writes
+// truth/footprint and truth/range; `label` with and without --occlusion_check; `evaluate`
+// reports footprint precision and recall per range bin, and the check does not lower the
+// precision; --occlusion_check=false labels exactly as a check that removes nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "roughlabel/io/files.h"
+#include "tests/test_util.h"
+
+namespace roughlabel {
+namespace {
+
+using testing_util::MakeTempDir;
+using testing_util::RunRoughlabel;
+
+class Footprint : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(MakeTempDir("footprint_session"));
+    const auto sim = RunRoughlabel(
+        "simulate --duration_s 8 --camera_width 256 --camera_height 136 --camera_fx 150 "
+        "--camera_fy 150 --truth_label_rows 75 --seed 2 --out " +
+        *dir_ + "/sim");
+    ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Sim() { return *dir_ + "/sim"; }
+  static testing_util::CommandResult Label(const std::string& out, const std::string& extra) {
+    return RunRoughlabel("label --bag " + Sim() + "/session.bag --rig " + Sim() +
+                         "/truth/rig.yaml --trajectory " + Sim() +
+                         "/truth/trajectory.csv --start_width_px 181 --max_label_rows 75 "
+                         "--progress=false --overlays=false --plots=false --threads 2 --out " +
+                         *dir_ + "/" + out + " " + extra);
+  }
+  static nlohmann::json Json(const std::string& path) {
+    return nlohmann::json::parse(io::ReadFile(path).value());
+  }
+  static nlohmann::json Evaluate(const std::string& label) {
+    const std::string json = *dir_ + "/" + label + ".json";
+    const auto r = RunRoughlabel("evaluate --allow_unpaired --gt " + Sim() + " --pred " + *dir_ +
+                                 "/" + label + " --json " + json);
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    EXPECT_NE(r.stdout_text.find("footprint (vehicle width 1.40 m"), std::string::npos)
+        << r.stdout_text;
+    return Json(json);
+  }
+  static std::string* dir_;
+};
+std::string* Footprint::dir_ = nullptr;
+
+TEST_F(Footprint, SimulateWritesFootprintAndRangeTruthInTheLabelRows) {
+  const cv::Mat distance = cv::imread(Sim() + "/truth/footprint/000030.tiff", cv::IMREAD_UNCHANGED);
+  const cv::Mat range = cv::imread(Sim() + "/truth/range/000030.tiff", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(distance.type(), CV_32FC1);
+  ASSERT_EQ(range.type(), CV_32FC1);
+  ASSERT_EQ(distance.size(), cv::Size(256, 136));
+  EXPECT_TRUE(std::isnan(distance.at<float>(136 - 76, 128)));  // above the 75 truth rows
+  // The bottom row's centre sees the ground just ahead of the robot, on its own path.
+  EXPECT_LT(distance.at<float>(135, 128), 0.7f);
+  EXPECT_GT(range.at<float>(135, 128), 1.0f);
+  EXPECT_LT(range.at<float>(135, 128), 5.0f);
+}
+
+TEST_F(Footprint, OcclusionCheckDoesNotLowerPrecision) {
+  const auto off = Label("off", "--occlusion_check=false");
+  ASSERT_EQ(off.exit_code, 0) << off.stderr_text;
+  const auto on = Label("on", "");
+  ASSERT_EQ(on.exit_code, 0) << on.stderr_text;
+  const nlohmann::json m_off = Json(*dir_ + "/off/manifest.json");
+  const nlohmann::json m_on = Json(*dir_ + "/on/manifest.json");
+  EXPECT_FALSE(m_off["counts"]["occlusion"]["active"].get<bool>());
+  EXPECT_TRUE(m_on["counts"]["occlusion"]["active"].get<bool>());
+  EXPECT_GT(m_on["counts"]["occlusion"]["frames_checked"].get<int>(), 0);
+  const int64_t removed = m_on["counts"]["occlusion"]["pixels_removed"].get<int64_t>();
+  EXPECT_EQ(m_off["counts"]["occlusion"]["pixels_removed"].get<int64_t>(), 0);
+
+  const nlohmann::json e_off = Evaluate("off");
+  const nlohmann::json e_on = Evaluate("on");
+  const auto& all_off = e_off["footprint"]["all"];
+  const auto& all_on = e_on["footprint"]["all"];
+  EXPECT_EQ(all_off["labeled"].get<int64_t>() - all_on["labeled"].get<int64_t>() +
+                e_off["footprint"]["labeled_unscored"].get<int64_t>() -
+                e_on["footprint"]["labeled_unscored"].get<int64_t>(),
+            removed);
+  EXPECT_GE(all_on["precision"].get<double>(), all_off["precision"].get<double>());
+  EXPECT_GT(all_off["precision"].get<double>(), 0.5);  // the true rig lands on the path
+  EXPECT_GT(all_off["recall"].get<double>(), 0.3);
+  ASSERT_EQ(e_on["footprint"]["bins"].size(), 4u);
+  EXPECT_EQ(e_on["footprint"]["bins"][0]["range"], "0-5");
+}
+
+TEST_F(Footprint, StrictToleranceRemovesPixelsAndCountsThem) {
+  // Without the relative tolerance the flat-ground model's own range error (hills, body
+  // pitch) reads as occlusion: pixels are removed, and every count agrees.
+  const auto strict = Label("strict", "--occlusion_tolerance_fraction 0");
+  ASSERT_EQ(strict.exit_code, 0) << strict.stderr_text;
+  ASSERT_EQ(Label("off3", "--occlusion_check=false").exit_code, 0);
+  const int64_t removed =
+      Json(*dir_ + "/strict/manifest.json")["counts"]["occlusion"]["pixels_removed"].get<int64_t>();
+  EXPECT_GT(removed, 0);
+  EXPECT_NE(strict.stdout_text.find("occlusion check removed " + std::to_string(removed)),
+            std::string::npos)
+      << strict.stdout_text;
+  const nlohmann::json e_strict = Evaluate("strict");
+  const nlohmann::json e_off = Evaluate("off3");
+  EXPECT_EQ(e_off["footprint"]["all"]["labeled"].get<int64_t>() -
+                e_strict["footprint"]["all"]["labeled"].get<int64_t>(),
+            removed);
+}
+
+TEST_F(Footprint, CheckOffLabelsLikeACheckThatRemovesNothing) {
+  // Reading depth and running the check with an unreachable tolerance must not move a byte.
+  ASSERT_EQ(Label("off2", "--occlusion_check=false").exit_code, 0);
+  ASSERT_EQ(Label("wide", "--occlusion_tolerance_m 1000").exit_code, 0);
+  EXPECT_EQ(Json(*dir_ + "/wide/manifest.json")["counts"]["occlusion"]["pixels_removed"], 0);
+  for (const char* f : {"labels_imu/000030.png", "labels_imu_value/000030.tiff",
+                        "velocity_mask/000030.tiff", "frames.csv"}) {
+    EXPECT_EQ(io::FileChecksum(*dir_ + "/off2/" + f).value(),
+              io::FileChecksum(*dir_ + "/wide/" + f).value())
+        << f;
+  }
+}
+
+TEST_F(Footprint, NoDepthTopicTurnsTheCheckOffAndSaysSo) {
+  const auto r = Label("nodepth", "--topic_depth /no/such/depth");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const nlohmann::json occlusion = Json(*dir_ + "/nodepth/manifest.json")["counts"]["occlusion"];
+  EXPECT_FALSE(occlusion["active"].get<bool>());
+  EXPECT_NE(occlusion["note"].get<std::string>().find("no sensor_msgs/Image depth topic"),
+            std::string::npos);
+}
+
+TEST_F(Footprint, EvaluateRefusesABadVehicleWidth) {
+  const auto r = RunRoughlabel("evaluate --allow_unpaired --gt " + Sim() + " --pred " + Sim() +
+                               " --vehicle_width_m 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.stderr_text.find("--vehicle_width_m"), std::string::npos) << r.stderr_text;
+}
+
+}  // namespace
+}  // namespace roughlabel
