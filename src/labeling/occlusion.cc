@@ -31,18 +31,17 @@ int ClearOccludedPixels(const cv::Mat& depth, const OcclusionOptions& o, int no_
                         LabelResult* labels) {
   CHECK_EQ(depth.type(), CV_32FC1);
   CHECK(depth.size() == labels->metric.size());
-  CHECK_EQ(static_cast<int>(labels->rows.size()), labels->metric.rows);
+  CHECK(labels->range_m.size() == labels->metric.size());
   const bool categorical = !labels->classes.empty();
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   int cleared = 0;
   for (int v = 0; v < labels->metric.rows; ++v) {
-    const RowLabel& row = labels->rows[v];
-    if (!row.labeled || !std::isfinite(row.range_m)) continue;
+    const float* z = labels->range_m.ptr<float>(v);
     const float* d = depth.ptr<float>(v);
     float* m = labels->metric.ptr<float>(v);
     uint8_t* c = categorical ? labels->classes.ptr<uint8_t>(v) : nullptr;
     for (int u = 0; u < labels->metric.cols; ++u) {
-      if (std::isnan(m[u]) || !IsOccluded(d[u], row.range_m, o)) continue;
+      if (std::isnan(m[u]) || !IsOccluded(d[u], z[u], o)) continue;
       m[u] = kNaN;
       if (c != nullptr) c[u] = static_cast<uint8_t>(no_information);
       ++cleared;

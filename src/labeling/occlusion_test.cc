@@ -75,5 +75,27 @@ TEST(OcclusionTest, ClearOccludedPixelsHandWorked) {
   EXPECT_NE(r.classes.at<uint8_t>(3, 4), 4);
 }
 
+TEST(OcclusionTest, ComparesEachPixelWithThePointThatPaintedIt) {
+  // Where the path turns, two points share row 3: z = 6 m paints columns 0..4 (h 2), then
+  // z = 9 m overwrites 1..3 (h 1). Depth 6 m everywhere: columns 1..3 are 3 m short of 9 m
+  // (tolerance max(0.5, 0.29, 2.7) = 2.7 m): occluded; columns 0 and 4 match their own point.
+  LabelerOptions options;
+  options.width = 5;
+  options.height = 4;
+  options.start_width_px = 5;
+  options.shrink_px_per_point = 1;
+  options.max_label_rows = 0;
+  LabelResult r = LabelRows({{2.0, 3.0, 10.0, 6.0}, {2.0, 3.0, 10.0, 9.0}}, options);
+  EXPECT_FLOAT_EQ(r.range_m.at<float>(3, 0), 6.0f);
+  EXPECT_FLOAT_EQ(r.range_m.at<float>(3, 2), 9.0f);
+  EXPECT_DOUBLE_EQ(r.rows[3].range_m, 9.0);  // the row's last point
+  EXPECT_TRUE(std::isnan(r.range_m.at<float>(2, 2)));
+  const cv::Mat depth(4, 5, CV_32FC1, cv::Scalar(6.0f));
+  EXPECT_EQ(ClearOccludedPixels(depth, OcclusionOptions{}, 4, &r), 3);
+  EXPECT_FALSE(std::isnan(r.metric.at<float>(3, 0)));
+  EXPECT_FALSE(std::isnan(r.metric.at<float>(3, 4)));
+  EXPECT_TRUE(std::isnan(r.metric.at<float>(3, 2)));
+}
+
 }  // namespace
 }  // namespace roughlabel::labeling

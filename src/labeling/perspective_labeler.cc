@@ -12,11 +12,13 @@ namespace {
 // Paints columns centre +- half of `row` with the metric, and (when `classes` is not empty)
 // its class, computed from the double-precision metric.
 void PaintRow(LabelResult& result, imu::ImuClasses mode, int row, long centre, long half,
-              double value) {
+              double value, double range_m) {
   const long lo = std::max(0L, centre - half);
   const long hi = std::min(static_cast<long>(result.metric.cols) - 1, centre + half);
   float* p = result.metric.ptr<float>(row);
   for (long c = lo; c <= hi; ++c) p[c] = static_cast<float>(value);
+  float* z = result.range_m.ptr<float>(row);
+  for (long c = lo; c <= hi; ++c) z[c] = static_cast<float>(range_m);
   if (!result.classes.empty()) {
     const uint8_t k = static_cast<uint8_t>(imu::LabelValue(value, mode));
     uint8_t* q = result.classes.ptr<uint8_t>(row);
@@ -35,6 +37,8 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   result.metric.create(H, W, CV_32FC1);
   std::fill_n(result.metric.ptr<float>(0), result.metric.total(), kNaN);
+  result.range_m.create(H, W, CV_32FC1);
+  std::fill_n(result.range_m.ptr<float>(0), result.range_m.total(), kNaN);
   result.rows.assign(H, RowLabel{});
   const bool categorical = options.classes != imu::ImuClasses::kContinuous;
   const int no_info = categorical ? static_cast<int>(imu::NoInformationValue(options.classes)) : 0;
@@ -60,7 +64,7 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
       const long row = std::lround(p.v);
       if (row < 0 || row >= H) continue;
       const long centre = std::lround(p.u);
-      PaintRow(result, options.classes, static_cast<int>(row), centre, h, p.metric);
+      PaintRow(result, options.classes, static_cast<int>(row), centre, h, p.metric, p.z_cam_m);
       RowLabel& r = result.rows[row];
       r.labeled = true;
       r.centre_px = static_cast<double>(centre);
@@ -87,7 +91,7 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
           g.metric = a.metric + alpha * (b.metric - a.metric);
           g.range_m = 1.0 / (1.0 / a.range_m + alpha * (1.0 / b.range_m - 1.0 / a.range_m));
           PaintRow(result, options.classes, r, std::lround(g.centre_px),
-                   std::lround(g.half_width_px), g.metric);
+                   std::lround(g.half_width_px), g.metric, g.range_m);
         }
       }
       previous = row;
@@ -100,6 +104,7 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
     result.rows[row] = RowLabel{};
     row_point[row] = -1;
     std::fill_n(result.metric.ptr<float>(row), W, kNaN);
+    std::fill_n(result.range_m.ptr<float>(row), W, kNaN);
     if (categorical)
       std::fill_n(result.classes.ptr<uint8_t>(row), W, static_cast<uint8_t>(no_info));
   }

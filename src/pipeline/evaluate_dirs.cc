@@ -101,8 +101,8 @@ nlohmann::json FootprintToJson(const evaluation::FootprintCounts& f, double vehi
 }  // namespace
 
 Status EvaluateOptions::Check() const {
-  ROUGHLABEL_CHECK_FIELD(vehicle_width_m > 0.0 && vehicle_width_m <= 20.0, "vehicle_width_m",
-                         "in (0, 20] m", vehicle_width_m);
+  ROUGHLABEL_CHECK_FIELD(vehicle_width_m > 0.0 && vehicle_width_m <= 10.0, "vehicle_width_m",
+                         "in (0, 10] m (the footprint truth is +inf beyond 5 m)", vehicle_width_m);
   return InField("confusion", confusion.Check());
 }
 

@@ -188,7 +188,9 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
   std::vector<Eigen::Vector2d> centre_points;
   centre_points.reserve(scenario.truth_path.size());
   for (const PathSample& p : scenario.truth_path) centre_points.emplace_back(p.x_m, p.y_m);
-  sim::CentrelineDistance centreline(centre_points);
+  // One copy per render thread (each caches its own cells; the values are the same).
+  std::vector<sim::CentrelineDistance> centreline(std::max(1, render_options.threads),
+                                                  sim::CentrelineDistance(centre_points));
 
   size_t next_imu = 0, next_odom = 0;
   auto write_sensors_until = [&](double receive_s) -> Status {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "roughlabel/core/parallel.h"
+
 namespace roughlabel::sim {
 
 double PointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
@@ -69,7 +71,7 @@ double CentrelineDistance::Distance(double x_m, double y_m) {
 
 FootprintImages FootprintTruth(const cv::Mat& true_depth, const PinholeCamera& K,
                                const Eigen::Isometry3d& world_from_cam, int label_rows,
-                               CentrelineDistance* centreline) {
+                               std::vector<CentrelineDistance>* centrelines) {
   CHECK_EQ(true_depth.type(), CV_32FC1);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   FootprintImages out;
@@ -83,19 +85,26 @@ FootprintImages FootprintTruth(const cv::Mat& true_depth, const PinholeCamera& K
                : static_cast<float>(v);
   };
   const int first_row = std::max(0, true_depth.rows - label_rows);
-  for (int v = first_row; v < true_depth.rows; ++v) {
-    const float* depth = true_depth.ptr<float>(v);
-    float* distance = out.distance_m.ptr<float>(v);
-    float* range = out.range_m.ptr<float>(v);
-    for (int u = 0; u < true_depth.cols; ++u) {
-      const double z = depth[u];
-      if (!std::isfinite(z)) continue;
-      const Eigen::Vector3d p =
-          world_from_cam * Eigen::Vector3d((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
-      distance[u] = quantise(centreline->Distance(p.x(), p.y()));
-      range[u] = quantise(z);
-    }
-  }
+  CHECK(!centrelines->empty());
+  const size_t rows = static_cast<size_t>(true_depth.rows - first_row);
+  ParallelFor(
+      rows, static_cast<int>(centrelines->size()), 8, [&](int worker, size_t begin, size_t end) {
+        CentrelineDistance* centreline = &(*centrelines)[worker];
+        for (int v = first_row + static_cast<int>(begin); v < first_row + static_cast<int>(end);
+             ++v) {
+          const float* depth = true_depth.ptr<float>(v);
+          float* distance = out.distance_m.ptr<float>(v);
+          float* range = out.range_m.ptr<float>(v);
+          for (int u = 0; u < true_depth.cols; ++u) {
+            const double z = depth[u];
+            if (!std::isfinite(z)) continue;
+            const Eigen::Vector3d p =
+                world_from_cam * Eigen::Vector3d((u - K.cx) * z / K.fx, (v - K.cy) * z / K.fy, z);
+            distance[u] = quantise(centreline->Distance(p.x(), p.y()));
+            range[u] = quantise(z);
+          }
+        }
+      });
   return out;
 }
 

@@ -73,7 +73,7 @@ TEST(SimFootprintTest, FootprintTruthLooksStraightDownHandWorked) {
   world_from_cam.translation() = Eigen::Vector3d(0.0, 0.0, 2.0);
   cv::Mat depth(4, 4, CV_32FC1, cv::Scalar(2.0f));
   depth.at<float>(3, 0) = std::numeric_limits<float>::quiet_NaN();  // sky
-  CentrelineDistance centreline({{0.0, -10.0}, {0.0, 10.0}});
+  std::vector<CentrelineDistance> centreline(2, CentrelineDistance({{0.0, -10.0}, {0.0, 10.0}}));
   const FootprintImages f = FootprintTruth(depth, K, world_from_cam, 2, &centreline);
   // Pixel (u 3, v 3): cam ((3 - 1.5) 2 / 100, 0.03, 2) -> world (0.03, -0.03, 0): 0.03 m from
   // the y axis, stored as round(0.03 * 1024) / 1024 = 31 / 1024.

@@ -1,6 +1,6 @@
 // Occlusion check (issue 20): a path point hidden behind nearer terrain (a crest, a rock) is
 // painted by the row labeler onto whatever is in front of it. Where depth exists, a labeled
-// pixel whose depth is shorter than the camera-frame z of the path point that painted its row
+// pixel whose depth is shorter than the camera-frame z of the path point that painted it
 // by more than a tolerance sees something in front of that point: it gets no label. Pure.
 #pragma once
 
@@ -35,7 +35,7 @@ double OcclusionTolerance(double range_m, const OcclusionOptions& options);
 bool IsOccluded(double depth_m, double range_m, const OcclusionOptions& options);
 
 // Clears the occluded pixels of `labels` (metric NaN, class `no_information`) using each
-// row's RowLabel::range_m and `depth` (CV_32FC1 metres, NaN / 0 invalid, the label's size);
+// pixel's LabelResult::range_m and `depth` (CV_32FC1 metres, NaN / 0 invalid, the label's size);
 // updates labels->labeled_pixels and returns the number of pixels cleared. Pixels without
 // valid depth keep their label.
 int ClearOccludedPixels(const cv::Mat& depth, const OcclusionOptions& options, int no_information,

@@ -42,13 +42,18 @@ struct RowLabel {
   double centre_px = 0.0;     // round(u) of the (last) point that labeled the row
   double half_width_px = 0.0;
   double metric = 0.0;
-  // Camera-frame z (m) of the path point that painted the row (the last one); on a gap row
-  // 1 / z is interpolated linearly in the row index (exact for a ground plane). NaN = unknown.
+  // Camera-frame z (m) of the path point that painted the row last; on a gap row 1 / z is
+  // interpolated linearly in the row index (exact for a ground plane). NaN = unknown.
   double range_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LabelResult {
   cv::Mat metric;  // CV_32FC1, the metric on labeled pixels, NaN elsewhere
+  // CV_32FC1: per labeled pixel, the camera z (m) of the path point (or gap row) that painted
+  // it (LabelPoint::z_cam_m; NaN where unknown or unlabeled). Where the path turns, several
+  // points share a row at different z, so the per-pixel value, not the row's, is the one the
+  // occlusion check compares with the depth.
+  cv::Mat range_m;
   // CV_8UC1 classes (coarse / fine), the no-information value elsewhere; empty when the
   // classes are continuous (the metric image is then the label).
   cv::Mat classes;

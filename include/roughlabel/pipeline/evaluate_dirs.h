@@ -34,7 +34,7 @@ struct EvaluateOptions {
   double vehicle_width_m = 1.4;
 
   // `confusion.num_classes` in 1..65535, `confusion.ignore_value` >= -1, vehicle_width_m in
-  // (0, 20] m.
+  // (0, 10] m.
   Status Check() const;
 };
 

@@ -15,7 +15,7 @@
 //                                           the surface under the robot origin and the axles
 //   DIR/truth/footprint/<index>.tiff        float32, label rows: ground-plane distance (m) of
 //                                           the seen ground point to the driven centreline
-//                                           (sim/footprint.h; +inf beyond 10 m, NaN for sky)
+//                                           (sim/footprint.h; +inf beyond 5 m, NaN for sky)
 //   DIR/truth/range/<index>.tiff            float32, label rows: the seen point's camera z (m)
 #pragma once
 

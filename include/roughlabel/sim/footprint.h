@@ -24,8 +24,8 @@ namespace roughlabel::sim {
 class CentrelineDistance {
  public:
   // `points`: the polyline's vertices in order (at least one). All lengths > 0.
-  explicit CentrelineDistance(const std::vector<Eigen::Vector2d>& points, double cell_m = 0.5,
-                              double max_distance_m = 10.0, double min_spacing_m = 0.25);
+  explicit CentrelineDistance(const std::vector<Eigen::Vector2d>& points, double cell_m = 0.25,
+                              double max_distance_m = 5.0, double min_spacing_m = 0.25);
   // Distance from (x, y) to the nearest point of the polyline, metres; +inf beyond
   // max_distance_m.
   double Distance(double x_m, double y_m);
@@ -53,9 +53,10 @@ struct FootprintImages {
 
 // For the bottom `label_rows` rows of `true_depth` (noise-free z, NaN = sky): back-projects
 // each pixel with K, maps it to the world with world_from_cam and measures its distance to the
-// centreline. Values rounded to kFootprintQuantumM.
+// centreline. Values rounded to kFootprintQuantumM. Rows are split between
+// `centrelines->size()` workers, each with its own copy (cache); the values do not depend on it.
 FootprintImages FootprintTruth(const cv::Mat& true_depth, const PinholeCamera& K,
                                const Eigen::Isometry3d& world_from_cam, int label_rows,
-                               CentrelineDistance* centreline);
+                               std::vector<CentrelineDistance>* centrelines);
 
 }  // namespace roughlabel::sim
