@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Issue 20: footprint precision / recall per range bin, with and without the occlusion check.
+# For each seed: simulate DURATION_S s (default camera), label with the true rig + trajectory
+# and with the nominal rig, each with --occlusion_check on (default) and off, evaluate each
+# against the session's truth/footprint and print one table row per (seed, rig, check):
+# precision / recall per bin (0-5, 5-10, 10-20, >20 m, all), pixels removed by the check, and
+# label wall time (frames/s). docs/evaluation.md has the measured table.
+#
+#   scripts/footprint_experiment.sh [BUILD_DIR] [WORK_DIR] [SEEDS] [DURATION_S]
+# defaults: build /tmp/footprint_experiment "1 2 3" 20.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD="${1:-build}"
+WORK="${2:-/tmp/footprint_experiment}"
+SEEDS="${3:-1 2 3}"
+DURATION="${4:-20}"
+BIN="$BUILD/apps/roughlabel"
+[ -x "$BIN" ] || { echo "no $BIN: build it first (scripts/build.sh)" >&2; exit 1; }
+mkdir -p "$WORK"
+rows="$WORK/rows.tsv"
+: > "$rows"
+for seed in $SEEDS; do
+  sim="$WORK/sim$seed"
+  if [ ! -d "$sim/truth/footprint" ]; then
+    /usr/bin/time -f "%e %U %S" -o "$WORK/simulate_time_$seed.txt" \
+      "$BIN" simulate --out "$sim" --overwrite --seed "$seed" --duration_s "$DURATION" \
+      --threads 2 > /dev/null
+    echo "simulate seed $seed: wall, user, sys s: $(cat "$WORK/simulate_time_$seed.txt")" >&2
+  fi
+  for rig in truth nominal; do
+    if [ "$rig" = truth ]; then
+      rig_args=(--rig "$sim/truth/rig.yaml" --trajectory "$sim/truth/trajectory.csv")
+    else
+      rig_args=(--rig "$sim/rig_nominal.yaml")
+    fi
+    for check in true false; do
+      out="$WORK/labels/sim$seed/${rig}_occlusion_$check"
+      mkdir -p "$(dirname "$out")"
+      /usr/bin/time -f "%e %U %S" -o "$out.time" "$BIN" label --bag "$sim/session.bag" "${rig_args[@]}" --out "$out" --overwrite \
+        --occlusion_check=$check --progress=false --plots=false --threads 2 > /dev/null
+      "$BIN" evaluate --allow_unpaired --gt "$sim" --pred "$out" --json "$out.eval.json" \
+        > /dev/null
+      python3 - "$seed" "$rig" "$check" "$out" >> "$rows" <<'PY'
+import json, sys
+seed, rig, check, out = sys.argv[1:]
+wall, user, system = map(float, open(out + ".time").read().split()[-3:])
+e = json.load(open(out + ".eval.json"))["footprint"]
+m = json.load(open(out + "/manifest.json"))
+frames = m["counts"]["frames"]
+removed = m["counts"]["occlusion"]["pixels_removed"]
+cells = e["bins"] + [e["all"]]
+f = lambda x: "-" if x is None else "%.3f" % x
+pr = " | ".join("%s / %s" % (f(c["precision"]), f(c["recall"])) for c in cells)
+print("| %s | %s | %s | %s | %d | %d | %.1f (%.1f s CPU) |" % (seed, rig,
+      "on" if check == "true" else "off", pr, e["all"]["labeled"], removed, frames / wall,
+      user + system))
+PY
+    done
+  done
+done
+echo "| seed | rig | occlusion | 0-5 m P / R | 5-10 m P / R | 10-20 m P / R | >20 m P / R | all P / R | labeled px | removed px | label frames/s (CPU) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+cat "$rows"
