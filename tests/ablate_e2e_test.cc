@@ -85,11 +85,18 @@ TEST(Ablate, ScoresInjectedErrorsAndRerunsFromCache) {
     EXPECT_GT(v.at(s + ",nominal,imu_terrain_eta2"), 0.0);
     EXPECT_EQ(v.count(s + ",nominal,p2p_mean_iou_pct"), 0u);
     EXPECT_GT(v.at(s + ",raw_p2p,p2p_mean_iou_pct"), 0.0);
+    // Footprint truth (issue 20): the nominal rig's 2 deg error ends its labels short of the
+    // driven ground the true rig's reach.
+    EXPECT_GT(v.at(s + ",offset_000,footprint_precision_pct"), 0.0);
+    EXPECT_LE(v.at(s + ",offset_000,footprint_precision_pct"), 100.0);
+    EXPECT_GT(v.at(s + ",offset_000,footprint_recall_pct"),
+              v.at(s + ",nominal,footprint_recall_pct"));
   }
   const std::string md = Read(dir + "/out/results.md");
   EXPECT_NE(md.find("| offset_000 | **100.0 ± 0.000** |"), std::string::npos) << md;
-  for (const char* plot : {"imu_agreement_pct.png", "sweep_imu_agreement_pct.png",
-                           "p2p_mean_iou_pct.png", "rotation_error_deg.png"}) {
+  for (const char* plot :
+       {"imu_agreement_pct.png", "sweep_imu_agreement_pct.png", "p2p_mean_iou_pct.png",
+        "rotation_error_deg.png", "sweep_footprint_precision_pct.png"}) {
     EXPECT_TRUE(fs::exists(dir + "/out/plots/" + plot)) << plot;
   }
   EXPECT_FALSE(fs::exists(dir + "/out/plots/sweep_rotation_error_deg.png"));

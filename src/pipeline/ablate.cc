@@ -44,6 +44,9 @@ StatusOr<Session> SimulatedSession(const AblateOptions& o, int seed) {
   Json flags = Json::object();
   for (const auto& [k, v] : o.simulation_flags) flags[k] = v;
   identity["flags"] = flags;
+  // What the simulator writes: 2 = with the footprint truth (truth/footprint, truth/range). A
+  // session simulated before it had them is made again.
+  identity["truth_layout"] = 2;
   const std::string record = s.sim_dir + ".json";
   if (ReadJsonObject(record) == identity && io::FileExists(s.entry.bag_path) &&
       io::FileExists(s.sim_dir + "/truth/terrain.csv")) {
@@ -154,6 +157,10 @@ const std::vector<evaluation::AblationMetric>& AblationMetrics() {
        "IMU labels equal to the reference's, % of the pixels labeled by either"},
       {"imu_terrain_eta2", Better::kHigher,
        "eta^2 of log10 IMU metric by true terrain type (1 = the metric tells the terrains apart)"},
+      {"footprint_precision_pct", Better::kHigher,
+       "IMU-labeled pixels that see ground within half the vehicle width of the driven path, %"},
+      {"footprint_recall_pct", Better::kHigher,
+       "pixels seeing driven ground in the label rows that got an IMU label, %"},
       {"p2p_mean_iou_pct", Better::kHigher, "p2p labels vs the true p2p classes: mean IoU, %"},
       {"p2p_class_avg_acc_pct", Better::kHigher,
        "p2p labels vs the true p2p classes: class-average accuracy, %"},

@@ -99,6 +99,14 @@ StatusOr<std::vector<evaluation::AblationValue>> ScoreSessionVariant(const Score
       const std::optional<double> eta2,
       TerrainEta2FromFiles(layout.Path(io::kMetricCsv), in.sim_dir + "/truth/terrain.csv"));
   if (eta2) add("imu_terrain_eta2", *eta2);
+  if (HasFootprintInputs(in.sim_dir, in.labels_dir)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        const evaluation::FootprintCounts footprint,
+        EvaluateFootprint(in.sim_dir, in.labels_dir, EvaluateOptions{}.vehicle_width_m));
+    const evaluation::FootprintCell all = footprint.All();
+    if (const auto p = all.precision()) add("footprint_precision_pct", 100.0 * *p);
+    if (const auto r = all.recall()) add("footprint_recall_pct", 100.0 * *r);
+  }
   if (in.p2p) {
     EvaluateOptions eval;
     eval.gt_dir = in.sim_dir;  // resolves to truth/terrain_p2p_class

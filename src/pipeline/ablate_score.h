@@ -28,6 +28,8 @@ struct ScoreInputs {
 //   imu_terrain_eta2     evaluation::TerrainEta2 of the metric.csv samples on one surface
 //                        (all of the footprint on it: origin and both axles), moving > 1 m/s,
 //                        not in the first or last 0.5 s (edge windows); joined by IMU stamp
+//   footprint_precision_pct, footprint_recall_pct   evaluate's footprint precision / recall
+//                        over all range bins (evaluate_dirs.h, the default vehicle width)
 //   p2p_mean_iou_pct, p2p_class_avg_acc_pct   p2p labels vs truth/terrain_p2p_class where a
 //                        p2p value was computed
 //   rotation_error_deg, translation_error_cm, time_offset_error_ms   |used rig - true rig|
