@@ -28,7 +28,8 @@ const roughlabel::pipeline::EvaluateOptions kDefaults;
   X(double, vehicle_width_m, vehicle_width_m,                                                      \
     "evaluate: vehicle width (m) for footprint precision/recall when --gt is a simulate folder "   \
     "with truth/footprint and --pred a label folder; a pixel is on the driven path within half "   \
-    "of it from the driven centreline (1.4 = the simulated track).")                               \
+    "of it from the driven centreline (1.4 = the simulated track). label --footprint metric: the " \
+    "wheel tracks' distance (not given: the rig's vehicle_width_m, or 1.4).")                      \
   X(bool, allow_unpaired, allow_unpaired,                                                          \
     "evaluate: skip files present on one side only instead of failing.")                           \
   X(bool, skip_unpredicted, confusion.skip_unpredicted,                                            \

@@ -113,6 +113,12 @@ DEFINE_string(sync, roughlabel::trajectory::SyncModeName(kDefaults.sync.mode).c_
               "round(k / f_cam * f_imu) (eq. 4.2-4.3).");
 DEFINE_string(path_clip, roughlabel::labeling::PathClipName(kDefaults.projection.clip).c_str(),
               "first_exit | thesis (keep every in-image point).");
+DEFINE_string(footprint, roughlabel::labeling::FootprintName(kDefaults.labeler.footprint).c_str(),
+              "thesis (725 px at the bottom, 1 px narrower per side per path point) | metric (the "
+              "ground between the wheel tracks, --vehicle_width_m apart, projected; issue 20).");
+// Shared with `evaluate` (its footprint truth width); not given = the rig's `vehicle_width_m`,
+// or 1.4 m.
+DECLARE_double(vehicle_width_m);
 DEFINE_string(p2p_neighbors,
               roughlabel::pipeline::P2PNeighborsName(kDefaults.p2p_neighbors).c_str(),
               "labeled (thesis) | all_valid depth pixels.");
@@ -139,6 +145,8 @@ const FieldFlags& LabelFieldFlags() {
                                     {"sync.mode", "sync"},
                                     {"time_offset_override_s", "time_offset_override_s"},
                                     {"projection.clip", "path_clip"},
+                                    {"labeler.footprint", "footprint"},
+                                    {"vehicle_width_m", "vehicle_width_m"},
                                     {"p2p_neighbors", "p2p_neighbors"},
                                     {"threads", "threads"}};
   return fields;
@@ -194,6 +202,8 @@ Status ApplyNamedFlags(pipeline::LabelOptions& o) {
   ROUGHLABEL_ASSIGN_OR_RETURN(o.sync.mode, trajectory::ParseSyncMode(FLAGS_sync));
   ROUGHLABEL_ASSIGN_OR_RETURN(o.projection.clip, labeling::ParsePathClip(FLAGS_path_clip));
   ROUGHLABEL_ASSIGN_OR_RETURN(o.p2p_neighbors, pipeline::ParseP2PNeighbors(FLAGS_p2p_neighbors));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.labeler.footprint, labeling::ParseFootprint(FLAGS_footprint));
+  if (FlagGiven("vehicle_width_m")) o.vehicle_width_m = FLAGS_vehicle_width_m;
   ROUGHLABEL_RETURN_IF_ERROR(ParseBand(FLAGS_imu_band_hz, &o.metric));
   if (FLAGS_imu_speed_exponent == "fit") {
     o.speed_normalization.exponent.reset();

@@ -7,13 +7,17 @@
 # label wall time (frames/s). docs/evaluation.md has the measured table.
 #
 #   scripts/footprint_experiment.sh [BUILD_DIR] [WORK_DIR] [SEEDS] [DURATION_S]
-# defaults: build /tmp/footprint_experiment "1 2 3" 20.
+# defaults: build /tmp/footprint_experiment "1 2 3" 20. FOOTPRINTS="thesis metric" also labels
+# with `--footprint metric` (default: thesis only); CHECKS="true" leaves out the runs without
+# the occlusion check (default: "true false").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
 WORK="${2:-/tmp/footprint_experiment}"
 SEEDS="${3:-1 2 3}"
 DURATION="${4:-20}"
+FOOTPRINTS="${FOOTPRINTS:-thesis}"
+CHECKS="${CHECKS:-true false}"
 BIN="$BUILD/apps/roughlabel"
 [ -x "$BIN" ] || { echo "no $BIN: build it first (scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$WORK"
@@ -33,16 +37,17 @@ for seed in $SEEDS; do
     else
       rig_args=(--rig "$sim/rig_nominal.yaml")
     fi
-    for check in true false; do
-      out="$WORK/labels/sim$seed/${rig}_occlusion_$check"
+    for fp in $FOOTPRINTS; do
+    for check in $CHECKS; do
+      out="$WORK/labels/sim$seed/${rig}_${fp}_occlusion_$check"
       mkdir -p "$(dirname "$out")"
       /usr/bin/time -f "%e %U %S" -o "$out.time" "$BIN" label --bag "$sim/session.bag" "${rig_args[@]}" --out "$out" --overwrite \
-        --occlusion_check=$check --progress=false --plots=false --threads 2 > /dev/null
+        --occlusion_check=$check --footprint "$fp" --progress=false --plots=false --threads 2 > /dev/null
       "$BIN" evaluate --allow_unpaired --gt "$sim" --pred "$out" --json "$out.eval.json" \
         > /dev/null
-      python3 - "$seed" "$rig" "$check" "$out" >> "$rows" <<'PY'
+      python3 - "$seed" "$rig" "$fp" "$check" "$out" >> "$rows" <<'PY'
 import json, sys
-seed, rig, check, out = sys.argv[1:]
+seed, rig, fp, check, out = sys.argv[1:]
 wall, user, system = map(float, open(out + ".time").read().split()[-3:])
 e = json.load(open(out + ".eval.json"))["footprint"]
 m = json.load(open(out + "/manifest.json"))
@@ -51,13 +56,14 @@ removed = m["counts"]["occlusion"]["pixels_removed"]
 cells = e["bins"] + [e["all"]]
 f = lambda x: "-" if x is None else "%.3f" % x
 pr = " | ".join("%s / %s" % (f(c["precision"]), f(c["recall"])) for c in cells)
-print("| %s | %s | %s | %s | %d | %d | %.1f (%.1f s CPU) |" % (seed, rig,
+print("| %s | %s | %s | %s | %s | %d | %d | %.1f (%.1f s CPU) |" % (seed, rig, fp,
       "on" if check == "true" else "off", pr, e["all"]["labeled"], removed, frames / wall,
       user + system))
 PY
     done
+    done
   done
 done
-echo "| seed | rig | occlusion | 0-5 m P / R | 5-10 m P / R | 10-20 m P / R | >20 m P / R | all P / R | labeled px | removed px | label frames/s (CPU) |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| seed | rig | footprint | occlusion | 0-5 m P / R | 5-10 m P / R | 10-20 m P / R | >20 m P / R | all P / R | labeled px | removed px | label frames/s (CPU) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 cat "$rows"

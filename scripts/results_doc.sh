@@ -17,14 +17,18 @@ RL="$BUILD/apps/roughlabel"
 DOC=docs/results.md
 FIG=docs/results
 mkdir -p "$FIG" "$OUT"
+# The document is assembled outside the repository and moved in when complete.
+TMP_DOC=$(mktemp)
+trap 'rm -f "$TMP_DOC"' EXIT
 declare -A SWEEP=([sweep_time_offset]=time_offset_error_ms [sweep_rotation]=rotation_error_deg)
 declare -A ASKS=(
   [thesis]="the thesis's own experiments: IMU filters and windows (Table 5.5), coarse / fine / continuous classes, P2P abs / max / mean and the kernel radius (figs. 3.14-3.19), index vs stamp sync, nominal vs calibrated vs true rig"
   [sweep_time_offset]="how good must the time offset be: the true rig and trajectory with the offset off by 0-100 ms, the calibrated and nominal rigs marked"
   [sweep_rotation]="how good must the camera rotation be: the true rig and trajectory with the camera pitched by 0-2 deg, the calibrated and nominal rigs marked"
+  [footprint]="does the metric footprint (the ground between the wheel tracks, --footprint metric) land on driven ground more often than the thesis's 725 px rows, with the nominal rig, the calibration and the true rig"
   [imu_speed]="does dividing the metric by a power of speed (--imu_speed_normalize) separate the terrain types better (eta^2), for the mean-smoothed and the band-power metric"
 )
-EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_speed"}
+EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_speed footprint"}
 {
   echo "# Results"
   echo
@@ -33,8 +37,8 @@ EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_
   echo "Each section is one \`roughlabel ablate\` run (its command is in the section), over the simulated"
   echo "sessions of seeds $SEEDS (\`simulate\`'s defaults: 20 s, 1024x544 at 10 Hz). Plots and each run's results.csv are"
   echo "in docs/results/<experiment>/. Unless a variant says \`--calibrate=false\`, it labels with the session's"
-  echo "calibration (one per session, shared by every variant). Footprint precision (issue 20) is not a metric yet."
-} > "$DOC.tmp"
+  echo "calibration (one per session, shared by every variant)."
+} > "$TMP_DOC"
 for e in $EXPERIMENTS; do
   extra=()
   [ -n "${SWEEP[$e]:-}" ] && extra=(--sweep_x "${SWEEP[$e]}")
@@ -58,18 +62,22 @@ for e in $EXPERIMENTS; do
     # The runner's own table, its title dropped.
     tail -n +2 "$OUT/results/$e/results.md"
     echo
-    for p in "$FIG/$e/"sweep_imu_agreement_pct.png "$FIG/$e/"imu_agreement_pct.png \
+    for p in "$FIG/$e/"sweep_imu_agreement_pct.png "$FIG/$e/"sweep_footprint_precision_pct.png \
+             "$FIG/$e/"imu_agreement_pct.png "$FIG/$e/"footprint_precision_pct.png \
              "$FIG/$e/"imu_terrain_eta2.png "$FIG/$e/"p2p_mean_iou_pct.png; do
       [ -e "$p" ] || continue
       case "$e:$(basename "$p")" in
         sweep_*:imu_agreement_pct.png|sweep_*:imu_terrain_eta2.png|imu_speed:imu_agreement_pct.png) continue ;;
+        sweep_*:footprint_precision_pct.png|imu_speed:footprint_precision_pct.png|thesis:footprint_precision_pct.png) continue ;;
+        footprint:imu_terrain_eta2.png) continue ;;
       esac
       echo "![$e $(basename "$p" .png)](results/$e/$(basename "$p"))"
       echo
     done
     echo "All plots:"
     for p in "$FIG/$e/"*.png; do echo "- [$(basename "$p" .png)](results/$e/$(basename "$p"))"; done
-  } >> "$DOC.tmp"
+  } >> "$TMP_DOC"
 done
-mv "$DOC.tmp" "$DOC"
+mv "$TMP_DOC" "$DOC"
+chmod 644 "$DOC"
 echo "results_doc: wrote $DOC" >&2

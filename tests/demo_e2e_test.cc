@@ -18,6 +18,9 @@ TEST(Demo, RunsTheWholeChainAndReportsEachLabelSet) {
   // The truth-rig labels agree with themselves; the nominal rig's do not, entirely.
   EXPECT_NE(report.find("100.00 %"), std::string::npos) << report;
   EXPECT_NE(report.find("calibration"), std::string::npos);
+  // The quick demo's calibration is refused (too few tracked features at 256 x 136): the
+  // metric footprint row of the true rig is there either way.
+  EXPECT_NE(report.find("true rig, metric footprint"), std::string::npos) << report;
   EXPECT_TRUE(io::FileExists(dir + "/report.txt"));
   EXPECT_TRUE(io::FileExists(dir + "/labels_nominal/overlays"));
   EXPECT_TRUE(io::FileExists(dir + "/session/truth/rig.yaml"));

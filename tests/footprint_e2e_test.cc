@@ -134,6 +134,32 @@ TEST_F(Footprint, NoDepthTopicTurnsTheCheckOffAndSaysSo) {
             std::string::npos);
 }
 
+TEST_F(Footprint, MetricFootprintIsNarrowerAndMorePrecise) {
+  // The thesis's rows (181 px at the bottom here) are ~2.4x the 1.4 m track; the metric
+  // footprint paints the track itself, so more of its pixels land on driven ground.
+  ASSERT_EQ(Label("thesis_fp", "--occlusion_check=false").exit_code, 0);
+  const auto metric = Label("metric_fp", "--occlusion_check=false --footprint metric");
+  ASSERT_EQ(metric.exit_code, 0) << metric.stderr_text;
+  const nlohmann::json thesis = Evaluate("thesis_fp")["footprint"]["all"];
+  const nlohmann::json narrow = Evaluate("metric_fp")["footprint"]["all"];
+  EXPECT_GT(narrow["precision"].get<double>(), thesis["precision"].get<double>() + 0.2);
+  EXPECT_LT(narrow["labeled"].get<int64_t>(), thesis["labeled"].get<int64_t>());
+  EXPECT_GT(narrow["recall"].get<double>(), 0.5);
+  const nlohmann::json settings = Json(*dir_ + "/metric_fp/manifest.json")["settings"];
+  EXPECT_EQ(settings["footprint"], "metric");
+  EXPECT_DOUBLE_EQ(settings["vehicle_width_m"].get<double>(), 1.4);
+  // Twice the width: more pixels, and the rig's key is overridden by the flag.
+  const auto wide =
+      Label("metric_wide", "--occlusion_check=false --footprint metric --vehicle_width_m 2.8");
+  ASSERT_EQ(wide.exit_code, 0) << wide.stderr_text;
+  EXPECT_GT(Evaluate("metric_wide")["footprint"]["all"]["labeled"].get<int64_t>(),
+            narrow["labeled"].get<int64_t>());
+  const auto bad = Label("metric_bad", "--footprint wide");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.stderr_text.find("unknown --footprint 'wide'"), std::string::npos)
+      << bad.stderr_text;
+}
+
 TEST_F(Footprint, EvaluateRefusesABadVehicleWidth) {
   const auto r = RunRoughlabel("evaluate --allow_unpaired --gt " + Sim() + " --pred " + Sim() +
                                " --vehicle_width_m 0");

@@ -283,7 +283,7 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
   const std::set<std::string> allowed = {"topics",         "camera",        "imu_from_robot",
                                          "cam_from_robot", "path_height_m", "gravity_mps2",
                                          "time_offset_s",  "sigmas",        "std_devs",
-                                         "observability",  "calibration"};
+                                         "observability",  "calibration",   "vehicle_width_m"};
   ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(root, allowed, source, ""));
   Rig rig;
   const YAML::Node topics = root["topics"];
@@ -335,6 +335,12 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
       GetOptional(root, "time_offset_s", source, "time_offset_s", &rig.time_offset_s));
   ROUGHLABEL_RETURN_IF_ERROR(
       CheckRange(rig.path_height_m, 0.0, 100.0, source, "path_height_m", "m"));
+  if (root["vehicle_width_m"]) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(rig.vehicle_width_m,
+                                Get<double>(root, "vehicle_width_m", source, "vehicle_width_m"));
+    ROUGHLABEL_RETURN_IF_ERROR(CheckRange(rig.vehicle_width_m, 0.01, 10.0, source,
+                                          "vehicle_width_m", "m (the wheel tracks' distance)"));
+  }
   ROUGHLABEL_RETURN_IF_ERROR(
       CheckRange(rig.gravity_mps2, 1.0, 20.0, source, "gravity_mps2", "m/s^2 (e.g. 9.81)"));
   ROUGHLABEL_RETURN_IF_ERROR(CheckRange(rig.time_offset_s, -kMaxAbsTimeOffsetS, kMaxAbsTimeOffsetS,
@@ -384,6 +390,10 @@ std::string RigToYaml(const Rig& rig) {
   y << "path_height_m: " << FormatNumber(rig.path_height_m) << "\n";
   y << "gravity_mps2: " << FormatNumber(rig.gravity_mps2) << "\n";
   y << "time_offset_s: " << FormatNumber(rig.time_offset_s) << "\n";
+  // Only when given: rig files without it stay as they were.
+  if (rig.vehicle_width_m > 0.0) {
+    y << "vehicle_width_m: " << FormatNumber(rig.vehicle_width_m) << "\n";
+  }
   y << "sigmas: {rotation_rad: " << FormatNumber(rig.sigmas.rotation_rad)
     << ", translation_m: " << FormatNumber(rig.sigmas.translation_m)
     << ", time_offset_s: " << FormatNumber(rig.sigmas.time_offset_s) << "}\n";

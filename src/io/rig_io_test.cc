@@ -50,6 +50,23 @@ TEST(RigIo, RoundTripsThroughYaml) {
   EXPECT_DOUBLE_EQ(again->time_offset_s, 0.02);
 }
 
+TEST(RigIo, VehicleWidthIsOptionalAndRoundTrips) {
+  auto rig = ParseRigYaml(kRig, "rig.yaml");
+  ASSERT_TRUE(rig.ok());
+  EXPECT_EQ(rig->vehicle_width_m, 0.0);
+  EXPECT_EQ(RigToYaml(*rig).find("vehicle_width_m"), std::string::npos);
+  auto wide = ParseRigYaml(std::string(kRig) + "vehicle_width_m: 1.6\n", "rig.yaml");
+  ASSERT_TRUE(wide.ok()) << wide.status().message();
+  EXPECT_DOUBLE_EQ(wide->vehicle_width_m, 1.6);
+  auto again = ParseRigYaml(RigToYaml(*wide), "resolved.yaml");
+  ASSERT_TRUE(again.ok());
+  EXPECT_DOUBLE_EQ(again->vehicle_width_m, 1.6);
+  const auto bad = ParseRigYaml(std::string(kRig) + "vehicle_width_m: 0\n", "rig.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("`vehicle_width_m`"), std::string::npos)
+      << bad.status().message();
+}
+
 TEST(RigIo, MissingAndUnknownKeysAreNamed) {
   auto missing = ParseRigYaml(Replace(kRig, "path_height_m: 2.0\n", ""), "rig.yaml");
   ASSERT_FALSE(missing.ok());

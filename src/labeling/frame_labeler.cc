@@ -9,6 +9,10 @@ Status FrameLabelerOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
   ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
                          min_speed_mps);
+  if (labeler.footprint == Footprint::kMetric && !(projection.track_half_width_m > 0.0)) {
+    return Status::Error(
+        "the metric footprint needs the vehicle's width: `projection.track_half_width_m` > 0");
+  }
   return Status::Ok();
 }
 
@@ -31,7 +35,7 @@ FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
   std::vector<LabelPoint> points;
   points.reserve(out.projected.size());
   for (const ProjectedPathPoint& p : out.projected) {
-    points.push_back({p.u, p.v, metric[p.path_index], p.z_cam});
+    points.push_back({p.u, p.v, metric[p.path_index], p.z_cam, p.half_width_px});
   }
   LabelerOptions labeler = options.labeler;
   labeler.width = camera.width;

@@ -25,6 +25,41 @@ TEST(PathProjection, GroundPointInTheStartPosesFrame) {
   EXPECT_NEAR(b.y(), 1.0, 1e-12);  // x decreased -> to the left when facing +y
 }
 
+TEST(PathProjection, LateralGroundPointFollowsTheHeadingAtThatSample) {
+  // Start at the origin facing +x; sample 1 at (5, 0) facing +y: its left is -x.
+  Path path = {{0.0, 0.0, 0.0, 0.0}, {1.0, 5.0, 0.0, M_PI / 2}};
+  const Eigen::Vector3d left = LateralGroundPointInRobotFrame(path, 0, 1, 2.0, 0.7);
+  EXPECT_NEAR(left.x(), 4.3, 1e-12);
+  EXPECT_NEAR(left.y(), 0.0, 1e-12);
+  EXPECT_EQ(left.z(), -2.0);
+  const Eigen::Vector3d start_left = LateralGroundPointInRobotFrame(path, 0, 0, 2.0, 0.7);
+  EXPECT_NEAR(start_left.y(), 0.7, 1e-12);
+}
+
+TEST(PathProjection, TrackEdgesGiveTheMetricHalfWidth) {
+  // Straight ahead, edges +-0.7 m at x m ahead: u = 512 -+ 500 * 0.7 / x, half-width 350 / x.
+  Path path;
+  for (int j = 0; j <= 100; ++j) path.push_back({j * 0.1, j * 0.5, 0.0, 0.0});
+  // A last sample turned 90 deg: its track is seen lengthwise, both edges on u = 512.
+  path.push_back({10.1, 50.0, 0.0, M_PI / 2});
+  ProjectionOptions o;
+  const auto thesis = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
+  EXPECT_TRUE(std::isnan(thesis.front().half_width_px));
+  o.track_half_width_m = 0.7;
+  const auto pts = ProjectPath(path, 0, ForwardCamera(), kCamera, o);
+  ASSERT_EQ(pts.size(), thesis.size());
+  EXPECT_NEAR(pts.front().half_width_px, 350.0 / 4.0, 1e-9);  // x = 4 m
+  EXPECT_NEAR(pts[12].half_width_px, 350.0 / 10.0, 1e-9);     // j = 20, x = 10 m
+  EXPECT_NEAR(pts.back().half_width_px, 0.0, 1e-9);
+  // An edge behind the camera: the other edge's offset from the centre.
+  Path beside = {{0.0, 0.0, 0.0, 0.0}, {1.0, 4.0, 0.0, M_PI / 2}};
+  o.track_half_width_m = 4.5;  // the left edge at x = -0.5 m
+  const auto one = ProjectPath(beside, 0, ForwardCamera(), kCamera, o);
+  ASSERT_EQ(one.size(), 1u);
+  // The right edge at x = 8.5 m, y = 0: u = 512 = the centre's u.
+  EXPECT_NEAR(one.front().half_width_px, 0.0, 1e-9);
+}
+
 TEST(PathProjection, StraightPathEntersAtTheBottomAndRisesToTheHorizon) {
   Path path;
   for (int j = 0; j <= 100; ++j) path.push_back({j * 0.1, j * 0.5, 0.0, 0.0});

@@ -54,12 +54,24 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     if (first < 0 || points[i].v > points[first].v) first = i;
   }
-  // 2. Paint one row per point, narrowing by shrink_px_per_point per point.
+  // 2. Paint one row per point, narrowing by shrink_px_per_point per point (thesis) or as
+  // wide as the point's projected track (metric).
   const long h0 = options.start_width_px / 2;
+  const bool metric = options.footprint == Footprint::kMetric;
+  // The walk's points: [first, end); half_width(i) < 0 skips point i.
+  int end = first < 0 ? 0 : static_cast<int>(points.size());
+  if (first >= 0 && !metric && options.shrink_px_per_point > 0) {
+    end = std::min<long>(end, first + h0 / options.shrink_px_per_point + 1);
+  }
+  const auto half_width = [&](int i) -> long {
+    if (!metric) return h0 - static_cast<long>(i - first) * options.shrink_px_per_point;
+    const double h = points[i].half_width_px;
+    return std::isfinite(h) ? std::lround(std::min(std::max(h, 0.0), double(W))) : -1;
+  };
   if (first >= 0) {
-    for (int i = first; i < static_cast<int>(points.size()); ++i) {
-      const long h = h0 - static_cast<long>(i - first) * options.shrink_px_per_point;
-      if (h < 0) break;
+    for (int i = first; i < end; ++i) {
+      const long h = half_width(i);
+      if (h < 0) continue;
       const LabelPoint& p = points[i];
       const long row = std::lround(p.v);
       if (row < 0 || row >= H) continue;
@@ -112,9 +124,8 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
   // overwritten in a shared row still count, they labeled pixels of it).
   std::vector<char> used(points.size(), 0);
   if (first >= 0) {
-    for (int i = first; i < static_cast<int>(points.size()); ++i) {
-      const long h = h0 - static_cast<long>(i - first) * options.shrink_px_per_point;
-      if (h < 0) break;
+    for (int i = first; i < end; ++i) {
+      if (half_width(i) < 0) continue;
       const long row = std::lround(points[i].v);
       if (row >= first_kept_row && row < H) used[i] = 1;
     }
@@ -129,6 +140,16 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
   }
   result.labeled_pixels = labeled;
   return result;
+}
+
+StatusOr<Footprint> ParseFootprint(const std::string& name) {
+  if (name == "thesis") return Footprint::kThesis;
+  if (name == "metric") return Footprint::kMetric;
+  return Status::Error("unknown --footprint '" + name + "': use thesis or metric");
+}
+
+std::string FootprintName(Footprint footprint) {
+  return footprint == Footprint::kThesis ? "thesis" : "metric";
 }
 
 cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace roughlabel::labeling {
 namespace {
@@ -117,6 +118,48 @@ TEST(PerspectiveLabeler, WalkStopsWhenTheHalfWidthIsNegative) {
   EXPECT_EQ(r.used_points.size(), 3u);
   o.shrink_px_per_point = 2;
   EXPECT_EQ(LabelRows(pts, o).labeled_pixels, 5 + 1);
+}
+
+TEST(PerspectiveLabeler, MetricFootprintPaintsEachPointsOwnWidth) {
+  // 500 points, more than the thesis's 363: the metric walk takes all of them; point i has
+  // half-width 100 - i / 5 px (rounded), point 3 has none and paints nothing.
+  std::vector<LabelPoint> pts;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 500; ++i) {
+    pts.push_back({500.0, 520.0 - i, 5.0, nan, i == 3 ? nan : 100.0 - i / 5.0});
+  }
+  LabelerOptions o = Options();
+  o.footprint = Footprint::kMetric;
+  o.max_label_rows = 0;
+  o.fill_gaps = false;
+  const LabelResult r = LabelRows(pts, o);
+  // Row 520 - i: columns 500 - h .. 500 + h with h = round(100 - i / 5).
+  for (int i : {0, 1, 7, 250, 499}) {
+    const int row = 520 - i, h = static_cast<int>(std::lround(100.0 - i / 5.0));
+    EXPECT_EQ(Class(r, row, 500 - h), 0) << i;
+    EXPECT_EQ(Class(r, row, 500 + h), 0) << i;
+    EXPECT_EQ(Class(r, row, 499 - h), 4) << i;
+    EXPECT_EQ(Class(r, row, 501 + h), 4) << i;
+  }
+  EXPECT_EQ(Class(r, 517, 500), 4);  // point 3
+  EXPECT_EQ(r.used_points.size(), 499u);
+  int expected = 0;
+  for (int i = 0; i < 500; ++i) {
+    if (i != 3) expected += 2 * static_cast<int>(std::lround(100.0 - i / 5.0)) + 1;
+  }
+  EXPECT_EQ(r.labeled_pixels, expected);
+  // The thesis's rule on the same points (point 3 too): 363 walked, 725 px at the bottom;
+  // the bottom 300 rows (>= 244) keep rows 520..244, points 0..276.
+  const LabelResult thesis = LabelRows(pts, Options());
+  EXPECT_EQ(thesis.used_points.size(), 277u);
+  EXPECT_EQ(Class(thesis, 520, 500 - 362), 0);
+}
+
+TEST(PerspectiveLabeler, FootprintNames) {
+  EXPECT_EQ(*ParseFootprint("thesis"), Footprint::kThesis);
+  EXPECT_EQ(FootprintName(*ParseFootprint("metric")), "metric");
+  EXPECT_EQ(ParseFootprint("wide").status().message(),
+            "unknown --footprint 'wide': use thesis or metric");
 }
 
 TEST(PerspectiveLabeler, RowsAboveTheLimitAreCleared) {

@@ -37,7 +37,7 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
   row.name = name;
   row.label_dir = label_options.out_dir;
   row.frames_labeled = summary.frames_labeled;
-  if (demo.p2p) {
+  if (demo.p2p && label_options.p2p) {
     EvaluateOptions eval;
     eval.gt_dir = session_dir;  // resolves to truth/terrain_p2p_class
     eval.pred_dir = label_options.out_dir;
@@ -80,7 +80,8 @@ Status PrepareDemoFolder(const DemoOptions& options) {
 io::OutputLayout DemoLayout() {
   io::OutputLayout layout;
   layout.Nested("session", SimulationLayout());
-  for (const char* labels : {"labels_nominal", "labels_calibrated", "labels_truth"}) {
+  for (const char* labels : {"labels_nominal", "labels_calibrated", "labels_truth",
+                             "labels_calibrated_metric", "labels_truth_metric"}) {
     layout.Nested(labels, io::LabelDirLayout());
   }
   for (const char* file :
@@ -149,6 +150,18 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
                               LabelAndScore("nominal rig", nominal, session, options));
 
   std::vector<DemoRow> rows = {nominal_row};
+  // The same labels with the metric footprint (issue 20): only for the footprint table, as
+  // their agreement with the thesis-shaped truth-rig labels would measure the shape.
+  const auto add_metric_row = [&](const std::string& name, LabelOptions metric,
+                                  const std::string& dir) -> Status {
+    metric.labeler.footprint = labeling::Footprint::kMetric;
+    metric.p2p = false;
+    metric.out_dir = options.out_dir + "/labels_" + dir + "_metric";
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        DemoRow row, LabelAndScore(name + ", metric footprint", metric, session, options));
+    summary.footprint_rows.push_back(std::move(row));
+    return Status::Ok();
+  };
   summary.calibration_note = "calibration: not run (--demo_calibrate=false)";
   if (options.calibrate) {
     std::cerr << "demo: calibrating the rig from the bag ...\n";
@@ -189,9 +202,11 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
       ROUGHLABEL_ASSIGN_OR_RETURN(DemoRow calibrated_row,
                                   LabelAndScore("calibration", with_calibration, session, options));
       rows.push_back(calibrated_row);
+      ROUGHLABEL_RETURN_IF_ERROR(add_metric_row("calibration", with_calibration, "calibrated"));
     }
   }
   rows.push_back(truth_row);
+  ROUGHLABEL_RETURN_IF_ERROR(add_metric_row("true rig", truth, "truth"));
 
   for (DemoRow& row : rows) {
     ROUGHLABEL_ASSIGN_OR_RETURN(
@@ -221,17 +236,20 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   }
   report << "\nfootprint precision / recall (%; a label on ground within "
          << EvaluateOptions{}.vehicle_width_m / 2 << " m of the driven centreline), per range:\n";
-  report << "labels made from            ";
+  report << "labels made from               ";
   for (int b = 0; b < evaluation::kFootprintBins; ++b) {
     char cell[32];
     std::snprintf(cell, sizeof(cell), "%-14s", (evaluation::FootprintBinName(b) + " m").c_str());
     report << cell;
   }
   report << "all\n";
-  for (const DemoRow& row : summary.rows) {
+  std::vector<DemoRow> footprint_rows = summary.rows;
+  footprint_rows.insert(footprint_rows.end(), summary.footprint_rows.begin(),
+                        summary.footprint_rows.end());
+  for (const DemoRow& row : footprint_rows) {
     if (!row.footprint) continue;
     char line[64];
-    std::snprintf(line, sizeof(line), "%-27s ", row.name.c_str());
+    std::snprintf(line, sizeof(line), "%-30s ", row.name.c_str());
     report << line;
     auto cell = [&](const evaluation::FootprintCell& c) {
       auto pct = [](const std::optional<double>& x) {

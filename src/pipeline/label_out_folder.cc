@@ -67,6 +67,11 @@ Json Settings(const LabelOptions& o) {
   s["max_lookahead_s"] = o.projection.max_lookahead_s;
   s["start_width_px"] = o.labeler.start_width_px;
   s["shrink_px_per_point"] = o.labeler.shrink_px_per_point;
+  // Only when not the thesis's: the identity of every earlier run stays valid.
+  if (o.labeler.footprint != labeling::Footprint::kThesis) {
+    s["footprint"] = labeling::FootprintName(o.labeler.footprint);
+    s["vehicle_width_m"] = o.vehicle_width_m;  // 0: the rig's, which the identity holds
+  }
   s["max_label_rows"] = o.labeler.max_label_rows;
   s["fill_gaps"] = o.labeler.fill_gaps;
   s["min_speed_mps"] = o.min_speed_mps;

@@ -189,6 +189,10 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["max_lookahead_s"] = o.projection.max_lookahead_s;
   settings["start_width_px"] = o.labeler.start_width_px;
   settings["shrink_px_per_point"] = o.labeler.shrink_px_per_point;
+  settings["footprint"] = labeling::FootprintName(o.labeler.footprint);
+  if (o.labeler.footprint == labeling::Footprint::kMetric) {
+    settings["vehicle_width_m"] = VehicleWidthM(o, rig);
+  }
   settings["max_label_rows"] = o.labeler.max_label_rows;
   settings["fill_gaps"] = o.labeler.fill_gaps;
   settings["min_speed_mps"] = o.min_speed_mps;

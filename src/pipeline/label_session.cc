@@ -339,6 +339,9 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.labeler.projection.path_height_m = s.rig.path_height_m;
   f.labeler.labeler = o.labeler;
   f.labeler.labeler.classes = o.classes;
+  if (o.labeler.footprint == labeling::Footprint::kMetric) {
+    f.labeler.projection.track_half_width_m = 0.5 * VehicleWidthM(o, s.rig);
+  }
   f.labeler.min_speed_mps = o.min_speed_mps;
   f.categorical = o.classes != imu::ImuClasses::kContinuous;
   f.p2p_no_information = f.categorical ? imu::NumClasses(o.classes) : 4;
@@ -834,6 +837,8 @@ Status LabelOptions::Check() const {
   }
   ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
   ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
+  ROUGHLABEL_CHECK_FIELD(vehicle_width_m == 0.0 || InRange(vehicle_width_m, 0.01, 10.0),
+                         "vehicle_width_m", "0 (the rig's) or in [0.01, 10] m", vehicle_width_m);
   ROUGHLABEL_RETURN_IF_ERROR(InField("occlusion", occlusion.Check()));
   ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
                          min_speed_mps);
@@ -849,6 +854,11 @@ Status LabelOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m) && p2p_radius_m <= 10.0, "p2p_radius_m",
                          "in (0, 10] m", p2p_radius_m);
   return Status::Ok();
+}
+
+double VehicleWidthM(const LabelOptions& options, const Rig& rig) {
+  if (options.vehicle_width_m > 0.0) return options.vehicle_width_m;
+  return rig.vehicle_width_m > 0.0 ? rig.vehicle_width_m : kDefaultVehicleWidthM;
 }
 
 std::string YawRateSourceName(YawRateSource source) {

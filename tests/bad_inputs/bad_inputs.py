@@ -59,9 +59,9 @@ VALID_INT_VALUES = {
 # Enumerations: any other word must be refused naming the flag.
 ENUM_FLAGS = {
     "calibrate": ["calib_loss"],
-    "label": ["imu_band_hz", "imu_classes", "imu_filter", "imu_speed_exponent", "overlay_format",
-              "p2p_mode", "p2p_neighbors", "path_clip", "sync", "time_offset_override_s",
-              "yaw_rate_source"],
+    "label": ["footprint", "imu_band_hz", "imu_classes", "imu_filter", "imu_speed_exponent",
+              "overlay_format", "p2p_mode", "p2p_neighbors", "path_clip", "sync",
+              "time_offset_override_s", "yaw_rate_source"],
     "roughness": ["mode"],
     "simulate": ["depth_encoding", "image_encoding", "truth_p2p_source"],
     "dataset": ["split_by"],

@@ -93,7 +93,8 @@ def rig_variants():
     out.append(("duplicate_key", rig_text(good_rig(), "path_height_m: 3\n"), "path_height_m"))
     bad_scalars = [".nan", ".inf", "-.inf", "nan", "abc", "[1]", "{a: 1}", "''"]
     for key, extra_bad in [("path_height_m", ["-1"]), ("gravity_mps2", ["0", "-9.81", "1e300"]),
-                           ("time_offset_s", ["1e9", "-1e9"])]:
+                           ("time_offset_s", ["1e9", "-1e9"]),
+                           ("vehicle_width_m", ["0", "-1.4", "1e300"])]:
         for i, token in enumerate(bad_scalars + extra_bad):
             rig = good_rig()
             rig[key] = Raw(token)

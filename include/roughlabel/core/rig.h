@@ -35,6 +35,9 @@ struct Rig {
   double path_height_m = 2.0;  // height of the robot-frame origin above the ground
   double gravity_mps2 = 9.81;
   double time_offset_s = 0.0;  // t_imu = t_cam + time_offset_s
+  // Distance between the wheel tracks (m), for `label --footprint metric`; 0 = not given
+  // (optional key `vehicle_width_m`).
+  double vehicle_width_m = 0.0;
   RigSigmas sigmas;
 };
 

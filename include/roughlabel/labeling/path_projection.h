@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,12 @@ struct ProjectionOptions {
   // Only path samples with t <= t[start] + max_lookahead_s are projected (0 = to the end of
   // the path). Bounds the work per frame; 30 s is far beyond the 300 label rows.
   double max_lookahead_s = 30.0;
+  // > 0: also project the two wheel-track edges of each kept point, the ground points
+  // +-track_half_width_m along the robot's y axis at that point (the metric footprint,
+  // issue 20), into ProjectedPathPoint::half_width_px. 0 = not computed (the thesis's rule).
+  double track_half_width_m = 0.0;
 
-  // path_height_m finite, max_lookahead_s finite and >= 0.
+  // path_height_m finite, max_lookahead_s finite and >= 0, track_half_width_m in [0, 5].
   Status Check() const;
 };
 
@@ -34,11 +39,19 @@ struct ProjectedPathPoint {
   double u = 0.0;      // pixel column (0-based, centres at integers)
   double v = 0.0;      // pixel row
   double z_cam = 0.0;  // depth in the camera frame, metres
+  // With track_half_width_m > 0: |u_left - u_right| / 2 of the track edges' pixels (px), or
+  // |u_edge - u| when one edge is behind the camera; NaN when not computed or both are.
+  double half_width_px = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Ground point of path sample j in the robot frame at sample `start`:
 // (R(theta_s)^T (p_j - p_s), -path_height_m).
 Eigen::Vector3d GroundPointInRobotFrame(const Path& path, int start, int j, double path_height_m);
+// The ground point of sample j moved `lateral_m` along the robot's +y axis at sample j
+// (left of the direction of travel), in the robot frame at `start`:
+// GroundPointInRobotFrame + lateral_m (-sin(theta_j - theta_s), cos(theta_j - theta_s), 0).
+Eigen::Vector3d LateralGroundPointInRobotFrame(const Path& path, int start, int j,
+                                               double path_height_m, double lateral_m);
 
 // Path samples j >= start_index as pixels, in path order: x_cam = cam_from_robot * ground
 // point, pixel = P x_cam / third row. A point is kept while z_cam > 0 and its pixel lies in

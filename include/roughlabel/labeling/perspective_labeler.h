@@ -3,6 +3,7 @@
 
 #include <limits>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "roughlabel/imu/roughness_metric.h"
@@ -16,7 +17,18 @@ struct LabelPoint {
   double metric = 0.0;  // IMU roughness metric m (SPEC §3), before categorisation
   // Camera-frame z of the path point (m); NaN = unknown. Only the occlusion check uses it.
   double z_cam_m = std::numeric_limits<double>::quiet_NaN();
+  // Footprint::kMetric: the half-width (px) to paint this point's row with (the projected
+  // wheel tracks, ProjectedPathPoint::half_width_px); NaN = the point paints nothing.
+  double half_width_px = std::numeric_limits<double>::quiet_NaN();
 };
+
+// How wide each path point's row is painted (issue 20, part 3).
+enum class Footprint {
+  kThesis,  // h_i = start_width_px / 2 - i * shrink_px_per_point (SPEC §6, thesis §4.3)
+  kMetric   // h_i = the point's LabelPoint::half_width_px: the ground between the wheel tracks
+};
+StatusOr<Footprint> ParseFootprint(const std::string& name);  // thesis, metric
+std::string FootprintName(Footprint footprint);
 
 struct LabelerOptions {
   int width = 1024;
@@ -25,6 +37,8 @@ struct LabelerOptions {
   // a 725 px row). Point i of the walk has h_i = h_0 - i * shrink_px_per_point.
   int start_width_px = 725;
   int shrink_px_per_point = 1;
+  // kMetric ignores start_width_px and shrink_px_per_point and walks every point.
+  Footprint footprint = Footprint::kThesis;
   // Only the bottom max_label_rows rows (rows >= height - max_label_rows) keep labels;
   // <= 0 keeps every row.
   int max_label_rows = 300;
@@ -68,7 +82,8 @@ struct LabelResult {
 //     equals) and goes on in path order; points before it are not used;
 //  2. point i of the walk labels row round(v_i), columns round(u_i) - h_i .. round(u_i) + h_i
 //     clipped to the image, with its metric; a later point overwrites an earlier one where
-//     they overlap; the walk stops when h_i < 0;
+//     they overlap; kThesis: h_i = h_0 - i * shrink and the walk stops when h_i < 0; kMetric:
+//     h_i = round(min(half_width_px, width)), a point without one is skipped;
 //  3. each run of unlabeled rows between two labeled rows gets, per row, centre, half-width
 //     and metric linearly interpolated in the row index (span round(c) +- round(h));
 //  4. rows above the bottom max_label_rows rows are cleared.

@@ -50,6 +50,8 @@ struct DemoRow {
 struct DemoSummary {
   std::string out_dir;
   std::vector<DemoRow> rows;
+  // Rows only in the footprint table: the calibration's labels with the metric footprint.
+  std::vector<DemoRow> footprint_rows;
   std::string calibration_note;  // what calibration estimated, or why it was skipped
   std::string report;            // the table printed for people
   std::string overlays_dir;

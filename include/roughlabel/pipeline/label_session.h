@@ -73,7 +73,11 @@ struct LabelOptions {
   // Projection (SPEC §5); projection.path_height_m is replaced by the rig's.
   labeling::ProjectionOptions projection;
   // Labeler (SPEC §6); width, height and classes are set from the camera and `classes`.
+  // labeler.footprint = kMetric paints each path point as wide as the ground between its
+  // wheel tracks (issue 20), the tracks vehicle_width_m apart: 0 = the rig's
+  // `vehicle_width_m`, or kDefaultVehicleWidthM when the rig has none.
   labeling::LabelerOptions labeler;
+  double vehicle_width_m = 0.0;
   // A frame whose mean speed over the labeled path is below this gets no label ("robot
   // stopped"): its footprint would be the robot's own position smeared over the image.
   double min_speed_mps = 0.3;
@@ -124,6 +128,11 @@ struct LabelOptions {
   // fields when p2p is set.
   Status Check() const;
 };
+
+// The simulated vehicle's track (sim/vehicle), and evaluate's default footprint width.
+inline constexpr double kDefaultVehicleWidthM = 1.4;
+// The width the metric footprint uses (see LabelOptions::vehicle_width_m).
+double VehicleWidthM(const LabelOptions& options, const Rig& rig);
 
 // Where a LabelSession's wall time went (issue 19), measured with steady_clock. Never written
 // to a file (every output stays byte-identical between runs); `label --timing` prints it
