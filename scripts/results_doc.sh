@@ -20,15 +20,24 @@ mkdir -p "$FIG" "$OUT"
 # The document is assembled outside the repository and moved in when complete.
 TMP_DOC=$(mktemp)
 trap 'rm -f "$TMP_DOC"' EXIT
-declare -A SWEEP=([sweep_time_offset]=time_offset_error_ms [sweep_rotation]=rotation_error_deg)
+declare -A SWEEP=([sweep_time_offset]=time_offset_error_ms [sweep_rotation]=rotation_error_deg
+                  [sweep_time_offset_metric]=time_offset_error_ms
+                  [sweep_rotation_metric]=rotation_error_deg)
+# Sections that run another section's variants with flags of their own.
+declare -A VARIANTS=([sweep_time_offset_metric]=sweep_time_offset
+                     [sweep_rotation_metric]=sweep_rotation)
+declare -A FLAGS=([sweep_time_offset_metric]=--footprint=metric
+                  [sweep_rotation_metric]=--footprint=metric)
 declare -A ASKS=(
   [thesis]="the thesis's own experiments: IMU filters and windows (Table 5.5), coarse / fine / continuous classes, P2P abs / max / mean and the kernel radius (figs. 3.14-3.19), index vs stamp sync, nominal vs calibrated vs true rig"
   [sweep_time_offset]="how good must the time offset be: the true rig and trajectory with the offset off by 0-100 ms, the calibrated and nominal rigs marked"
   [sweep_rotation]="how good must the camera rotation be: the true rig and trajectory with the camera pitched by 0-2 deg, the calibrated and nominal rigs marked"
   [footprint]="does the metric footprint (the ground between the wheel tracks, --footprint metric) land on driven ground more often than the thesis's 725 px rows, with the nominal rig, the calibration and the true rig"
+  [sweep_time_offset_metric]="the time-offset sweep with the metric footprint (--footprint=metric on every variant): how much of the labels still lands on the driven track"
+  [sweep_rotation_metric]="the rotation sweep with the metric footprint (--footprint=metric on every variant)"
   [imu_speed]="does dividing the metric by a power of speed (--imu_speed_normalize) separate the terrain types better (eta^2), for the mean-smoothed and the band-power metric"
 )
-EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_speed footprint"}
+EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_speed footprint sweep_time_offset_metric sweep_rotation_metric"}
 {
   echo "# Results"
   echo
@@ -42,8 +51,10 @@ EXPERIMENTS=${RESULTS_EXPERIMENTS:-"thesis sweep_time_offset sweep_rotation imu_
 for e in $EXPERIMENTS; do
   extra=()
   [ -n "${SWEEP[$e]:-}" ] && extra=(--sweep_x "${SWEEP[$e]}")
+  [ -n "${FLAGS[$e]:-}" ] && extra+=("${FLAGS[$e]}")
+  variants="experiments/${VARIANTS[$e]:-$e}"
   start=$(date +%s.%N)
-  "$RL" ablate --simulate_seeds "$SEEDS" --variants "experiments/$e" --out "$OUT" \
+  "$RL" ablate --simulate_seeds "$SEEDS" --variants "$variants" --out "$OUT" \
     --results_dir "$OUT/results/$e" --jobs 2 "${extra[@]}" > "$OUT/ablate_$e.log" 2>&1 \
     || { echo "results_doc: ablate $e failed:" >&2; tail -5 "$OUT/ablate_$e.log" >&2; exit 1; }
   took=$(python3 -c "import time; print(f'{time.time() - $start:.0f}')")
