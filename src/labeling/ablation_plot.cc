@@ -28,6 +28,17 @@ int TextWidth(const std::string& s, double scale) {
   return cv::getTextSize(s, kFont, scale, 1, &baseline).width;
 }
 
+// A title on one line: shrunk down to scale 0.38 to fit `max_width_px`, then cut with "...".
+void Title(cv::Mat& img, const std::string& title, int max_width_px) {
+  double scale = 0.55;
+  while (scale > 0.38 && TextWidth(title, scale) > max_width_px) scale -= 0.01;
+  std::string shown = title;
+  while (shown.size() > 3 && TextWidth(shown, scale) > max_width_px) {
+    shown = shown.substr(0, shown.size() - 4) + "...";
+  }
+  Text(img, shown, {10, 22}, scale);
+}
+
 struct Range {
   double lo = 0.0, hi = 1.0;
   void Take(double v) {
@@ -68,7 +79,7 @@ cv::Mat RenderAblationBars(const AblationTable& table, const std::string& metric
   constexpr int kRowPx = 26, kTopPx = 40, kBottomPx = 40;
   const int height = kTopPx + kBottomPx + kRowPx * std::max<int>(1, rows.size());
   cv::Mat img(height, std::max(400, width_px), CV_8UC3, cv::Scalar(255, 255, 255));
-  Text(img, title, {10, 22}, 0.55);
+  Title(img, title, img.cols - 20);
   if (rows.empty()) {
     Text(img, "no values", {10, kTopPx + 18}, 0.5, kDarkGrey);
     return img;
@@ -112,7 +123,7 @@ cv::Mat RenderAblationSweep(const AblationTable& table, const std::string& x_met
                             int width_px, int height_px) {
   cv::Mat img(std::max(300, height_px), std::max(400, width_px), CV_8UC3,
               cv::Scalar(255, 255, 255));
-  Text(img, title, {10, 22}, 0.55);
+  Title(img, title, img.cols - 20);
   struct Point {
     std::string name;
     double x, y, sd;
@@ -171,7 +182,10 @@ cv::Mat RenderAblationSweep(const AblationTable& table, const std::string& x_met
       const std::vector<cv::Point> diamond = {
           {c.x, c.y - 7}, {c.x + 7, c.y}, {c.x, c.y + 7}, {c.x - 7, c.y}};
       cv::fillConvexPoly(img, diamond, colour, cv::LINE_AA);
-      Text(img, p.name, {c.x + 10, c.y - 8}, 0.42, kRed);
+      // Right of the marker, or left of it where the name would leave the image.
+      const int w = TextWidth(p.name, 0.42);
+      const int at = c.x + 10 + w <= img.cols - 4 ? c.x + 10 : c.x - 10 - w;
+      Text(img, p.name, {at, c.y - 8}, 0.42, kRed);
     }
   }
   return img;
