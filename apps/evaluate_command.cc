@@ -63,6 +63,8 @@ int RunEvaluate(const Args& args) {
   EVALUATE_FLAGS(ROUGHLABEL_SET_FIELD)
   options.gt_subdir = FLAGS_gt_subdir.empty() ? FLAGS_subdir : FLAGS_gt_subdir;
   options.pred_subdir = FLAGS_pred_subdir.empty() ? FLAGS_subdir : FLAGS_pred_subdir;
+  // Labels other than the IMU's (p2p) cover part of the IMU mask: report how much.
+  if (options.pred_subdir != io::kLabelsImuDir) options.coverage_subdir = io::kLabelsImuValueDir;
   const auto result = pipeline::EvaluateDirectories(options);
   if (!result.ok()) return Fail("evaluate", WithFlagNames(result.status().message(), fields));
   const std::string json = pipeline::EvaluationToJson(*result);

@@ -96,8 +96,8 @@ const roughlabel::pipeline::SimulationOptions kDefaults;
   X(double, truth_p2p_radius_m, sim.truth_radius_m,                                               \
     "simulate: radius of the true point-to-plane roughness.")                                     \
   X(string, truth_p2p_source, truth_p2p_source,                                                   \
-    "simulate: true p2p roughness from the noise-free 'heightmap' (fast) or from each frame's "   \
-    "noise-free 'depth' (SPEC §7 as label --p2p would; slow).")                                   \
+    "simulate: true p2p roughness from each frame's noise-free 'depth' (SPEC §7 as label --p2p "  \
+    "would on perfect depth; ~1 s CPU a frame) or the noise-free 5 cm 'heightmap' (fast).")       \
   X(double, start_time_s, start_time_s, "simulate: IMU-clock time of the session start (s).")
 
 SIMULATE_FLAGS(ROUGHLABEL_DEFINE_FLAG)

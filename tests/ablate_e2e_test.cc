@@ -130,7 +130,8 @@ TEST(Ablate, VariantsShareOneCalibration) {
   // Large enough for the calibration's feature tracks (as batch_e2e_test's calibrated batch).
   Write(dir + "/sim.flags",
         "--duration_s=10\n--rest_s=0.5\n--camera_width=512\n--camera_height=272\n"
-        "--camera_fx=300\n--camera_fy=300\n--truth_label_rows=150\n");
+        "--camera_fx=300\n--camera_fy=300\n--truth_label_rows=150\n"
+        "--truth_p2p_source=heightmap\n");  // no p2p scored: the fast truth
   const std::string sessions = "--simulate_seeds 2 --simulate_flagfile " + dir +
                                "/sim.flags --start_width_px 362 --max_label_rows 150 --jobs 2";
   const auto r =

@@ -252,7 +252,8 @@ TEST(BatchCalibration, CalibratesEverySessionAndFlagsTheRemountedOne) {
   for (const auto& [name, seed_offset] : sessions) {
     const auto sim = RunRoughlabel(
         "simulate --duration_s 10 --rest_s 0.5 --camera_width 512 --camera_height 272 "
-        "--camera_fx 300 --camera_fy 300 --truth_label_rows 150 --seed " +
+        "--camera_fx 300 --camera_fy 300 --truth_label_rows 150 --truth_p2p_source heightmap "
+        "--seed " +
         std::to_string(seed_offset.first) + " --time_offset_s " +
         std::to_string(seed_offset.second) + " --out " + dir + "/" + name);
     ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;

@@ -19,10 +19,12 @@ namespace {
 using testing_util::RunRoughlabel;
 using testing_util::RunShell;
 
-// Half resolution, 20 s: small enough for CI, long enough for turns and speed changes.
+// Half resolution, 20 s: small enough for CI, long enough for turns and speed changes. No p2p
+// is scored here: the lattice p2p truth saves the depth truth's ~0.1 s a frame.
 const char kSession[] =
     " --duration_s 20 --rest_s 0.5 --camera_width 512 --camera_height 272 --camera_fx 300"
-    " --camera_fy 300 --truth_label_rows 150 --time_offset_s 0.035";
+    " --camera_fy 300 --truth_label_rows 150 --time_offset_s 0.035"
+    " --truth_p2p_source heightmap";
 
 double RotationDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.rotation() * b.rotation().transpose()).angle() * 180.0 / M_PI;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -124,6 +125,66 @@ TEST(EvaluateE2eTest, SimulateOutputUsesTruthDirectory) {
   ASSERT_EQ(result->unpaired.size(), 1u);
   EXPECT_NE(result->unpaired[0].find("1.png"), std::string::npos);
   EXPECT_DOUBLE_EQ(*result->metrics.global_accuracy, 0.6);
+}
+
+// Issue 20 part 0: p2p labels scored inside the labels, with coverage and range bins.
+//   pixel        0    1    2    3    4    5
+//   truth        0    1    2    3    4    0      (4 = no information: ignored)
+//   p2p          0    1    4    3    4    1      (4 = no p2p class: skipped)
+//   imu value    1    1    1    1    NaN  1      (labeled: 0, 1, 2, 3, 5)
+//   range (m)    2    7    12   25   3    NaN
+// Counted: 0 (right), 1 (right), 3 (right), 5 (wrong) -> global 3/4. Coverage: frame 0 has 5
+// labeled pixels of which 4 have a p2p class; frame 1 has 2 labeled pixels and no p2p image
+// -> 4/7. Bins: 0-5 m {0}, 5-10 m {1}, 10-20 m {} (pixel 2 skipped), >20 m {3}; 5 in none.
+TEST(EvaluateE2eTest, P2PLabelsScoredInsideTheLabelsWithCoverageAndRangeBins) {
+  const std::string root = MakeTempDir("p2p_inside");
+  const std::string sim = root + "/sim", labels = root + "/labels";
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  Write(sim + "/truth/terrain_p2p_class/000000.png", Labels(1, 6, {0, 1, 2, 3, 4, 0}));
+  Write(sim + "/truth/range/000000.tiff", (cv::Mat_<float>(1, 6) << 2, 7, 12, 25, 3, nan));
+  Write(labels + "/labels_p2p/000000.png", Labels(1, 6, {0, 1, 4, 3, 4, 1}));
+  Write(labels + "/labels_imu_value/000000.tiff", (cv::Mat_<float>(1, 6) << 1, 1, 1, 1, nan, 1));
+  Write(labels + "/labels_imu_value/000001.tiff", (cv::Mat_<float>(1, 2) << 1, 1));
+  const auto result = pipeline::EvaluateP2PLabels(sim, labels);
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  EXPECT_EQ(result->metrics.pixels, 4);
+  EXPECT_DOUBLE_EQ(*result->metrics.global_accuracy, 0.75);
+  ASSERT_TRUE(result->coverage.has_value());
+  EXPECT_EQ(result->coverage->labeled, 7);
+  EXPECT_EQ(result->coverage->valued, 4);
+  ASSERT_EQ(result->range_metrics.size(), 4u);
+  EXPECT_EQ(result->range_metrics[0].pixels, 1);
+  EXPECT_DOUBLE_EQ(*result->range_metrics[0].global_accuracy, 1.0);
+  EXPECT_EQ(result->range_metrics[1].pixels, 1);
+  EXPECT_EQ(result->range_metrics[2].pixels, 0);
+  EXPECT_FALSE(result->range_metrics[2].global_accuracy.has_value());
+  EXPECT_EQ(result->range_metrics[3].pixels, 1);
+
+  // The command line: the same numbers in the JSON, the tables in the text.
+  const std::string cmd = "evaluate --gt " + sim + " --pred " + labels +
+                          " --pred_subdir labels_p2p --allow_unpaired --skip_unpredicted";
+  const auto r = RunRoughlabel(cmd + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(r.stdout_text);
+  EXPECT_EQ(j["coverage"]["valued"].get<int>(), 4);
+  EXPECT_NEAR(j["coverage"]["fraction"].get<double>(), 4.0 / 7.0, 1e-12);
+  ASSERT_EQ(j["range_bins"].size(), 4u);
+  EXPECT_EQ(j["range_bins"][3]["range"].get<std::string>(), ">20");
+  EXPECT_EQ(j["range_bins"][3]["pixels"].get<int>(), 1);
+  const auto text = RunRoughlabel(cmd);
+  ASSERT_EQ(text.exit_code, 0) << text.stderr_text;
+  EXPECT_NE(text.stdout_text.find("per range of the seen ground point"), std::string::npos);
+  EXPECT_NE(text.stdout_text.find("coverage: 4 of 7 labeled pixels have a class (57.14 %)"),
+            std::string::npos)
+      << text.stdout_text;
+
+  // A truth frame without its range truth is an error naming the file.
+  Write(sim + "/truth/terrain_p2p_class/000001.png", Labels(1, 2, {0, 0}));
+  Write(labels + "/labels_p2p/000001.png", Labels(1, 2, {0, 0}));
+  const auto missing = pipeline::EvaluateP2PLabels(sim, labels);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("truth/range/000001.tiff"), std::string::npos)
+      << missing.status().message();
 }
 
 TEST(EvaluateE2eTest, AllIgnoredGivesNullMetrics) {

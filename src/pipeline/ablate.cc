@@ -44,9 +44,10 @@ StatusOr<Session> SimulatedSession(const AblateOptions& o, int seed) {
   Json flags = Json::object();
   for (const auto& [k, v] : o.simulation_flags) flags[k] = v;
   identity["flags"] = flags;
-  // What the simulator writes: 2 = with the footprint truth (truth/footprint, truth/range). A
-  // session simulated before it had them is made again.
-  identity["truth_layout"] = 2;
+  // What the simulator writes: 2 = with the footprint truth (truth/footprint, truth/range);
+  // 3 = the p2p truth from noise-free depth by default (issue 20 part 0). A session simulated
+  // before is made again.
+  identity["truth_layout"] = 3;
   const std::string record = s.sim_dir + ".json";
   if (ReadJsonObject(record) == identity && io::FileExists(s.entry.bag_path) &&
       io::FileExists(s.sim_dir + "/truth/terrain.csv")) {
@@ -161,9 +162,11 @@ const std::vector<evaluation::AblationMetric>& AblationMetrics() {
        "IMU-labeled pixels that see ground within half the vehicle width of the driven path, %"},
       {"footprint_recall_pct", Better::kHigher,
        "pixels seeing driven ground in the label rows that got an IMU label, %"},
-      {"p2p_mean_iou_pct", Better::kHigher, "p2p labels vs the true p2p classes: mean IoU, %"},
+      {"p2p_mean_iou_pct", Better::kHigher,
+       "p2p labels vs the true p2p classes inside the labels: mean IoU, %"},
       {"p2p_class_avg_acc_pct", Better::kHigher,
-       "p2p labels vs the true p2p classes: class-average accuracy, %"},
+       "p2p labels vs the true p2p classes inside the labels: class-average accuracy, %"},
+      {"p2p_coverage_pct", Better::kHigher, "IMU-labeled pixels that got a p2p class, %"},
       {"rotation_error_deg", Better::kLower, "camera rotation of the rig used vs the truth, deg"},
       {"translation_error_cm", Better::kLower, "camera position of the rig used vs the truth, cm"},
       {"time_offset_error_ms", Better::kLower, "|time offset used - true offset|, ms"},

@@ -108,16 +108,14 @@ StatusOr<std::vector<evaluation::AblationValue>> ScoreSessionVariant(const Score
     if (const auto r = all.recall()) add("footprint_recall_pct", 100.0 * *r);
   }
   if (in.p2p) {
-    EvaluateOptions eval;
-    eval.gt_dir = in.sim_dir;  // resolves to truth/terrain_p2p_class
-    eval.pred_dir = in.labels_dir;
-    eval.pred_subdir = io::kLabelsP2PDir;
-    eval.allow_unpaired = true;              // frames without labels have no p2p file
-    eval.confusion.skip_unpredicted = true;  // score the p2p value where it was computed
-    ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result, EvaluateDirectories(eval));
+    ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result,
+                                EvaluateP2PLabels(in.sim_dir, in.labels_dir));
     if (result.metrics.mean_iou) add("p2p_mean_iou_pct", 100.0 * *result.metrics.mean_iou);
     if (result.metrics.class_average_accuracy) {
       add("p2p_class_avg_acc_pct", 100.0 * *result.metrics.class_average_accuracy);
+    }
+    if (result.coverage && result.coverage->fraction()) {
+      add("p2p_coverage_pct", 100.0 * *result.coverage->fraction());
     }
   }
   if (in.used_rig != nullptr) {

@@ -31,7 +31,8 @@ struct ScoreInputs {
 //   footprint_precision_pct, footprint_recall_pct   evaluate's footprint precision / recall
 //                        over all range bins (evaluate_dirs.h, the default vehicle width)
 //   p2p_mean_iou_pct, p2p_class_avg_acc_pct   p2p labels vs truth/terrain_p2p_class where a
-//                        p2p value was computed
+//                        p2p value was computed (EvaluateP2PLabels)
+//   p2p_coverage_pct     100 x IMU-labeled pixels with a p2p class / IMU-labeled pixels
 //   rotation_error_deg, translation_error_cm, time_offset_error_ms   |used rig - true rig|
 // Errors name the file (unreadable labels, a CSV without its columns).
 StatusOr<std::vector<evaluation::AblationValue>> ScoreSessionVariant(const ScoreInputs& in);

@@ -38,15 +38,11 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
   row.label_dir = label_options.out_dir;
   row.frames_labeled = summary.frames_labeled;
   if (demo.p2p && label_options.p2p) {
-    EvaluateOptions eval;
-    eval.gt_dir = session_dir;  // resolves to truth/terrain_p2p_class
-    eval.pred_dir = label_options.out_dir;
-    eval.pred_subdir = io::kLabelsP2PDir;
-    eval.allow_unpaired = true;              // frames without labels have no p2p file
-    eval.confusion.skip_unpredicted = true;  // score the p2p value where it was computed
-    ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result, EvaluateDirectories(eval));
-    row.p2p_global_acc = result.metrics.global_accuracy.value_or(-1.0);
+    ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result,
+                                EvaluateP2PLabels(session_dir, label_options.out_dir));
     row.p2p_mean_iou = result.metrics.mean_iou.value_or(-1.0);
+    row.p2p_class_avg_acc = result.metrics.class_average_accuracy.value_or(-1.0);
+    if (result.coverage) row.p2p_coverage = result.coverage->fraction().value_or(-1.0);
   }
   if (HasFootprintInputs(session_dir, label_options.out_dir)) {
     ROUGHLABEL_ASSIGN_OR_RETURN(
@@ -220,15 +216,16 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   std::ostringstream report;
   report << "\nroughlabel demo: " << simulated.images << " frames, " << options.duration_s
          << " s simulated drive, seed " << options.seed << "\n\n";
-  report << "labels made from            frames  IMU labels = truth-rig labels   p2p vs true "
-            "terrain (acc / mIoU)\n";
+  report << "labels made from            frames  IMU labels = truth-rig labels   p2p inside the "
+            "labels: mIoU / class avg / coverage\n";
   for (const DemoRow& row : summary.rows) {
     char line[256];
     std::snprintf(line, sizeof(line), "%-27s %6d  %28s   ", row.name.c_str(), row.frames_labeled,
                   Percent(row.imu_agreement).c_str());
     report << line;
-    if (row.p2p_global_acc >= 0) {
-      report << Percent(row.p2p_global_acc) << " / " << Percent(row.p2p_mean_iou);
+    if (row.p2p_mean_iou >= 0) {
+      report << Percent(row.p2p_mean_iou) << " / " << Percent(row.p2p_class_avg_acc) << " / "
+             << Percent(row.p2p_coverage);
     } else {
       report << "-";
     }

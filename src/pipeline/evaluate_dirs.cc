@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -98,7 +99,58 @@ nlohmann::json FootprintToJson(const evaluation::FootprintCounts& f, double vehi
   return j;
 }
 
+nlohmann::json RangeBinsJson(const std::vector<evaluation::EvaluationMetrics>& bins) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int b = 0; b < static_cast<int>(bins.size()); ++b) {
+    const evaluation::EvaluationMetrics& m = bins[b];
+    nlohmann::json iou = nlohmann::json::array();
+    for (const evaluation::ClassMetrics& c : m.classes) iou.push_back(Optional(c.iou));
+    j.push_back({{"range", evaluation::FootprintBinName(b)},
+                 {"low_m", evaluation::kFootprintBinLowM[b]},
+                 {"pixels", m.pixels},
+                 {"global_acc", Optional(m.global_accuracy)},
+                 {"class_avg_acc", Optional(m.class_average_accuracy)},
+                 {"mean_iou", Optional(m.mean_iou)},
+                 {"per_class_iou", iou}});
+  }
+  return j;
+}
+
+// Coverage of `pred_dir`'s class images over the labeled pixels of `value_dir`'s float TIFFs
+// (same frame names): every labeled frame counts, also one the prediction has no image for.
+StatusOr<Coverage> EvaluateCoverage(const std::string& value_dir, const std::string& pred_dir,
+                                    int num_classes) {
+  ROUGHLABEL_ASSIGN_OR_RETURN(std::vector<std::string> files, io::ListFiles(value_dir, ".tiff"));
+  std::sort(files.begin(), files.end());
+  Coverage coverage;
+  for (const std::string& name : files) {
+    const std::string value_path = value_dir + "/" + fs::path(name).filename().string();
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat value, io::ReadImage(value_path));
+    if (value.type() != CV_32FC1) {
+      return Status::Error(value_path + " is not a float image; coverage needs a label folder's " +
+                           io::kLabelsImuValueDir + "/");
+    }
+    const cv::Mat labeled = value == value;  // not NaN
+    coverage.labeled += cv::countNonZero(labeled);
+    const std::string pred_path = pred_dir + "/" + fs::path(name).stem().string() + ".png";
+    if (!io::FileExists(pred_path)) continue;
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat pred, io::ReadImage(pred_path));
+    if (pred.size() != value.size() || pred.channels() != 1) {
+      return Status::Error(pred_path + " does not match " + value_path + " in size or channels");
+    }
+    cv::Mat pred16;
+    pred.convertTo(pred16, CV_16U);
+    coverage.valued += cv::countNonZero(labeled & (pred16 < num_classes));
+  }
+  return coverage;
+}
+
 }  // namespace
+
+std::optional<double> Coverage::fraction() const {
+  if (labeled == 0) return std::nullopt;
+  return static_cast<double>(valued) / static_cast<double>(labeled);
+}
 
 Status EvaluateOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(vehicle_width_m > 0.0 && vehicle_width_m <= 10.0, "vehicle_width_m",
@@ -136,6 +188,18 @@ StatusOr<evaluation::FootprintCounts> EvaluateFootprint(const std::string& sim_d
             .WithContext(label_path));
   }
   return counts;
+}
+
+StatusOr<EvaluationResult> EvaluateP2PLabels(const std::string& sim_dir,
+                                             const std::string& label_dir) {
+  EvaluateOptions eval;
+  eval.gt_dir = sim_dir;  // resolves to truth/terrain_p2p_class
+  eval.pred_dir = label_dir;
+  eval.pred_subdir = io::kLabelsP2PDir;
+  eval.allow_unpaired = true;              // frames without labels have no p2p file
+  eval.confusion.skip_unpredicted = true;  // score the p2p value where it was computed
+  eval.coverage_subdir = io::kLabelsImuValueDir;
+  return EvaluateDirectories(eval);
 }
 
 StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
@@ -178,6 +242,8 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
                          result.pred_dir);
   }
   std::sort(keys.begin(), keys.end(), KeyLess);
+  const std::string range_dir = options.gt_dir + "/" + kTruthRangeDir;
+  if (IsDirectory(range_dir)) result.range_confusion = evaluation::MakeRangeConfusion(co.num_classes);
   for (const std::string& key : keys) {
     ImageEvaluation image;
     image.name = key;
@@ -191,9 +257,32 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
                                          image.pred_path);
     }
     image.counts = *counts;
+    if (result.range_confusion) {
+      const std::string range_path =
+          range_dir + "/" + fs::path(image.gt_path).stem().string() + ".tiff";
+      if (!io::FileExists(range_path)) {
+        return Status::Error(image.gt_path + " has no range truth " + range_path +
+                             "; simulate the session again with this version");
+      }
+      ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat range, io::ReadImage(range_path));
+      ROUGHLABEL_RETURN_IF_ERROR(
+          evaluation::AccumulateConfusionByRange(gt, pred, range, co, &*result.range_confusion)
+              .WithContext(range_path));
+    }
     result.images.push_back(image);
   }
   result.metrics = evaluation::ComputeMetrics(result.confusion);
+  if (result.range_confusion) {
+    for (const evaluation::ConfusionMatrix& m : *result.range_confusion) {
+      result.range_metrics.push_back(evaluation::ComputeMetrics(m));
+    }
+  }
+  if (!options.coverage_subdir.empty() &&
+      IsDirectory(options.pred_dir + "/" + options.coverage_subdir)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        result.coverage, EvaluateCoverage(options.pred_dir + "/" + options.coverage_subdir,
+                                          result.pred_dir, co.num_classes));
+  }
   result.vehicle_width_m = options.vehicle_width_m;
   if (HasFootprintInputs(options.gt_dir, options.pred_dir)) {
     ROUGHLABEL_ASSIGN_OR_RETURN(
@@ -210,6 +299,26 @@ std::string FormatEvaluation(const EvaluationResult& r) {
   out += ", " + std::to_string(r.num_classes) + " classes, ignore value " +
          std::to_string(r.ignore_value) + "\n";
   out += evaluation::FormatMetricsReport(r.metrics);
+  if (!r.range_metrics.empty()) {
+    std::vector<std::string> names;
+    for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+      names.push_back(evaluation::FootprintBinName(b) + " m");
+    }
+    out += "\nper range of the seen ground point:\n" +
+           evaluation::FormatComparisonTable(names, r.range_metrics);
+  }
+  if (r.coverage) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "\ncoverage: %lld of %lld labeled pixels have a class",
+                  static_cast<long long>(r.coverage->valued),
+                  static_cast<long long>(r.coverage->labeled));
+    out += line;
+    if (const auto f = r.coverage->fraction()) {
+      std::snprintf(line, sizeof(line), " (%.2f %%)", 100.0 * *f);
+      out += line;
+    }
+    out += "\n";
+  }
   if (r.footprint) out += "\n" + evaluation::FormatFootprintTable(*r.footprint, r.vehicle_width_m);
   return out;
 }
@@ -260,6 +369,12 @@ std::string EvaluationToJson(const EvaluationResult& r) {
   }
   j["unpaired"] = r.unpaired;
   if (r.footprint) j["footprint"] = FootprintToJson(*r.footprint, r.vehicle_width_m);
+  if (!r.range_metrics.empty()) j["range_bins"] = RangeBinsJson(r.range_metrics);
+  if (r.coverage) {
+    j["coverage"] = {{"labeled", r.coverage->labeled},
+                     {"valued", r.coverage->valued},
+                     {"fraction", Optional(r.coverage->fraction())}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -41,8 +41,11 @@ struct DemoRow {
   std::string label_dir;
   int frames_labeled = 0;
   double imu_agreement = 0.0;  // vs the truth-rig IMU labels, over pixels labeled by either
-  double p2p_global_acc = -1;  // p2p labels vs the true terrain classes (-1 = not run)
+  // p2p labels vs the true terrain classes inside the labels (EvaluateP2PLabels; -1 = not
+  // run): mean IoU, class-average accuracy, and the share of IMU-labeled pixels with a class.
   double p2p_mean_iou = -1;
+  double p2p_class_avg_acc = -1;
+  double p2p_coverage = -1;
   // Footprint precision / recall against the simulator's truth (issue 20, evaluate_dirs.h).
   std::optional<evaluation::FootprintCounts> footprint;
 };

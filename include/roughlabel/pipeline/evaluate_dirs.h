@@ -11,6 +11,7 @@
 #include "roughlabel/evaluation/confusion.h"
 #include "roughlabel/evaluation/footprint.h"
 #include "roughlabel/evaluation/metrics.h"
+#include "roughlabel/evaluation/range_confusion.h"
 #include "roughlabel/io/label_layout.h"
 
 namespace roughlabel::pipeline {
@@ -32,6 +33,11 @@ struct EvaluateOptions {
   // labels_imu_value/. A pixel is on the driven path within vehicle_width_m / 2 of the driven
   // centreline; 1.4 m is the simulated vehicle's track (sim/vehicle.h).
   double vehicle_width_m = 1.4;
+  // Coverage (issue 20 part 0): when set and pred_dir/<coverage_subdir> holds float TIFFs
+  // (a label folder's labels_imu_value: NaN = no label), the share of those labeled pixels
+  // that the prediction gave a class. Scores inside the labels say how good the classes are;
+  // coverage says how many pixels have one.
+  std::string coverage_subdir;
 
   // `confusion.num_classes` in 1..65535, `confusion.ignore_value` >= -1, vehicle_width_m in
   // (0, 10] m.
@@ -45,6 +51,12 @@ struct ImageEvaluation {
   evaluation::PairCounts counts;
 };
 
+struct Coverage {
+  int64_t labeled = 0;  // pixels labeled in <coverage_subdir>
+  int64_t valued = 0;   // ... that the prediction gave a class
+  std::optional<double> fraction() const;
+};
+
 struct EvaluationResult {
   std::string gt_dir;  // directories actually read
   std::string pred_dir;
@@ -55,6 +67,11 @@ struct EvaluationResult {
   std::vector<ImageEvaluation> images;  // in pairing order
   std::vector<std::string> unpaired;    // paths present on one side only (allow_unpaired)
   std::optional<evaluation::FootprintCounts> footprint;  // see EvaluateOptions
+  // Per range bin of the seen ground point (issue 20), when gt_dir is a `roughlabel simulate`
+  // folder with truth/range/: the same pixels as `confusion`, split by range.
+  std::optional<evaluation::RangeConfusion> range_confusion;
+  std::vector<evaluation::EvaluationMetrics> range_metrics;  // one per bin, when computed
+  std::optional<Coverage> coverage;                          // see EvaluateOptions
   double vehicle_width_m = 0.0;
 };
 
@@ -66,6 +83,14 @@ bool HasFootprintInputs(const std::string& sim_dir, const std::string& label_dir
 StatusOr<evaluation::FootprintCounts> EvaluateFootprint(const std::string& sim_dir,
                                                         const std::string& label_dir,
                                                         double vehicle_width_m);
+
+// The point-to-plane labels of label folder `label_dir` against simulate folder `sim_dir`'s
+// truth/terrain_p2p_class/, scored inside the labels (issue 20 part 0): pixels the truth marks
+// no-information are ignored, pixels the p2p labels leave without a class are skipped (so
+// coverage, reported beside, is not counted as error), frames without p2p labels are skipped.
+// With per-range metrics and coverage against labels_imu_value/. The demo and `ablate` use it.
+StatusOr<EvaluationResult> EvaluateP2PLabels(const std::string& sim_dir,
+                                             const std::string& label_dir);
 
 // Errors name the file: unreadable images, mismatched sizes, values outside the class range,
 // missing pairs, no pairs at all.
@@ -79,7 +104,9 @@ std::string FormatEvaluation(const EvaluationResult& result);
 // "per_class_acc", "absent_classes", "unpredicted", "unpredicted_per_class", "num_classes",
 // "ignore", "gt_dir", "pred_dir", "images", "per_image", "unpaired", and "footprint" (when
 // computed: vehicle_width_m, images, labeled_unscored, bins [{range, low_m, precision, recall,
-// labeled, labeled_on_path, driven, driven_labeled}], all).
+// labeled, labeled_on_path, driven, driven_labeled}], all), "range_bins" (when computed:
+// [{range, low_m, pixels, global_acc, class_avg_acc, mean_iou, per_class_iou}]) and
+// "coverage" ({labeled, valued, fraction}).
 std::string EvaluationToJson(const EvaluationResult& result);
 
 }  // namespace roughlabel::pipeline

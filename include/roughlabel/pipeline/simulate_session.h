@@ -49,11 +49,12 @@ struct SimulationOptions {
   // DIR holding an earlier session's files is refused unless set; then those files (and only
   // those: SimulationLayout) are replaced. Other files in DIR are always kept.
   bool overwrite = false;
-  // Where the true point-to-plane roughness comes from: "heightmap" (the noise-free surface
-  // sampled on the world's 5 cm lattice, cached; fast) or "depth" (SPEC §7 on each frame's
-  // noise-free depth image, label rows as queries and neighbours, as `label --p2p` would on
-  // perfect depth; slower).
-  std::string truth_p2p_source = "heightmap";
+  // Where the true point-to-plane roughness comes from: "depth" (SPEC §7 on each frame's
+  // noise-free depth image, label rows as queries and neighbours: what `label --p2p` would
+  // compute from perfect depth, so a labeler can match it; ~1 s CPU a full frame) or
+  // "heightmap" (the noise-free surface sampled on the world's 5 cm lattice, cached; fast, but
+  // no depth-based labeler can match its sampling: issue 20 part 0, docs/decisions.md).
+  std::string truth_p2p_source = "depth";
 
   // Every field in range, the simulator's included ("`sim.drive.duration_s` must be ...").
   Status Check() const;
