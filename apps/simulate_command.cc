@@ -149,7 +149,9 @@ void ApplyConvertedFlags(pipeline::SimulationOptions& options) {
                     &w.patch_relief_m, &w.grass_relief_m}) {
     *a *= FLAGS_roughness_scale;
   }
-  options.sim.render.threads = ThreadsFlag(options.sim.render.threads);
+  // Every core by default: the output does not depend on the thread count, and the p2p truth
+  // from depth (~1 s CPU a frame) is most of the run.
+  options.sim.render.threads = ThreadsFlag(ResolveThreads(0));
   // A sensor rate whose period is not a whole number of 1 ms steps (400 Hz) gets a finer step.
   options.sim.drive.step_s = sim::SimulationStepFor(
       options.sim.imu.rate_hz, options.sim.odometry.rate_hz, options.sim.drive.step_s);

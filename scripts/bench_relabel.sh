@@ -5,7 +5,10 @@
 # change in the machine's load hits all of them alike:
 #   - label_full:        today's `label` (decodes and re-encodes every RGB frame, overlays on);
 #   - label_no_overlays: the same with --overlays=false;
-#   - relabel:           `label --frames F --overlays=false` (a relabel writes labels only).
+#   - relabel:           `label --frames F --overlays=false` (a relabel writes labels only);
+#   - relabel_no_occlusion: the same with --occlusion_check=false (the check needs each
+#                        frame's depth, which the frames folder does not hold: it is read from
+#                        the bag, issue 20 part 2).
 # All with --threads 2. Prints the median wall time and frames/s of each (frames seen / wall
 # time of the whole process), the median CPU time (user + sys: what the run costs whatever else
 # the shared machine is doing) and the ratios relabel / label_full, relabel / label_no_overlays.
@@ -45,11 +48,14 @@ frames=$(($(wc -l < "$WORK/extract/frames.csv") - 1))
 echo "bench_relabel: $frames frames; first run (extracts + labels): wall, cpu $(cat "$WORK/extract.txt") s"
 
 : > "$WORK/label_full.txt"; : > "$WORK/label_no_overlays.txt"; : > "$WORK/relabel.txt"
+: > "$WORK/relabel_no_occlusion.txt"
 for i in $(seq "$REPS"); do
-  rm -rf "$WORK/full" "$WORK/plain" "$WORK/relabel"
+  rm -rf "$WORK/full" "$WORK/plain" "$WORK/relabel" "$WORK/relabel_no_occlusion"
   wall label_full "${LABEL[@]}" --out "$WORK/full"
   wall label_no_overlays "${LABEL[@]}" --out "$WORK/plain" --overlays=false
   wall relabel "${LABEL[@]}" --out "$WORK/relabel" --frames "$WORK/frames" --overlays=false
+  wall relabel_no_occlusion "${LABEL[@]}" --out "$WORK/relabel_no_occlusion" \
+    --frames "$WORK/frames" --overlays=false --occlusion_check=false
 done
 
 # The relabel's outputs are the plain run's (images/ is the link).
@@ -57,7 +63,7 @@ for f in frames.csv metric.csv path.csv; do
   cmp -s "$WORK/plain/$f" "$WORK/relabel/$f" || { echo "bench_relabel: $f differs" >&2; exit 1; }
 done
 
-for tag in label_full label_no_overlays relabel; do
+for tag in label_full label_no_overlays relabel relabel_no_occlusion; do
   s=$(cut -d' ' -f1 "$WORK/$tag.txt" | median)
   c=$(cut -d' ' -f2 "$WORK/$tag.txt" | median)
   awk -v tag="$tag" -v s="$s" -v c="$c" -v n="$frames" -v reps="$REPS" 'BEGIN {
@@ -66,7 +72,9 @@ done
 full=$(cut -d' ' -f1 "$WORK/label_full.txt" | median)
 plain=$(cut -d' ' -f1 "$WORK/label_no_overlays.txt" | median)
 relabel=$(cut -d' ' -f1 "$WORK/relabel.txt" | median)
-awk -v f="$full" -v p="$plain" -v r="$relabel" 'BEGIN {
+no_occ=$(cut -d' ' -f1 "$WORK/relabel_no_occlusion.txt" | median)
+awk -v f="$full" -v p="$plain" -v r="$relabel" -v n="$no_occ" 'BEGIN {
   printf "RELABEL_RATIO relabel / label_full        = %.1fx faster\n", f / r
-  printf "RELABEL_RATIO relabel / label_no_overlays = %.1fx faster\n", p / r }'
+  printf "RELABEL_RATIO relabel / label_no_overlays = %.1fx faster\n", p / r
+  printf "RELABEL_RATIO relabel_no_occlusion / relabel = %.1fx faster\n", r / n }'
 echo "bench_relabel: load after $(cut -d' ' -f1-3 /proc/loadavg); raw numbers in $WORK"

@@ -110,6 +110,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   sim.out_dir = session;
   sim.sim.seed = options.seed;
   sim.sim.drive.duration_s = options.duration_s;
+  sim.sim.render.threads = options.threads;  // same output; the p2p truth is ~1 s CPU a frame
   if (options.quick) {
     sim.sim.camera = PinholeCamera{256, 136, 150.0, 150.0, 127.5, 67.5};
     sim.sim.label_rows = 75;
