@@ -1,3 +1,8 @@
-roughlabel_library(NAME geometry SRCS camera_projection.cc DEPS roughlabel::core Eigen3::Eigen)
+roughlabel_library(NAME geometry SRCS camera_projection.cc lens_distortion.cc image_rectifier.cc
+  DEPS roughlabel::core Eigen3::Eigen opencv_core opencv_imgproc)
 roughlabel_test(NAME geometry_camera_projection_test SRCS camera_projection_test.cc
+  DEPS roughlabel::geometry)
+roughlabel_test(NAME geometry_lens_distortion_test SRCS lens_distortion_test.cc
+  DEPS roughlabel::geometry opencv_calib3d)
+roughlabel_test(NAME geometry_image_rectifier_test SRCS image_rectifier_test.cc
   DEPS roughlabel::geometry)
