@@ -3,7 +3,9 @@
 // SimulationOptions' (option_flags.h).
 #include <cmath>
 #include <iostream>
+#include <cstdlib>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "option_flags.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/core/version.h"
+#include "roughlabel/geometry/lens_distortion.h"
 #include "roughlabel/io/session_inputs.h"
 #include "roughlabel/pipeline/simulate_session.h"
 #include "roughlabel/sim/simulator.h"
@@ -115,6 +118,12 @@ DEFINE_double(camera_cy, kDefaults.sim.camera.cy,
               "simulate: principal point y (px); default (height - 1) / 2.");
 DEFINE_double(roughness_scale, 1.0,
               "simulate: multiplies every surface's grain and relief amplitude.");
+DEFINE_string(camera_model, "pinhole",
+              "simulate: the published images' lens: pinhole (rectified), plumb_bob, "
+              "rational_polynomial or equidistant (fisheye); CameraInfo carries it and D.");
+DEFINE_string(camera_distortion, "",
+              "simulate: the lens's coefficients, comma-separated: k1,k2,p1,p2[,k3] (plumb_bob), "
+              "k1,k2,p1,p2,k3,k4,k5,k6 (rational_polynomial), k1,k2,k3,k4 (equidistant).");
 
 namespace roughlabel::apps {
 namespace {
@@ -172,6 +181,32 @@ StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags() {
   SIMULATE_FLAGS(ROUGHLABEL_SET_FIELD)
   options.overwrite = FLAGS_overwrite;
   ApplyConvertedFlags(options);
+  auto model = geometry::ParseDistortionModel(FLAGS_camera_model);
+  if (!model.ok()) return Status::Error("--camera_model: " + model.status().message());
+  options.lens.model = *model;
+  options.lens.coeffs.clear();
+  if (!FLAGS_camera_distortion.empty()) {
+    std::stringstream list(FLAGS_camera_distortion);
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (item.empty() || end != item.c_str() + item.size()) {
+        return Status::Error("--camera_distortion: '" + item +
+                             "' is not a number (comma-separated coefficients, e.g. "
+                             "-0.28,0.07,0.001,-0.001)");
+      }
+      options.lens.coeffs.push_back(v);
+    }
+  }
+  if (options.lens.model == geometry::DistortionModel::kNone && !options.lens.coeffs.empty()) {
+    return Status::Error("--camera_distortion needs a --camera_model (plumb_bob, "
+                         "rational_polynomial or equidistant); pinhole has no coefficients");
+  }
+  if (options.lens.model != geometry::DistortionModel::kNone && options.lens.coeffs.empty()) {
+    return Status::Error("--camera_model " + FLAGS_camera_model +
+                         " needs --camera_distortion (its coefficients)");
+  }
   return options;
 }
 

@@ -233,12 +233,14 @@ Status BagWriter::WriteCompressedDepth(const std::string& topic, double stamp_s,
 
 Status BagWriter::WriteCameraInfo(const std::string& topic, double stamp_s, int width, int height,
                                   const Eigen::Matrix3d& K, const Eigen::Matrix<double, 3, 4>& P,
-                                  const std::string& frame_id, double receive_s) {
+                                  const std::string& frame_id, double receive_s,
+                                  const std::string& distortion_model,
+                                  const std::vector<double>& D) {
   sensor_msgs::CameraInfo msg;
   msg.width = static_cast<uint32_t>(width);
   msg.height = static_cast<uint32_t>(height);
-  msg.distortion_model = "plumb_bob";
-  msg.D.assign(5, 0.0);
+  msg.distortion_model = distortion_model;
+  msg.D = D;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
       msg.K[r * 3 + c] = K(r, c);

@@ -195,6 +195,7 @@ Status FramesStep(const BatchOptions& o, const io::SessionEntry& s, const Sessio
   ExtractFramesOptions e;
   e.bag_path = s.bag_path;
   e.image_topic = rig->topics.image;
+  e.camera_info_topic = rig->topics.camera_info;
   e.frames_dir = d.frames;
   e.overwrite = true;
   e.threads = threads;

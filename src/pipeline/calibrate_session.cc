@@ -1,5 +1,7 @@
 #include "roughlabel/pipeline/calibrate_session.h"
 
+#include "frame_rectification.h"
+
 #include <chrono>
 #include <iomanip>
 #include <opencv2/core.hpp>
@@ -125,6 +127,8 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
   ROUGHLABEL_ASSIGN_OR_RETURN(const io::ResolvedCamera camera,
                               io::ResolveCamera(info, rig, o.bag_path));
   in.camera = camera.camera;
+  ROUGHLABEL_ASSIGN_OR_RETURN(const Rectifier rectifier,
+                              RectifierFor(info, camera, rig.topics.camera_info, o.bag_path));
   auto created = calibration::SessionFrontEnd::Create(std::move(in), FrontEndOptionsFor(o));
   if (!created.ok()) return in_bag(created.status());
   calibration::SessionFrontEnd& front_end = *created;
@@ -133,11 +137,11 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
   cv::setRNGSeed(1);  // OpenCV's RANSAC draws from theRNG(): same inputs, same tracks
   const Status visit = bag.ForEachFrame(
       rig.topics.image, rig.topics.depth,
-      [&](const io::ImageFrame& image, const io::ImageFrame* depth) -> Status {
+      Rectified(rectifier, [&](const io::ImageFrame& image, const io::ImageFrame* depth) -> Status {
         front_end.FeedFrame(image.image, depth != nullptr ? depth->image : cv::Mat(), image.stamp_s,
                             image.index);
         return Status::Ok();
-      });
+      }));
   if (!visit.ok()) return in_bag(visit);
   if (const Status st = front_end.EndFrames(); !st.ok()) return in_bag(st);
   if (!o.debug_yaw_csv_path.empty()) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "frame_rectification.h"
 #include "label_job_pool.h"
 #include "label_outputs.h"
 #include "roughlabel/core/options_check.h"
@@ -25,11 +26,14 @@ enum class Action { kStart, kResume, kReuse, kOverwrite };
 
 std::string ManifestPath(const std::string& dir) { return dir + "/" + io::kFramesManifestJson; }
 
-Json Identity(const ExtractFramesOptions& o, const io::FileFingerprint& bag) {
+Json Identity(const ExtractFramesOptions& o, const io::FileFingerprint& bag,
+              const std::string& rectified_from) {
   Json id;
   id["bag"] = {
       {"path", o.bag_path}, {"size_bytes", bag.size_bytes}, {"fingerprint", bag.sampled_fnv1a64}};
   id["image_topic"] = o.image_topic;
+  // Only for distorted images, so that folders of rectified bags keep their identity.
+  if (!rectified_from.empty()) id["rectified_from"] = rectified_from;
   return id;
 }
 
@@ -51,7 +55,8 @@ bool SameIdentity(const Json& was, const Json& now) {
   const Json& nb = now["bag"];
   return wb.value("size_bytes", Json()) == nb["size_bytes"] &&
          wb.value("fingerprint", Json()) == nb["fingerprint"] &&
-         was.value("image_topic", Json()) == now["image_topic"];
+         was.value("image_topic", Json()) == now["image_topic"] &&
+         was.value("rectified_from", Json()) == now.value("rectified_from", Json());
 }
 
 // The folder's manifest.json when it is a frames manifest; null otherwise.
@@ -183,7 +188,8 @@ Status Prepare(const ExtractFramesOptions& o, Action action, const Json& identit
 }
 
 // Decodes every image of the topic and writes the PNGs that are not there yet.
-Status Extract(const ExtractFramesOptions& o, const io::BagReader& bag, ExtractedFrames* e) {
+Status Extract(const ExtractFramesOptions& o, const io::BagReader& bag, const Rectifier& rectifier,
+               ExtractedFrames* e) {
   std::atomic<int> written{0};
   JobPool pool(ResolveThreads(o.threads));
   auto visit = [&](const io::ImageFrame& frame, const io::ImageFrame*) -> Status {
@@ -198,7 +204,8 @@ Status Extract(const ExtractFramesOptions& o, const io::BagReader& bag, Extracte
       return Status::Ok();
     });
   };
-  const Status read = bag.ForEachFrame(o.image_topic, "", visit, 0.02, &e->image_stamps);
+  const Status read =
+      bag.ForEachFrame(o.image_topic, "", Rectified(rectifier, visit), 0.02, &e->image_stamps);
   const Status wrote = pool.Finish();
   ROUGHLABEL_RETURN_IF_ERROR(read);
   ROUGHLABEL_RETURN_IF_ERROR(wrote);
@@ -220,7 +227,18 @@ StatusOr<ExtractedFrames> ExtractFrames(const ExtractFramesOptions& o) {
   if (o.image_topic.empty()) return Status::Error("`image_topic` is required");
   if (o.frames_dir.empty()) return Status::Error("`frames_dir` is required (a folder)");
   ROUGHLABEL_ASSIGN_OR_RETURN(const io::FileFingerprint bag, io::FingerprintFile(o.bag_path));
-  const Json identity = Identity(o, bag);
+  ROUGHLABEL_ASSIGN_OR_RETURN(const auto reader, io::BagReader::Open(o.bag_path));
+  Rectifier rectifier;
+  if (!o.camera_info_topic.empty()) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, reader->ReadCameraInfo(o.camera_info_topic));
+    if (info && info->distorted()) {
+      ROUGHLABEL_ASSIGN_OR_RETURN(const io::ResolvedCamera camera,
+                                  io::ResolveCamera(info, Rig{}, o.bag_path));
+      ROUGHLABEL_ASSIGN_OR_RETURN(
+          rectifier, RectifierFor(info, camera, o.camera_info_topic, o.bag_path));
+    }
+  }
+  const Json identity = Identity(o, bag, DescribeRectification(rectifier));
   Json manifest;
   ROUGHLABEL_ASSIGN_OR_RETURN(Action action, Plan(o, identity, &manifest));
   if (action == Action::kReuse) {
@@ -230,7 +248,6 @@ StatusOr<ExtractedFrames> ExtractFrames(const ExtractFramesOptions& o) {
     action = Action::kResume;
   }
   // The topic is checked before the folder is touched.
-  ROUGHLABEL_ASSIGN_OR_RETURN(const auto reader, io::BagReader::Open(o.bag_path));
   ROUGHLABEL_RETURN_IF_ERROR(
       reader->RequireTopic(o.image_topic, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
   if (o.progress) {
@@ -241,7 +258,7 @@ StatusOr<ExtractedFrames> ExtractFrames(const ExtractFramesOptions& o) {
   ExtractedFrames e;
   e.frames_dir = o.frames_dir;
   e.extracted = true;
-  ROUGHLABEL_RETURN_IF_ERROR(Extract(o, *reader, &e));
+  ROUGHLABEL_RETURN_IF_ERROR(Extract(o, *reader, rectifier, &e));
   ROUGHLABEL_RETURN_IF_ERROR(io::WriteFramesIndexCsv(o.frames_dir, e.rows));
   ROUGHLABEL_RETURN_IF_ERROR(
       io::WriteFileAtomic(ManifestPath(o.frames_dir), CompleteManifest(identity, e)));

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "roughlabel/geometry/lens_distortion.h"
 #include "roughlabel/io/rig_io.h"
 
 namespace roughlabel::pipeline {
@@ -236,12 +237,17 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
           r.width, r.height, r.fx, r.fy, r.cx, r.cy);
     }
     if (c.distorted()) {
-      info.ok = false;
       std::string d;
       for (double v : c.D) d += (d.empty() ? "" : ", ") + Printf("%g", v);
-      info.detail += "; distortion " + c.distortion_model + " [" + d +
-                     "]: roughlabel assumes rectified images and does not undistort yet; "
-                     "record the rectified topic (image_rect)";
+      info.detail += "; distortion " + c.distortion_model + " [" + d + "]";
+      const auto model = geometry::ParseDistortionModel(c.distortion_model);
+      if (model.ok()) {
+        info.detail += ": rectified at read (docs/labeler.md)";
+      } else {
+        info.ok = false;
+        info.detail += ": " + model.status().message() +
+                       "; record the rectified topic (image_rect) instead";
+      }
     }
   }
   report.checks.push_back(info);

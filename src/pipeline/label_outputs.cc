@@ -197,6 +197,7 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["fill_gaps"] = o.labeler.fill_gaps;
   settings["min_speed_mps"] = o.min_speed_mps;
   settings["camera_model"] = o.no_images ? "none" : s.used_camera_info ? "CameraInfo" : "rig";
+  if (!s.rectified_from.empty()) settings["rectified_from"] = s.rectified_from;
   settings["p2p"] = o.p2p;
   settings["occlusion_check"] = o.occlusion_check;
   if (o.occlusion_check) {

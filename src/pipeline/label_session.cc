@@ -19,6 +19,7 @@
 #include "label_job_pool.h"
 #include "label_out_folder.h"
 #include "label_outputs.h"
+#include "frame_rectification.h"
 #include "label_p2p.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/core/stopwatch.h"
@@ -319,6 +320,7 @@ struct FrameSetup {
   int threads = 1;         // of the job pool
   // With frames_dir: the extraction (its index, image stamps, the bag's checksum).
   std::optional<ExtractedFrames> frames;
+  Rectifier rectifier;  // null: the bag's images are rectified already
 };
 
 StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag, const Session& s,
@@ -327,6 +329,9 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(s.rig.topics.camera_info));
   ROUGHLABEL_ASSIGN_OR_RETURN(f.camera, io::ResolveCamera(info, s.rig, o.bag_path));
   summary->used_camera_info = f.camera.from_camera_info();
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      f.rectifier, RectifierFor(info, f.camera, s.rig.topics.camera_info, o.bag_path));
+  summary->rectified_from = DescribeRectification(f.rectifier);
   f.sync = o.sync;
   f.sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
   if (!std::isfinite(f.sync.time_offset_s)) {
@@ -699,9 +704,10 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     const std::string depth_topic = f.p2p || f.occlusion ? f.s.rig.topics.depth : "";
     read = bag.ForEachFrame(
         f.s.rig.topics.image, depth_topic,
-        [&](const io::ImageFrame& frame, const io::ImageFrame* depth) {
-          return label_frame(frame, frame.image.cols, frame.image.rows, depth);
-        },
+        Rectified(f.rectifier,
+                  [&](const io::ImageFrame& frame, const io::ImageFrame* depth) {
+                    return label_frame(frame, frame.image.cols, frame.image.rows, depth);
+                  }),
         0.02, &summary->image_stamps);
   }
   const double read_loop_s = SecondsSince(read_start);
@@ -909,7 +915,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
       // Writes into frames_dir only (never into out_dir): extracted once, then reused.
       ROUGHLABEL_ASSIGN_OR_RETURN(
           setup.frames, ExtractFrames({o.bag_path, s.rig.topics.image, o.frames_dir, false,
-                                       o.threads, o.progress}));
+                                       o.threads, o.progress, s.rig.topics.camera_info}));
       summary.frames_extracted = setup.frames->frames_written;
       const io::FramesIndexRow& first = setup.frames->rows.front();
       ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(setup, static_cast<int>(first.index),

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
@@ -130,12 +131,52 @@ Status SimulationOptions::Check() const {
                          "in [100, 4e9] s (a ROS time)", start_time_s);
   ROUGHLABEL_CHECK_FIELD(NonNegative(camera_latency_s) && camera_latency_s < 10.0,
                          "camera_latency_s", "in [0, 10) s", camera_latency_s);
+  if (const Status lens_ok = lens.Check(); !lens_ok.ok()) {
+    return Status::Error("`lens`: " + lens_ok.message());
+  }
   return InField("sim", sim.Check());
 }
 
 namespace {
 
 constexpr char kSessionBag[] = "session.bag";
+
+// The raw (distorted) image of `lens` from the pinhole render: raw pixel (u, v) shows the
+// pinhole pixel K Undistort(K^-1 (u, v)) (geometry/lens_distortion.h). Maps for cv::remap;
+// a raw pixel whose ray the model cannot invert (outside a real lens's view) maps outside.
+struct DistortionMaps {
+  cv::Mat x, y;  // CV_32FC1, pinhole pixel of each raw pixel
+  bool empty() const { return x.empty(); }
+};
+
+DistortionMaps MakeDistortionMaps(const PinholeCamera& K, const geometry::LensDistortion& lens) {
+  DistortionMaps maps;
+  if (lens.IsIdentity()) return maps;
+  maps.x.create(K.height, K.width, CV_32FC1);
+  maps.y.create(K.height, K.width, CV_32FC1);
+  for (int v = 0; v < K.height; ++v) {
+    for (int u = 0; u < K.width; ++u) {
+      bool converged = false;
+      const Eigen::Vector2d x =
+          geometry::Undistort(lens, {(u - K.cx) / K.fx, (v - K.cy) / K.fy}, &converged);
+      maps.x.at<float>(v, u) = converged ? static_cast<float>(K.fx * x.x() + K.cx) : -1e6f;
+      maps.y.at<float>(v, u) = converged ? static_cast<float>(K.fy * x.y() + K.cy) : -1e6f;
+    }
+  }
+  return maps;
+}
+
+// The published images through the lens: colour bilinear, depth nearest (NaN outside).
+void ApplyLens(const DistortionMaps& maps, sim::SimulatedFrame* frame) {
+  if (maps.empty()) return;
+  cv::Mat rgb, depth;
+  cv::remap(frame->rgb, rgb, maps.x, maps.y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar::all(0));
+  cv::remap(frame->depth, depth, maps.x, maps.y, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+            cv::Scalar::all(std::numeric_limits<double>::quiet_NaN()));
+  frame->rgb = rgb;
+  frame->depth = depth;
+}
 
 // Simulates into `dir` (the staging folder); fills `summary` but its paths.
 Status WriteSession(const SimulationOptions& o, const std::string& dir,
@@ -181,6 +222,7 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
   K_matrix << K.fx, 0.0, K.cx, 0.0, K.fy, K.cy, 0.0, 0.0, 1.0;
   const Eigen::Matrix<double, 3, 4> P = K.Projection();
 
+  const DistortionMaps lens_maps = MakeDistortionMaps(K, o.lens);
   sim::RenderOptions render_options = o.sim.render;
   sim::Renderer renderer(scenario.world, K, render_options);
   sim::TerrainRoughness roughness(scenario.world, o.sim.truth_radius_m);
@@ -229,6 +271,7 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
     }
     const sim::FootprintImages footprint =
         sim::FootprintTruth(made.true_depth, K, made.world_from_cam, o.sim.label_rows, &centreline);
+    ApplyLens(lens_maps, &made);  // after the truth: it is in the pinhole camera
     summary.render_s += Seconds(t_render);
     auto t_write = std::chrono::steady_clock::now();
     if (o.image_encoding == "jpeg" || o.image_encoding == "png") {
@@ -240,8 +283,10 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
                                                  o.image_encoding, "camera", receive));
     }
     ROUGHLABEL_RETURN_IF_ERROR(WriteDepth(bag.get(), topics.depth, stamp, made.depth, o, receive));
-    ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(topics.camera_info, stamp, K.width, K.height,
-                                                    K_matrix, P, "camera", receive));
+    ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(
+        topics.camera_info, stamp, K.width, K.height, K_matrix, P, "camera", receive,
+        o.lens.IsIdentity() ? "plumb_bob" : geometry::DistortionModelName(o.lens.model),
+        o.lens.IsIdentity() ? std::vector<double>(5, 0.0) : o.lens.coeffs));
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteImageAtomic(class_dir + "/" + io::FrameFileName(index, ".png"), made.truth_class));
     ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(

@@ -63,7 +63,8 @@ ENUM_FLAGS = {
               "overlay_format", "p2p_mode", "p2p_neighbors", "path_clip", "sync",
               "time_offset_override_s", "yaw_rate_source"],
     "roughness": ["mode"],
-    "simulate": ["depth_encoding", "image_encoding", "truth_p2p_source"],
+    "simulate": ["camera_distortion", "camera_model", "depth_encoding", "image_encoding",
+                 "truth_p2p_source"],
     "dataset": ["split_by"],
     "ablate": ["reference", "sweep_x", "variant_rig", "variant_trajectory"],
 }

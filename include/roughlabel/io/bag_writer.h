@@ -7,6 +7,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
@@ -48,9 +49,13 @@ class BagWriter {
   Status WriteCompressedDepth(const std::string& topic, double stamp_s, const cv::Mat& depth_m,
                               const std::string& encoding, double depth_max_m,
                               const std::string& frame_id = "camera", double receive_s = -1.0);
+  // `distortion_model` and `D` as a driver publishes them (default: a rectified plumb_bob
+  // camera, D = 5 zeros).
   Status WriteCameraInfo(const std::string& topic, double stamp_s, int width, int height,
                          const Eigen::Matrix3d& K, const Eigen::Matrix<double, 3, 4>& P,
-                         const std::string& frame_id = "camera", double receive_s = -1.0);
+                         const std::string& frame_id = "camera", double receive_s = -1.0,
+                         const std::string& distortion_model = "plumb_bob",
+                         const std::vector<double>& D = std::vector<double>(5, 0.0));
 
   // Finishes the bag and renames it into place.
   Status Close();

@@ -29,6 +29,9 @@ struct ExtractFramesOptions {
   bool overwrite = false;
   int threads = 1;        // PNG encoders (0 = every core)
   bool progress = false;  // one line on stderr when an extraction starts
+  // When the bag's CameraInfo on this topic is distorted, the frames are stored rectified
+  // (issue 18, as `label` reads them); empty = stored as published.
+  std::string camera_info_topic;
 };
 
 // What a complete frames folder holds (its index and manifest).

@@ -183,6 +183,9 @@ struct LabelSummary {
   double seconds = 0.0;             // wall time of LabelSession
   LabelStageTimes stages;           // where `seconds` went (never in an output file)
   bool used_camera_info = false;    // P from CameraInfo (else from the rig's camera:)
+  // The lens the frames were rectified from at read ("plumb_bob [k1, ...]"; "" = none: the
+  // images are rectified already). Issue 18.
+  std::string rectified_from;
   double imu_sample_rate_hz = 0.0;  // 1 / median IMU stamp interval
   // With speed_normalization: the exponent used (given or fitted) and the fit, if fitted.
   double speed_exponent = 0.0;

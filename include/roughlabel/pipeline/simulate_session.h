@@ -25,6 +25,7 @@
 
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/geometry/lens_distortion.h"
 #include "roughlabel/io/output_dir.h"
 #include "roughlabel/sim/simulator.h"
 
@@ -45,6 +46,11 @@ struct SimulationOptions {
   // Depth as sensor_msgs/Image 32FC1 (m) or 16UC1 (mm, as a RealSense), or as
   // compressed_depth_image_transport's compressedDepth (16UC1 in a PNG).
   std::string depth_encoding = "32FC1";
+  // The lens of the published images (issue 18): with a model and non-zero coefficients the
+  // colour and depth images are those of that lens (raw, as a driver publishes image_raw),
+  // CameraInfo carries the model and D, and K = P = the pinhole camera `sim.camera`. Every
+  // truth image stays in the pinhole (rectified) camera: what `label` works in.
+  geometry::LensDistortion lens;
   double camera_latency_s = 0.04;       // bag receive time = capture + latency
   // DIR holding an earlier session's files is refused unless set; then those files (and only
   // those: SimulationLayout) are replaced. Other files in DIR are always kept.

@@ -1,0 +1,60 @@
+#include "frame_rectification.h"
+
+#include <cstdio>
+#include <utility>
+
+namespace roughlabel::pipeline {
+
+StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& info,
+                                 const io::ResolvedCamera& camera,
+                                 const std::string& camera_info_topic,
+                                 const std::string& bag_path) {
+  if (!info || !info->distorted()) return Rectifier();
+  const std::string where = "CameraInfo on " + camera_info_topic + " in " + bag_path;
+  auto model = geometry::ParseDistortionModel(info->distortion_model);
+  if (!model.ok()) {
+    return Status::Error(where + ": " + model.status().message() +
+                         "; rectify the images before labeling (image_proc)");
+  }
+  geometry::LensDistortion lens;
+  lens.model = *model;
+  lens.coeffs = info->D;
+  // Drivers pad D with zeros (plumb_bob published with 8 or 14 entries): drop trailing zeros
+  // beyond what the model takes.
+  const size_t keep = lens.model == geometry::DistortionModel::kRadTan              ? 5
+                      : lens.model == geometry::DistortionModel::kRationalPolynomial ? 8
+                                                                                     : 4;
+  while (lens.coeffs.size() > keep && lens.coeffs.back() == 0.0) lens.coeffs.pop_back();
+  if (lens.model == geometry::DistortionModel::kRationalPolynomial) lens.coeffs.resize(8, 0.0);
+  auto rectifier =
+      geometry::ImageRectifier::Create(info->K, lens, info->width, info->height, camera.camera);
+  if (!rectifier.ok()) return rectifier.status().WithContext(where);
+  return std::make_shared<const geometry::ImageRectifier>(std::move(*rectifier));
+}
+
+io::BagReader::FrameVisitor Rectified(const Rectifier& rectifier,
+                                      io::BagReader::FrameVisitor visit) {
+  if (!rectifier) return visit;
+  return [rectifier, visit = std::move(visit)](const io::ImageFrame& image,
+                                               const io::ImageFrame* depth) -> Status {
+    io::ImageFrame rect = image;
+    rect.image = rectifier->RectifyImage(image.image);
+    if (depth == nullptr) return visit(rect, nullptr);
+    io::ImageFrame rect_depth = *depth;
+    rect_depth.image = rectifier->RectifyDepth(depth->image);
+    return visit(rect, &rect_depth);
+  };
+}
+
+std::string DescribeRectification(const Rectifier& rectifier) {
+  if (!rectifier) return "";
+  std::string out = geometry::DistortionModelName(rectifier->lens().model) + " [";
+  char buffer[32];
+  for (size_t i = 0; i < rectifier->lens().coeffs.size(); ++i) {
+    std::snprintf(buffer, sizeof(buffer), "%s%.17g", i ? ", " : "", rectifier->lens().coeffs[i]);
+    out += buffer;
+  }
+  return out + "]";
+}
+
+}  // namespace roughlabel::pipeline
