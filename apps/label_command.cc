@@ -85,7 +85,20 @@ std::string ShortNumber(double v) {
   X(double, p2p_radius_m, p2p_radius_m, "Point-to-plane kernel radius (m).")                     \
   X(string, p2p_mode, p2p_mode, "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).")             \
   X(bool, p2p_include_query, p2p_include_query,                                                  \
-    "Include the query point in its neighbourhood (eq. 3.6).")
+    "Include the query point in its neighbourhood (eq. 3.6).")                                   \
+  X(int32, p2p_fusion_frames_after, p2p_fusion_frames_after,                                     \
+    "Depth fusion: fuse the depth of this many later frames into each frame's (issue 20).")      \
+  X(int32, p2p_fusion_frames_before, p2p_fusion_frames_before,                                   \
+    "Depth fusion: and of this many earlier frames.")                                            \
+  X(double, p2p_fusion_max_range_m, p2p_fusion_max_range_m,                                      \
+    "Depth fusion: a neighbour frame's depth farther than this from its camera is not used (m).") \
+  X(double, p2p_disparity_noise_px, p2p_disparity_noise_px,                                      \
+    "Depth fusion: stereo disparity noise (px); depth sigma = z^2 this / (fx baseline).")        \
+  X(double, p2p_stereo_baseline_m, p2p_stereo_baseline_m,                                        \
+    "Depth fusion: stereo baseline (m) of the depth camera.")                                    \
+  X(double, p2p_fusion_gate_sigmas, p2p_fusion_gate_sigmas,                                      \
+    "Depth fusion: a sample further than this many sigmas (+ 5 cm) from the pixel's depth is "   \
+    "another surface and not fused.")
 
 LABEL_FLAGS(ROUGHLABEL_DEFINE_FLAG)
 // Names of enum fields.
@@ -122,6 +135,10 @@ DECLARE_double(vehicle_width_m);
 DEFINE_string(p2p_neighbors,
               roughlabel::pipeline::P2PNeighborsName(kDefaults.p2p_neighbors).c_str(),
               "labeled (thesis) | all_valid depth pixels.");
+DEFINE_string(p2p_fusion, roughlabel::pipeline::P2PFusionName(kDefaults.p2p_fusion).c_str(),
+              "auto (window with --calibration or --trajectory, else none) | none (each frame's "
+              "own depth, the labels before issue 20) | window (fuse the depth of the frames "
+              "around each frame into it, by the path's poses; issue 20).");
 // Not a LabelOptions field: the session always times its stages (LabelSummary::stages).
 DEFINE_bool(timing, false,
             "Print the wall seconds of each stage (bag read and decode, IMU metric and path, "
@@ -148,6 +165,7 @@ const FieldFlags& LabelFieldFlags() {
                                     {"labeler.footprint", "footprint"},
                                     {"vehicle_width_m", "vehicle_width_m"},
                                     {"p2p_neighbors", "p2p_neighbors"},
+                                    {"p2p_fusion", "p2p_fusion"},
                                     {"threads", "threads"}};
   return fields;
 }
@@ -202,6 +220,7 @@ Status ApplyNamedFlags(pipeline::LabelOptions& o) {
   ROUGHLABEL_ASSIGN_OR_RETURN(o.sync.mode, trajectory::ParseSyncMode(FLAGS_sync));
   ROUGHLABEL_ASSIGN_OR_RETURN(o.projection.clip, labeling::ParsePathClip(FLAGS_path_clip));
   ROUGHLABEL_ASSIGN_OR_RETURN(o.p2p_neighbors, pipeline::ParseP2PNeighbors(FLAGS_p2p_neighbors));
+  ROUGHLABEL_ASSIGN_OR_RETURN(o.p2p_fusion, pipeline::ParseP2PFusion(FLAGS_p2p_fusion));
   ROUGHLABEL_ASSIGN_OR_RETURN(o.labeler.footprint, labeling::ParseFootprint(FLAGS_footprint));
   if (FlagGiven("vehicle_width_m")) o.vehicle_width_m = FLAGS_vehicle_width_m;
   ROUGHLABEL_RETURN_IF_ERROR(ParseBand(FLAGS_imu_band_hz, &o.metric));

@@ -87,6 +87,19 @@ Json Settings(const LabelOptions& o) {
   s["p2p_mode"] = o.p2p_mode;
   s["p2p_include_query"] = o.p2p_include_query;
   s["p2p_neighbors"] = P2PNeighborsName(o.p2p_neighbors);
+  // Only when p2p fuses depth (issue 20): a per-frame run's identity stays as it was. "p2p"
+  // changes too, so that a folder made before fusion existed (no p2p_fusion key, which is
+  // then not compared) is not resumed by a fused run.
+  if (P2PFusionActive(o)) {
+    s["p2p"] = "fused";
+    s["p2p_fusion"] = {{"mode", P2PFusionName(o.p2p_fusion)},
+                       {"frames_before", o.p2p_fusion_frames_before},
+                       {"frames_after", o.p2p_fusion_frames_after},
+                       {"max_range_m", o.p2p_fusion_max_range_m},
+                       {"disparity_noise_px", o.p2p_disparity_noise_px},
+                       {"stereo_baseline_m", o.p2p_stereo_baseline_m},
+                       {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+  }
   return s;
 }
 

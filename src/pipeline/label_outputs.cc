@@ -198,6 +198,14 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["min_speed_mps"] = o.min_speed_mps;
   settings["camera_model"] = o.no_images ? "none" : s.used_camera_info ? "CameraInfo" : "rig";
   settings["p2p"] = o.p2p;
+  if (P2PFusionActive(o)) {  // only then: a per-frame run's manifest stays as it was
+    settings["p2p_fusion"] = {{"frames_before", o.p2p_fusion_frames_before},
+                              {"frames_after", o.p2p_fusion_frames_after},
+                              {"max_range_m", o.p2p_fusion_max_range_m},
+                              {"disparity_noise_px", o.p2p_disparity_noise_px},
+                       {"stereo_baseline_m", o.p2p_stereo_baseline_m},
+                              {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+  }
   settings["occlusion_check"] = o.occlusion_check;
   if (o.occlusion_check) {
     settings["occlusion_min_tolerance_m"] = o.occlusion.min_tolerance_m;

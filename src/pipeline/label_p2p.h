@@ -2,12 +2,18 @@
 // Internal to the label pipeline.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
 
 #include "roughlabel/core/camera.h"
+#include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
 #include "roughlabel/pipeline/label_session.h"
+#include "roughlabel/pointcloud/depth_fusion.h"
 #include "roughlabel/pointcloud/roughness.h"
+#include "roughlabel/trajectory/dead_reckoning.h"
 
 namespace roughlabel::pipeline {
 
@@ -15,6 +21,12 @@ namespace roughlabel::pipeline {
 struct P2PSettings {
   pointcloud::RoughnessOptions roughness;
   P2PNeighbors neighbors = P2PNeighbors::kLabeled;
+  // Set when depth fusion runs (P2PFusionActive): the window and the noise model.
+  struct Fusion {
+    int frames_before = 0, frames_after = 10;
+    pointcloud::DepthFusionOptions depth;
+  };
+  std::optional<Fusion> fusion;
 };
 
 // From LabelOptions' p2p_* fields (num_threads = options.threads); errors name --p2p.
@@ -26,10 +38,24 @@ struct P2PLabels {
   int valued_pixels = 0;
 };
 
+// Depth fusion's noise model from the camera's fx (sigma_at_1m = disparity noise / (fx B)).
+Status SetP2PCamera(const LabelOptions& options, const PinholeCamera& camera,
+                    P2PSettings* settings);
+
 // Query pixels: `labeled` (CV_8UC1, nonzero = IMU-labeled). Neighbours: the labeled pixels
 // or, with P2PNeighbors::kAllValid, every valid depth pixel.
+// With `views` (depth fusion): the roughness runs on FuseDepth(depth_m, views) over the
+// neighbour region instead of depth_m; `fused` (if not null) gets the fusion's counts.
 StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,
                                      const cv::Mat& labeled, int no_information,
-                                     const P2PSettings& settings);
+                                     const P2PSettings& settings,
+                                     const std::vector<pointcloud::DepthView>* views = nullptr,
+                                     pointcloud::FusedDepth* fused = nullptr);
+
+// The world_from_robot pose of a frame on the planar path (SPEC §4: x, y, heading; the robot
+// origin path_height above the ground, z up), at the corrected camera stamp `t_s`: linear
+// between path[start - 1] and path[start] (StartIndex's bracketing samples; heading along the
+// shorter arc), path[start] when t_s is outside them (or with index sync, `interpolate` false).
+Eigen::Isometry3d WorldFromRobotAt(const Path& path, int start, double t_s, bool interpolate);
 
 }  // namespace roughlabel::pipeline

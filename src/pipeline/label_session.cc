@@ -31,6 +31,7 @@
 #include "roughlabel/labeling/frame_labeler.h"
 #include "roughlabel/labeling/render.h"
 #include "roughlabel/pipeline/extract_frames.h"
+#include "roughlabel/pointcloud/depth_fusion.h"
 #include "roughlabel/pointcloud/roughness.h"
 
 namespace roughlabel::pipeline {
@@ -347,6 +348,7 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.p2p_no_information = f.categorical ? imu::NumClasses(o.classes) : 4;
   f.threads = ResolveThreads(o.threads);
   f.p2p = p2p;
+  if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(SetP2PCamera(o, f.camera.camera, &*f.p2p));
   // The pool already runs frames in parallel.
   if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
   if (o.occlusion_check) {
@@ -504,6 +506,8 @@ struct FrameJob {
   std::string image_path;   // then the frame's PNG there, read only for an overlay
   bool have_depth = false;  // a depth frame was paired with the image
   cv::Mat depth_image;
+  // Depth fusion: the window's other frames' depth, moved into this frame's camera.
+  std::vector<pointcloud::DepthView> views;
   std::shared_ptr<const labeling::LabelResult> labels;
   std::vector<cv::Point2d> path_px;
   io::FrameRow* row = nullptr;  // in a std::deque: stable while more rows are added
@@ -551,7 +555,8 @@ Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files
     return Status::Ok();
   }
   const cv::Mat mask = job.labels->metric == job.labels->metric;  // not NaN -> 255
-  auto p2p = ComputeP2PLabels(job.depth_image, f.camera.camera, mask, f.p2p_no_information, *f.p2p);
+  auto p2p = ComputeP2PLabels(job.depth_image, f.camera.camera, mask, f.p2p_no_information, *f.p2p,
+                              f.p2p->fusion ? &job.views : nullptr);
   if (!p2p.ok()) {
     return p2p.status().WithContext("frame " + std::to_string(job.index) + " (point-to-plane)");
   }
@@ -643,6 +648,67 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
   }
   const auto read_start = Clock::now();
   times.frame_wait_s += std::chrono::duration<double>(read_start - loop_start).count();
+  auto submit = [&](FrameJob job) {
+    return pool.Submit([&f, &already_done, &job_times, job = std::move(job)]() {
+      return WriteFrameFiles(f, job, &already_done, &job_times);
+    });
+  };
+  // Depth fusion (issue 20): every frame read enters the window with its depth and camera
+  // pose; a labeled frame's job waits until `frames_after` more frames are read (or the bag
+  // ends), then takes the window's other frames' depth, moved into its camera.
+  const std::optional<P2PSettings::Fusion>& fusion = f.p2p ? f.p2p->fusion : std::nullopt;
+  struct WindowFrame {
+    cv::Mat depth;  // empty: not usable (no depth, or no pose)
+    Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  };
+  std::deque<WindowFrame> window;  // window[i] is frame number window_first + i (0-based)
+  int window_first = 0;
+  struct PendingJob {
+    int number;  // 0-based frame number (summary->frames - 1 when it was read)
+    FrameJob job;
+  };
+  std::deque<PendingJob> pending;
+  const Eigen::Isometry3d robot_from_cam = f.s.rig.cam_from_robot.inverse();
+  auto enter_window = [&](const io::ImageFrame& frame, const io::ImageFrame* depth, int start) {
+    WindowFrame w;
+    if (depth != nullptr && start >= 0 && depth->image.type() == CV_32FC1 &&
+        depth->image.size() == cv::Size(f.camera.camera.width, f.camera.camera.height)) {
+      w.depth = depth->image;
+      w.world_from_cam =
+          WorldFromRobotAt(f.s.path, start, frame.stamp_s + f.sync.time_offset_s,
+                           f.sync.mode == trajectory::SyncMode::kStamp) *
+          robot_from_cam;
+    }
+    window.push_back(std::move(w));
+  };
+  // Submits the pending jobs whose window is complete (all of them with `all`), then drops the
+  // window frames no pending or later job needs.
+  auto submit_ready = [&](bool all) -> Status {
+    const int last = window_first + static_cast<int>(window.size()) - 1;
+    while (!pending.empty() && (all || pending.front().number + fusion->frames_after <= last)) {
+      PendingJob p = std::move(pending.front());
+      pending.pop_front();
+      const WindowFrame& self = window[p.number - window_first];
+      const Eigen::Isometry3d cam_from_world = self.world_from_cam.inverse();
+      if (!self.depth.empty()) {
+        const int lo = std::max(window_first, p.number - fusion->frames_before);
+        const int hi = std::min(last, p.number + fusion->frames_after);
+        for (int j = lo; j <= hi; ++j) {
+          const WindowFrame& w = window[j - window_first];
+          if (j == p.number || w.depth.empty()) continue;
+          p.job.views.push_back({w.depth, cam_from_world * w.world_from_cam});
+        }
+      }
+      ROUGHLABEL_RETURN_IF_ERROR(submit(std::move(p.job)));
+    }
+    const int keep_from =
+        (pending.empty() ? last + 1 : pending.front().number) - fusion->frames_before;
+    while (!window.empty() && window_first < keep_from) {
+      window.pop_front();
+      ++window_first;
+    }
+    return Status::Ok();
+  };
   // `width` x `height`: the colour frame's size (its pixels may be absent: frames folder).
   auto decide_frame = [&](const io::ImageFrame& frame, int width, int height,
                           const io::ImageFrame* depth) -> Status {
@@ -656,11 +722,13 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     ++summary->frames;
     rows.emplace_back();
     labeling::FrameLabel label = DecideFrame(f, frame, &rows.back());
+    if (fusion) enter_window(frame, depth, static_cast<int>(rows.back().start_index));
     if (label.labeled() && f.occlusion) CheckOcclusion(f, depth, &label, &rows.back(), summary);
     if (!label.labeled()) {
       ++summary->reasons[label.reason];
       progress.Update(summary->frames, frame.stamp_s);
       times.frame_label_s += laps.Lap();
+      if (fusion) return submit_ready(false);
       return Status::Ok();
     }
     ++summary->frames_labeled;
@@ -670,9 +738,14 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     }
     progress.Update(summary->frames, frame.stamp_s);
     times.frame_label_s += laps.Lap();
-    Status submitted = pool.Submit([&f, &already_done, &job_times, job = std::move(job)]() {
-      return WriteFrameFiles(f, job, &already_done, &job_times);
-    });
+    if (fusion) {
+      // Waits for the frames after it; submitted by SubmitReady.
+      pending.push_back({summary->frames - 1, std::move(job)});
+      Status submitted = submit_ready(false);
+      times.frame_wait_s += laps.Lap();
+      return submitted;
+    }
+    Status submitted = submit(std::move(job));
     times.frame_wait_s += laps.Lap();
     return submitted;
   };
@@ -704,6 +777,7 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
         },
         0.02, &summary->image_stamps);
   }
+  if (read.ok() && fusion) read = submit_ready(true);  // the last frames' windows end here
   const double read_loop_s = SecondsSince(read_start);
   const auto finish_start = Clock::now();
   const Status written = pool.Finish();
@@ -853,6 +927,15 @@ Status LabelOptions::Check() const {
   // Checked without --p2p too: a nonsense value is a typo either way.
   ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m) && p2p_radius_m <= 10.0, "p2p_radius_m",
                          "in (0, 10] m", p2p_radius_m);
+  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frames_after, 0, 100), "p2p_fusion_frames_after",
+                         "in 0..100 frames", p2p_fusion_frames_after);
+  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frames_before, 0, 100), "p2p_fusion_frames_before",
+                         "in 0..100 frames", p2p_fusion_frames_before);
+  ROUGHLABEL_RETURN_IF_ERROR(
+      AllInRange({{"p2p_fusion_max_range_m", p2p_fusion_max_range_m, 0.0, 1000.0, "m", true},
+                  {"p2p_fusion_gate_sigmas", p2p_fusion_gate_sigmas, 0.0, 100.0, "", true},
+                  {"p2p_disparity_noise_px", p2p_disparity_noise_px, 0.0, 100.0, "px", true},
+                  {"p2p_stereo_baseline_m", p2p_stereo_baseline_m, 0.0, 100.0, "m", true}}));
   return Status::Ok();
 }
 
@@ -873,6 +956,33 @@ StatusOr<YawRateSource> ParseYawRateSource(const std::string& name) {
   if (name == "gyro") return YawRateSource::kGyro;
   if (name == "odom") return YawRateSource::kOdom;
   return Status::Error("unknown --yaw_rate_source '" + name + "': use gyro or odom");
+}
+
+StatusOr<P2PFusion> ParseP2PFusion(const std::string& name) {
+  if (name == "auto") return P2PFusion::kAuto;
+  if (name == "none") return P2PFusion::kNone;
+  if (name == "window") return P2PFusion::kWindow;
+  return Status::Error("unknown --p2p_fusion '" + name +
+                       "': use auto (window with --calibration or --trajectory, else none), "
+                       "none (per-frame depth) or window");
+}
+
+std::string P2PFusionName(P2PFusion fusion) {
+  switch (fusion) {
+    case P2PFusion::kNone:
+      return "none";
+    case P2PFusion::kWindow:
+      return "window";
+    default:
+      return "auto";
+  }
+}
+
+bool P2PFusionActive(const LabelOptions& o) {
+  if (!o.p2p) return false;
+  if (o.p2p_fusion == P2PFusion::kWindow) return true;
+  return o.p2p_fusion == P2PFusion::kAuto &&
+         (!o.calibration_path.empty() || !o.trajectory_path.empty());
 }
 
 StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name) {

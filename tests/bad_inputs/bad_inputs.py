@@ -60,7 +60,7 @@ VALID_INT_VALUES = {
 ENUM_FLAGS = {
     "calibrate": ["calib_loss"],
     "label": ["footprint", "imu_band_hz", "imu_classes", "imu_filter", "imu_speed_exponent",
-              "overlay_format", "p2p_mode", "p2p_neighbors", "path_clip", "sync",
+              "overlay_format", "p2p_fusion", "p2p_mode", "p2p_neighbors", "path_clip", "sync",
               "time_offset_override_s", "yaw_rate_source"],
     "roughness": ["mode"],
     "simulate": ["depth_encoding", "image_encoding", "truth_p2p_source"],

@@ -33,6 +33,10 @@ namespace roughlabel::pipeline {
 
 enum class YawRateSource { kGyro, kOdom };
 enum class P2PNeighbors { kLabeled, kAllValid };
+// Point-to-plane on one frame's depth (kNone, today's per-frame labels), or on the depth of a
+// window of frames fused into it (kWindow, issue 20; pointcloud/depth_fusion.h). kAuto: kWindow
+// when a calibration or a trajectory is given (the poses are then worth fusing by), else kNone.
+enum class P2PFusion { kAuto, kNone, kWindow };
 
 struct LabelOptions {
   // Inputs.
@@ -117,6 +121,18 @@ struct LabelOptions {
   std::string p2p_mode = "abs";  // abs | max | mean
   bool p2p_include_query = false;
   P2PNeighbors p2p_neighbors = P2PNeighbors::kLabeled;
+  // Depth fusion for p2p (issue 20 part 1, docs/labeler.md): frame k's p2p runs on the
+  // inverse-variance weighted mean of its depth and that of the frames k - before .. k + after,
+  // moved into frame k's camera by the path poses at their corrected stamps and cam_from_robot.
+  P2PFusion p2p_fusion = P2PFusion::kAuto;
+  int p2p_fusion_frames_after = 10;
+  int p2p_fusion_frames_before = 0;
+  double p2p_fusion_max_range_m = 20.0;    // neighbour depth farther than this is not used (m)
+  // The stereo noise model: sigma(z) = z^2 disparity_noise / (fx baseline), fx the camera's
+  // (the simulator's 0.15 px and 0.21 m, a MultiSense S21).
+  double p2p_disparity_noise_px = 0.15;
+  double p2p_stereo_baseline_m = 0.21;
+  double p2p_fusion_gate_sigmas = 3.0;     // samples off the reference by more are dropped
   int threads = 1;
 
   // For the manifest: the command line and every flag (name -> value).
@@ -198,7 +214,12 @@ struct LabelSummary {
 
 // Parsers for the command-line spellings.
 StatusOr<YawRateSource> ParseYawRateSource(const std::string& name);  // gyro | odom
-StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name);    // labeled | all_valid
+StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name);
+StatusOr<P2PFusion> ParseP2PFusion(const std::string& name);  // auto | none | window
+std::string P2PFusionName(P2PFusion fusion);
+// Whether this run's p2p fuses depth: p2p set and p2p_fusion kWindow, or kAuto with a
+// calibration or a trajectory.
+bool P2PFusionActive(const LabelOptions& options);    // labeled | all_valid
 std::string YawRateSourceName(YawRateSource source);
 std::string P2PNeighborsName(P2PNeighbors neighbors);
 
