@@ -90,6 +90,13 @@ std::string ShortNumber(double v) {
     "Depth fusion: fuse the depth of this many later frames into each frame's (issue 20).")      \
   X(int32, p2p_fusion_frames_before, p2p_fusion_frames_before,                                   \
     "Depth fusion: and of this many earlier frames.")                                            \
+  X(int32, p2p_fusion_frame_step, p2p_fusion_frame_step,                                         \
+    "Depth fusion: use every n-th frame of the window (k + n, k + 2n, ...).")                    \
+  X(bool, p2p_fusion_align, p2p_fusion_align,                                                   \
+    "Depth fusion: correct each neighbour frame's pitch, roll and height against the frame's "   \
+    "own depth before fusing.")                                                                  \
+  X(int32, p2p_fusion_neighbor_stride, p2p_fusion_neighbor_stride,                               \
+    "Depth fusion: the neighbours are the fused depth on every n-th row and column (1 = all).")  \
   X(double, p2p_fusion_max_range_m, p2p_fusion_max_range_m,                                      \
     "Depth fusion: a neighbour frame's depth farther than this from its camera is not used (m).") \
   X(double, p2p_disparity_noise_px, p2p_disparity_noise_px,                                      \

@@ -70,7 +70,7 @@ TEST_F(P2PFusion, FusedDepthAgreesBetterWithTheNoiseFreeTruthThanPerFrame) {
   const auto fm = Json(Out("fused") + "/manifest.json");
   const auto pm = Json(Out("per_frame") + "/manifest.json");
   EXPECT_EQ(fm["run_identity"]["settings"]["p2p"], "fused");
-  EXPECT_EQ(fm["run_identity"]["settings"]["p2p_fusion"]["frames_after"], 10);
+  EXPECT_EQ(fm["run_identity"]["settings"]["p2p_fusion"]["frames_after"], 12);
   EXPECT_TRUE(fm["settings"].contains("p2p_fusion"));
   EXPECT_EQ(pm["run_identity"]["settings"]["p2p"], true);
   EXPECT_FALSE(pm["run_identity"]["settings"].contains("p2p_fusion"));

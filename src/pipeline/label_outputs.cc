@@ -201,6 +201,9 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   if (P2PFusionActive(o)) {  // only then: a per-frame run's manifest stays as it was
     settings["p2p_fusion"] = {{"frames_before", o.p2p_fusion_frames_before},
                               {"frames_after", o.p2p_fusion_frames_after},
+                       {"frame_step", o.p2p_fusion_frame_step},
+                       {"align", o.p2p_fusion_align},
+                       {"neighbor_stride", o.p2p_fusion_neighbor_stride},
                               {"max_range_m", o.p2p_fusion_max_range_m},
                               {"disparity_noise_px", o.p2p_disparity_noise_px},
                        {"stereo_baseline_m", o.p2p_stereo_baseline_m},

@@ -18,6 +18,8 @@ StatusOr<P2PSettings> ParseP2PSettings(const LabelOptions& options) {
     P2PSettings::Fusion f;
     f.frames_before = options.p2p_fusion_frames_before;
     f.frames_after = options.p2p_fusion_frames_after;
+    f.neighbor_stride = options.p2p_fusion_neighbor_stride;
+    f.frame_step = options.p2p_fusion_frame_step;
     // sigma_at_1m_m needs the camera's fx: set by SetP2PCamera.
     f.depth.max_range_m = options.p2p_fusion_max_range_m;
     f.depth.gate_sigmas = options.p2p_fusion_gate_sigmas;
@@ -53,6 +55,18 @@ StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera
     if (!f.ok()) return f.status().WithContext("depth fusion");
     depth = f->depth_m;
     if (fused != nullptr) *fused = *f;
+    // The fused surface as neighbours on a lattice of every stride-th row and column: the
+    // queries stay every labeled pixel, each exact against that cloud.
+    const int stride = settings.fusion->neighbor_stride;
+    if (stride > 1) {
+      cv::Mat lattice(neighbours.size(), CV_8UC1, cv::Scalar(0));
+      for (int row = 0; row < lattice.rows; row += stride) {
+        const uint8_t* n = neighbours.ptr<uint8_t>(row);
+        uint8_t* l = lattice.ptr<uint8_t>(row);
+        for (int col = 0; col < lattice.cols; col += stride) l[col] = n[col];
+      }
+      neighbours = lattice;
+    }
   }
   ROUGHLABEL_ASSIGN_OR_RETURN(
       out.distance_m, pointcloud::ComputeOrganizedRoughness(depth, camera, labeled, neighbours,

@@ -349,6 +349,11 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.threads = ResolveThreads(o.threads);
   f.p2p = p2p;
   if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(SetP2PCamera(o, f.camera.camera, &*f.p2p));
+  if (f.p2p && f.p2p->fusion) {
+    // The ground's up direction (robot +z) in the camera frame, for the views' alignment.
+    f.p2p->fusion->depth.ground_normal = s.rig.cam_from_robot.linear() * Eigen::Vector3d::UnitZ();
+    f.p2p->fusion->depth.align = o.p2p_fusion_align;
+  }
   // The pool already runs frames in parallel.
   if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
   if (o.occlusion_check) {
@@ -695,7 +700,9 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
         const int hi = std::min(last, p.number + fusion->frames_after);
         for (int j = lo; j <= hi; ++j) {
           const WindowFrame& w = window[j - window_first];
-          if (j == p.number || w.depth.empty()) continue;
+          if (j == p.number || w.depth.empty() || (j - p.number) % fusion->frame_step != 0) {
+            continue;
+          }
           p.job.views.push_back({w.depth, cam_from_world * w.world_from_cam});
         }
       }
@@ -931,6 +938,10 @@ Status LabelOptions::Check() const {
                          "in 0..100 frames", p2p_fusion_frames_after);
   ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frames_before, 0, 100), "p2p_fusion_frames_before",
                          "in 0..100 frames", p2p_fusion_frames_before);
+  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frame_step, 1, 100), "p2p_fusion_frame_step",
+                         "in 1..100 frames", p2p_fusion_frame_step);
+  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_neighbor_stride, 1, 16),
+                         "p2p_fusion_neighbor_stride", "in 1..16", p2p_fusion_neighbor_stride);
   ROUGHLABEL_RETURN_IF_ERROR(
       AllInRange({{"p2p_fusion_max_range_m", p2p_fusion_max_range_m, 0.0, 1000.0, "m", true},
                   {"p2p_fusion_gate_sigmas", p2p_fusion_gate_sigmas, 0.0, 100.0, "", true},

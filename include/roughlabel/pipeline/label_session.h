@@ -125,8 +125,17 @@ struct LabelOptions {
   // inverse-variance weighted mean of its depth and that of the frames k - before .. k + after,
   // moved into frame k's camera by the path poses at their corrected stamps and cam_from_robot.
   P2PFusion p2p_fusion = P2PFusion::kAuto;
-  int p2p_fusion_frames_after = 10;
+  int p2p_fusion_frames_after = 12;
   int p2p_fusion_frames_before = 0;
+  // Of the window, every n-th frame from k (k + n, k + 2n, ...; also before): fewer views,
+  // the same reach along the path.
+  int p2p_fusion_frame_step = 2;
+  // The neighbour cloud is the fused depth on every n-th row and column (1 = every pixel);
+  // the queries are every labeled pixel either way.
+  int p2p_fusion_neighbor_stride = 2;
+  // Correct each neighbour frame's pose against the frame's own depth (pitch, roll, height
+  // about the ground normal) before fusing.
+  bool p2p_fusion_align = true;
   double p2p_fusion_max_range_m = 20.0;    // neighbour depth farther than this is not used (m)
   // The stereo noise model: sigma(z) = z^2 disparity_noise / (fx baseline), fx the camera's
   // (the simulator's 0.15 px and 0.21 m, a MultiSense S21).

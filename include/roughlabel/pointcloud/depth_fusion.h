@@ -14,6 +14,11 @@
 //  - a sample of depth z (in the target camera) from a view where it was seen at range z_s is
 //    kept when |z - z_ref| <= gate_sigmas * sqrt(sigma(z_ref)^2 + sigma(z_s)^2) + min_gate_m
 //    (it is the same surface, not something behind or in front of it);
+//  - with `align` and a ground normal n, each view's pose is first corrected against the
+//    target's own depth: point-to-plane residuals n . (p - q) of the view's points p and the
+//    target's points q on the same pixels, fitted by weighted least squares with the two
+//    rotations perpendicular to n and the shift along n (the pitch, roll and height a planar
+//    path pose does not have); then the view is projected with the corrected pose;
 //  - fused z(p) = sum w z / sum w over the kept samples, w = 1 / sigma(z_s)^2: a surface seen up
 //    close by a later frame dominates what the target saw of it from far away.
 // NaN where there is no kept sample (and outside the region).
@@ -35,6 +40,13 @@ struct DepthFusionOptions {
   double max_range_m = 20.0;  // neighbour pixels farther from their camera are not used
   double gate_sigmas = 3.0;
   double min_gate_m = 0.05;
+  // Align each view to the target's own depth before fusing (see FuseDepth), from at least
+  // min_align_samples pairs on every align_step-th row and column; ground_normal is the
+  // ground's up direction in the camera frame (zero: no alignment).
+  bool align = true;
+  int min_align_samples = 200;
+  int align_step = 4;
+  Eigen::Vector3d ground_normal = Eigen::Vector3d::Zero();
 
   // sigma_at_1m_m in (0, 1] m, max_range_m in (0, 1000] m, gate_sigmas in (0, 100],
   // min_gate_m in [0, 10] m.
@@ -54,6 +66,7 @@ struct FusedDepth {
   cv::Mat depth_m;         // CV_32FC1, NaN where there is no value
   int64_t samples = 0;     // kept samples from the neighbour views (not the target's own)
   int pixels_filled = 0;   // region pixels with a value where the target itself had no depth
+  int views_aligned = 0;   // views whose alignment was fitted and applied
 };
 
 // `target_depth` CV_32FC1 of the camera's size, `region` CV_8UC1 of the same size. Errors:
