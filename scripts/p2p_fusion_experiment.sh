@@ -32,12 +32,16 @@ for seed in $SEEDS; do
       --truth_p2p_source depth --threads 2 > /dev/null
   fi
   cal="$WORK/cal$seed/calibration.yaml"
+  variants="per_frame_cal fused_cal fused_nominal fused_truth"
   if [ ! -f "$cal" ]; then
     mkdir -p "$(dirname "$cal")"
-    "$BIN" calibrate --bag "$sim/session.bag" --rig "$sim/rig_nominal.yaml" --out "$cal" \
-      --threads 2 > /dev/null
+    if ! "$BIN" calibrate --bag "$sim/session.bag" --rig "$sim/rig_nominal.yaml" --out "$cal" \
+      --threads 2 > /dev/null 2> "$WORK/cal$seed/calibrate.err"; then
+      echo "| $seed | calibration refused: $(tail -1 "$WORK/cal$seed/calibrate.err" | cut -c1-80) | | | | | |" >> "$rows"
+      variants="fused_nominal fused_truth"
+    fi
   fi
-  for variant in per_frame_cal fused_cal fused_nominal fused_truth; do
+  for variant in $variants; do
     case $variant in
       per_frame_cal) args=(--rig "$sim/rig_nominal.yaml" --calibration "$cal"
                        --trajectory "$(dirname "$cal")/trajectory.csv" --p2p_fusion=none) ;;

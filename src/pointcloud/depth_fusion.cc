@@ -2,8 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <string>
 
