@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -157,6 +158,40 @@ TEST(DepthFusion, ANoisyPlaneSeenByFiveFramesIsSmootherThanSeenOnce) {
   // Mean |normal noise| is 0.8 sigma: 0.057 m once; fused, mostly the 2 m view's (~0.01 m).
   EXPECT_GT(once, 0.04);
   EXPECT_LT(fused_mean, 0.3 * once);
+}
+
+TEST(DepthFusion, AlignmentUndoesAPitchErrorOfTheNeighboursPose) {
+  // Flat ground 1.5 m below the camera (y down): z = 1.5 f / (v - cy). The neighbour is the
+  // same camera, but its pose says it is pitched by 0.005 rad (one row at f = 200 px): fused as
+  // given, each pixel averages its depth with the next row's (0.33 m deeper at 10 m); aligned
+  // to the ground normal (0, -1, 0), the pitch is fitted and undone.
+  const PinholeCamera cam = SmallCamera(96, 64, 200.0);
+  cv::Mat ground = Empty(cam);
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u)
+      if (v - cam.cy > 4.0) ground.at<float>(v, u) = static_cast<float>(1.5 * 200.0 / (v - cam.cy));
+  Eigen::Isometry3d pitched = Eigen::Isometry3d::Identity();
+  pitched.linear() = Eigen::AngleAxisd(0.005, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  DepthFusionOptions o;
+  o.sigma_at_1m_m = 0.002;
+  o.ground_normal = Eigen::Vector3d(0, -1, 0);
+  o.min_align_samples = 50;  // the 4 px lattice of this small image has ~170
+  auto worst_error = [&](bool align) {
+    o.align = align;
+    auto fused = FuseDepth(ground, cam, All(cam), {{ground, pitched}}, o);
+    EXPECT_TRUE(fused.ok());
+    EXPECT_EQ(fused->views_aligned, align ? 1 : 0);
+    double worst = 0.0;
+    for (int v = 48; v < cam.height; ++v)  // z < 20 m (max_range_m)
+      for (int u = 0; u < cam.width; ++u) {
+        const float f = fused->depth_m.at<float>(v, u), g = ground.at<float>(v, u);
+        if (std::isfinite(f)) worst = std::max(worst, std::abs(static_cast<double>(f - g)));
+      }
+    return worst;
+  };
+  const double unaligned = worst_error(false), aligned = worst_error(true);
+  EXPECT_GT(unaligned, 0.05);
+  EXPECT_LT(aligned, 0.1 * unaligned) << "unaligned " << unaligned << " m, aligned " << aligned;
 }
 
 TEST(DepthFusion, BadInputsAreRefused) {
