@@ -199,6 +199,17 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["camera_model"] = o.no_images ? "none" : s.used_camera_info ? "CameraInfo" : "rig";
   if (!s.rectified_from.empty()) settings["rectified_from"] = s.rectified_from;
   settings["p2p"] = o.p2p;
+  if (P2PFusionActive(o)) {  // only then: a per-frame run's manifest stays as it was
+    settings["p2p_fusion"] = {{"frames_before", o.p2p_fusion_frames_before},
+                              {"frames_after", o.p2p_fusion_frames_after},
+                       {"frame_step", o.p2p_fusion_frame_step},
+                       {"align", o.p2p_fusion_align},
+                       {"neighbor_stride", o.p2p_fusion_neighbor_stride},
+                              {"max_range_m", o.p2p_fusion_max_range_m},
+                              {"disparity_noise_px", o.p2p_disparity_noise_px},
+                       {"stereo_baseline_m", o.p2p_stereo_baseline_m},
+                              {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+  }
   settings["occlusion_check"] = o.occlusion_check;
   if (o.occlusion_check) {
     settings["occlusion_min_tolerance_m"] = o.occlusion.min_tolerance_m;
