@@ -24,87 +24,87 @@ std::string ShortNumber(double v) {
 }  // namespace
 
 // (gflags type, flag, LabelOptions field, help)
-#define LABEL_FLAGS(X)                                                                           \
-  X(string, calibration, calibration_path,                                                       \
-    "Calibration YAML (rig keys): its cam_from_robot, imu_from_robot and time_offset_s replace " \
-    "the rig's.")                                                                                \
-  X(string, trajectory, trajectory_path,                                                         \
-    "Trajectory CSV t,x,y,theta replacing dead reckoning (SPEC §4).")                            \
-  X(bool, no_images, no_images,                                                                  \
-    "IMU only: write metric.csv, path.csv and plots, read no camera (SPEC §3-4).")               \
-  X(string, frames, frames_dir,                                                                  \
-    "Extracted frames folder shared by every relabel of the bag: made on first use; images/ "    \
-    "then links to it and IMU labels decode no image.")                                          \
-  X(int32, imu_window, metric.window_samples,                                                    \
-    "Filter window in samples; 0 = the filter's default (100 sma_raw, 50 otherwise).")           \
-  X(double, imu_gaussian_sigma, metric.gaussian_sigma_samples,                                   \
-    "gaussian_smooth sigma in samples; 0 = window / 5.")                                         \
-  X(bool, imu_speed_normalize, speed_normalization.enabled,                                      \
-    "Metric times (v_ref / max(v, v_min))^k (issue 17; --imu_speed_exponent).")                  \
-  X(double, imu_speed_min_mps, speed_normalization.min_speed_mps,                                \
-    "--imu_speed_normalize: v_min (m/s); slower samples use it and are not fitted.")             \
-  X(double, imu_speed_reference_mps, speed_normalization.reference_speed_mps,                    \
-    "--imu_speed_normalize: v_ref (m/s), the speed whose metric the classes apply to.")          \
-  X(double, sync_camera_rate_hz, sync.camera_rate_hz, "Nominal camera rate for --sync=index.")   \
-  X(double, sync_imu_rate_hz, sync.imu_rate_hz, "Nominal IMU rate for --sync=index.")            \
-  X(double, max_sync_gap_s, sync.max_gap_s,                                                      \
-    "A frame farther than this from every IMU sample gets no label (no_imu).")                   \
-  X(double, max_lookahead_s, projection.max_lookahead_s,                                         \
-    "Project path samples up to this far ahead (0 = all).")                                      \
-  X(int32, start_width_px, labeler.start_width_px, "Width of the first labeled row (SPEC §6).")  \
-  X(int32, shrink_px_per_point, labeler.shrink_px_per_point,                                     \
-    "Half-width decrease per path point (SPEC §6).")                                             \
-  X(int32, max_label_rows, labeler.max_label_rows,                                               \
-    "Keep labels only in the bottom N rows (0 = all).")                                          \
-  X(bool, fill_gaps, labeler.fill_gaps,                                                          \
-    "Interpolate unlabeled rows between labeled ones (SPEC §6).")                                \
-  X(double, min_speed_mps, min_speed_mps, "Mean speed below which a frame is 'robot_stopped'.")  \
-  X(double, max_stamp_gap_s, streams.max_gap_s,                                                  \
-    "Refuse an IMU or odometry stamp gap longer than this (s); split the bag there instead.")    \
-  X(double, max_non_finite_fraction, streams.max_non_finite_fraction,                            \
-    "Refuse a stream with more than this fraction of NaN/inf samples (fewer are dropped).")      \
-  X(double, max_imu_tilt_deg, imu_mounting.max_angle_deg,                                        \
-    "Refuse when the IMU's mean specific force is further than this from robot +z (deg).")       \
-  X(double, min_labeled_fraction, min_labeled_fraction,                                          \
-    "Fail when fewer than this fraction of the frames get a label.")                             \
-  X(bool, overlays, write_overlays, "Write overlays/NNNNNN.<overlay_format>.")                   \
-  X(string, overlay_format, overlay_format, "Overlay encoding: jpg | png.")                      \
-  X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                  \
-  X(int32, max_frames, max_frames, "Label at most this many frames (0 = all).")                  \
-  X(bool, progress, progress, "Progress on stderr (frames, frames/s, ETA).")                     \
-  X(bool, occlusion_check, occlusion_check,                                                      \
-    "Where the bag has depth, clear labeled pixels whose depth is shorter than the painting "    \
-    "path point's camera z by more than the tolerance (issue 20); false = the thesis's labels.") \
-  X(double, occlusion_tolerance_m, occlusion.min_tolerance_m,                                    \
-    "Occlusion check: smallest depth deficit (m) that counts as occluded.")                      \
-  X(double, occlusion_tolerance_per_m2, occlusion.tolerance_per_m2,                              \
-    "Occlusion check: tolerance grows as this * z^2 (1/m; stereo noise, 3 sigma of the sim's).") \
-  X(double, occlusion_tolerance_fraction, occlusion.tolerance_fraction,                          \
-    "Occlusion check: tolerance at least this fraction of z (the flat-ground model's error).")   \
-  X(bool, p2p, p2p, "Also write point-to-plane labels on the IMU mask (SPEC §7).")               \
-  X(double, p2p_radius_m, p2p_radius_m, "Point-to-plane kernel radius (m).")                     \
-  X(string, p2p_mode, p2p_mode, "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).")             \
-  X(bool, p2p_include_query, p2p_include_query,                                                  \
-    "Include the query point in its neighbourhood (eq. 3.6).")                                   \
-  X(int32, p2p_fusion_frames_after, p2p_fusion_frames_after,                                     \
-    "Depth fusion: fuse the depth of this many later frames into each frame's (issue 20).")      \
-  X(int32, p2p_fusion_frames_before, p2p_fusion_frames_before,                                   \
-    "Depth fusion: and of this many earlier frames.")                                            \
-  X(int32, p2p_fusion_frame_step, p2p_fusion_frame_step,                                         \
-    "Depth fusion: use every n-th frame of the window (k + n, k + 2n, ...).")                    \
-  X(bool, p2p_fusion_align, p2p_fusion_align,                                                   \
-    "Depth fusion: correct each neighbour frame's pitch, roll and height against the frame's "   \
-    "own depth before fusing.")                                                                  \
-  X(int32, p2p_fusion_neighbor_stride, p2p_fusion_neighbor_stride,                               \
-    "Depth fusion: the neighbours are the fused depth on every n-th row and column (1 = all).")  \
-  X(double, p2p_fusion_max_range_m, p2p_fusion_max_range_m,                                      \
+#define LABEL_FLAGS(X)                                                                            \
+  X(string, calibration, calibration_path,                                                        \
+    "Calibration YAML (rig keys): its cam_from_robot, imu_from_robot and time_offset_s replace "  \
+    "the rig's.")                                                                                 \
+  X(string, trajectory, trajectory_path,                                                          \
+    "Trajectory CSV t,x,y,theta replacing dead reckoning (SPEC §4).")                             \
+  X(bool, no_images, no_images,                                                                   \
+    "IMU only: write metric.csv, path.csv and plots, read no camera (SPEC §3-4).")                \
+  X(string, frames, frames_dir,                                                                   \
+    "Extracted frames folder shared by every relabel of the bag: made on first use; images/ "     \
+    "then links to it and IMU labels decode no image.")                                           \
+  X(int32, imu_window, metric.window_samples,                                                     \
+    "Filter window in samples; 0 = the filter's default (100 sma_raw, 50 otherwise).")            \
+  X(double, imu_gaussian_sigma, metric.gaussian_sigma_samples,                                    \
+    "gaussian_smooth sigma in samples; 0 = window / 5.")                                          \
+  X(bool, imu_speed_normalize, speed_normalization.enabled,                                       \
+    "Metric times (v_ref / max(v, v_min))^k (issue 17; --imu_speed_exponent).")                   \
+  X(double, imu_speed_min_mps, speed_normalization.min_speed_mps,                                 \
+    "--imu_speed_normalize: v_min (m/s); slower samples use it and are not fitted.")              \
+  X(double, imu_speed_reference_mps, speed_normalization.reference_speed_mps,                     \
+    "--imu_speed_normalize: v_ref (m/s), the speed whose metric the classes apply to.")           \
+  X(double, sync_camera_rate_hz, sync.camera_rate_hz, "Nominal camera rate for --sync=index.")    \
+  X(double, sync_imu_rate_hz, sync.imu_rate_hz, "Nominal IMU rate for --sync=index.")             \
+  X(double, max_sync_gap_s, sync.max_gap_s,                                                       \
+    "A frame farther than this from every IMU sample gets no label (no_imu).")                    \
+  X(double, max_lookahead_s, projection.max_lookahead_s,                                          \
+    "Project path samples up to this far ahead (0 = all).")                                       \
+  X(int32, start_width_px, labeler.start_width_px, "Width of the first labeled row (SPEC §6).")   \
+  X(int32, shrink_px_per_point, labeler.shrink_px_per_point,                                      \
+    "Half-width decrease per path point (SPEC §6).")                                              \
+  X(int32, max_label_rows, labeler.max_label_rows,                                                \
+    "Keep labels only in the bottom N rows (0 = all).")                                           \
+  X(bool, fill_gaps, labeler.fill_gaps,                                                           \
+    "Interpolate unlabeled rows between labeled ones (SPEC §6).")                                 \
+  X(double, min_speed_mps, min_speed_mps, "Mean speed below which a frame is 'robot_stopped'.")   \
+  X(double, max_stamp_gap_s, streams.max_gap_s,                                                   \
+    "Refuse an IMU or odometry stamp gap longer than this (s); split the bag there instead.")     \
+  X(double, max_non_finite_fraction, streams.max_non_finite_fraction,                             \
+    "Refuse a stream with more than this fraction of NaN/inf samples (fewer are dropped).")       \
+  X(double, max_imu_tilt_deg, imu_mounting.max_angle_deg,                                         \
+    "Refuse when the IMU's mean specific force is further than this from robot +z (deg).")        \
+  X(double, min_labeled_fraction, min_labeled_fraction,                                           \
+    "Fail when fewer than this fraction of the frames get a label.")                              \
+  X(bool, overlays, write_overlays, "Write overlays/NNNNNN.<overlay_format>.")                    \
+  X(string, overlay_format, overlay_format, "Overlay encoding: jpg | png.")                       \
+  X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                   \
+  X(int32, max_frames, max_frames, "Label at most this many frames (0 = all).")                   \
+  X(bool, progress, progress, "Progress on stderr (frames, frames/s, ETA).")                      \
+  X(bool, occlusion_check, occlusion_check,                                                       \
+    "Where the bag has depth, clear labeled pixels whose depth is shorter than the painting "     \
+    "path point's camera z by more than the tolerance (issue 20); false = the thesis's labels.")  \
+  X(double, occlusion_tolerance_m, occlusion.min_tolerance_m,                                     \
+    "Occlusion check: smallest depth deficit (m) that counts as occluded.")                       \
+  X(double, occlusion_tolerance_per_m2, occlusion.tolerance_per_m2,                               \
+    "Occlusion check: tolerance grows as this * z^2 (1/m; stereo noise, 3 sigma of the sim's).")  \
+  X(double, occlusion_tolerance_fraction, occlusion.tolerance_fraction,                           \
+    "Occlusion check: tolerance at least this fraction of z (the flat-ground model's error).")    \
+  X(bool, p2p, p2p, "Also write point-to-plane labels on the IMU mask (SPEC §7).")                \
+  X(double, p2p_radius_m, p2p_radius_m, "Point-to-plane kernel radius (m).")                      \
+  X(string, p2p_mode, p2p_mode, "abs (eq. 3.9) | max (eq. 3.10) | mean (eq. 3.11).")              \
+  X(bool, p2p_include_query, p2p_include_query,                                                   \
+    "Include the query point in its neighbourhood (eq. 3.6).")                                    \
+  X(int32, p2p_fusion_frames_after, p2p_fusion_frames_after,                                      \
+    "Depth fusion: fuse the depth of this many later frames into each frame's (issue 20).")       \
+  X(int32, p2p_fusion_frames_before, p2p_fusion_frames_before,                                    \
+    "Depth fusion: and of this many earlier frames.")                                             \
+  X(int32, p2p_fusion_frame_step, p2p_fusion_frame_step,                                          \
+    "Depth fusion: use every n-th frame of the window (k + n, k + 2n, ...).")                     \
+  X(bool, p2p_fusion_align, p2p_fusion_align,                                                     \
+    "Depth fusion: correct each neighbour frame's pitch, roll and height against the frame's "    \
+    "own depth before fusing.")                                                                   \
+  X(int32, p2p_fusion_neighbor_stride, p2p_fusion_neighbor_stride,                                \
+    "Depth fusion: the neighbours are the fused depth on every n-th row and column (1 = all).")   \
+  X(double, p2p_fusion_max_range_m, p2p_fusion_max_range_m,                                       \
     "Depth fusion: a neighbour frame's depth farther than this from its camera is not used (m).") \
-  X(double, p2p_disparity_noise_px, p2p_disparity_noise_px,                                      \
-    "Depth fusion: stereo disparity noise (px); depth sigma = z^2 this / (fx baseline).")        \
-  X(double, p2p_stereo_baseline_m, p2p_stereo_baseline_m,                                        \
-    "Depth fusion: stereo baseline (m) of the depth camera.")                                    \
-  X(double, p2p_fusion_gate_sigmas, p2p_fusion_gate_sigmas,                                      \
-    "Depth fusion: a sample further than this many sigmas (+ 5 cm) from the pixel's depth is "   \
+  X(double, p2p_disparity_noise_px, p2p_disparity_noise_px,                                       \
+    "Depth fusion: stereo disparity noise (px); depth sigma = z^2 this / (fx baseline).")         \
+  X(double, p2p_stereo_baseline_m, p2p_stereo_baseline_m,                                         \
+    "Depth fusion: stereo baseline (m) of the depth camera.")                                     \
+  X(double, p2p_fusion_gate_sigmas, p2p_fusion_gate_sigmas,                                       \
+    "Depth fusion: a sample further than this many sigmas (+ 5 cm) from the pixel's depth is "    \
     "another surface and not fused.")
 
 LABEL_FLAGS(ROUGHLABEL_DEFINE_FLAG)

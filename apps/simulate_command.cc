@@ -2,8 +2,8 @@
 // Thin: flags -> pipeline::SimulationOptions -> pipeline::SimulateSession. Every default is
 // SimulationOptions' (option_flags.h).
 #include <cmath>
-#include <iostream>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -99,7 +99,7 @@ const roughlabel::pipeline::SimulationOptions kDefaults;
   X(double, truth_p2p_radius_m, sim.truth_radius_m,                                               \
     "simulate: radius of the true point-to-plane roughness.")                                     \
   X(string, truth_p2p_source, truth_p2p_source,                                                   \
-    "simulate: true p2p roughness from each frame's noise-free 'depth' (SPEC §7 as label --p2p "  \
+    "simulate: true p2p roughness from each frame's noise-free 'depth' (SPEC §7 as label --p2p " \
     "would on perfect depth; ~1 s CPU a frame) or the noise-free 5 cm 'heightmap' (fast).")       \
   X(double, start_time_s, start_time_s, "simulate: IMU-clock time of the session start (s).")
 
@@ -200,8 +200,9 @@ StatusOr<pipeline::SimulationOptions> SimulationOptionsFromFlags() {
     }
   }
   if (options.lens.model == geometry::DistortionModel::kNone && !options.lens.coeffs.empty()) {
-    return Status::Error("--camera_distortion needs a --camera_model (plumb_bob, "
-                         "rational_polynomial or equidistant); pinhole has no coefficients");
+    return Status::Error(
+        "--camera_distortion needs a --camera_model (plumb_bob, "
+        "rational_polynomial or equidistant); pinhole has no coefficients");
   }
   if (options.lens.model != geometry::DistortionModel::kNone && options.lens.coeffs.empty()) {
     return Status::Error("--camera_model " + FLAGS_camera_model +

@@ -28,15 +28,16 @@ class LensDistortion : public ::testing::Test {
     for (const auto& [name, lens] : std::vector<std::pair<std::string, std::string>>{
              {"pinhole", ""},
              {"plumb_bob", " --camera_model plumb_bob --camera_distortion=-0.3,0.08,0.001,-0.001"},
-             {"equidistant", " --camera_model equidistant --camera_distortion=0.05,-0.01,0.002,0"}}) {
+             {"equidistant",
+              " --camera_model equidistant --camera_distortion=0.05,-0.01,0.002,0"}}) {
       const auto sim = RunRoughlabel("simulate --out " + *dir_ + "/" + name + kSmall + lens);
       ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
       const auto label = RunRoughlabel(
           "label --bag " + *dir_ + "/" + name + "/session.bag --rig " + *dir_ + "/" + name +
           "/truth/rig.yaml --trajectory " + *dir_ + "/" + name +
           "/truth/trajectory.csv --p2p --start_width_px 181 --max_label_rows 75 --plots=false "
-          "--progress=false --threads 2 --out " + *dir_ + "/labels_" + name + " --frames " +
-          *dir_ + "/frames_" + name);
+          "--progress=false --threads 2 --out " +
+          *dir_ + "/labels_" + name + " --frames " + *dir_ + "/frames_" + name);
       ASSERT_EQ(label.exit_code, 0) << label.stderr_text;
     }
   }
@@ -63,10 +64,10 @@ TEST_F(LensDistortion, LabelsRelabelsAndInspectThroughALens) {
     EXPECT_EQ(imu["global_acc"].get<double>(), 1.0) << name;
     EXPECT_GT(imu["pixels"].get<int64_t>(), 100000) << name;
     // p2p from depth resampled at the nearest raw pixel: within 2 points of the pinhole's.
-    const nlohmann::json p2p = Evaluate("--gt " + d + "/" + name + " --pred " + d + "/labels_" +
-                                        name +
-                                        " --pred_subdir labels_p2p --allow_unpaired "
-                                        "--skip_unpredicted");
+    const nlohmann::json p2p =
+        Evaluate("--gt " + d + "/" + name + " --pred " + d + "/labels_" + name +
+                 " --pred_subdir labels_p2p --allow_unpaired "
+                 "--skip_unpredicted");
     EXPECT_NEAR(p2p["global_acc"].get<double>(), pinhole_p2p["global_acc"].get<double>(), 0.02)
         << name;
     EXPECT_GT(p2p["coverage"]["fraction"].get<double>(), 0.97) << name;
@@ -81,16 +82,16 @@ TEST_F(LensDistortion, LabelsRelabelsAndInspectThroughALens) {
         cv::norm((*rectified)(inner), (*pinhole)(inner), cv::NORM_L1) / (inner.area() * 3.0);
     EXPECT_LT(mean_diff, 8.0) << name;
     // The manifests say what was rectified, and the frames folder holds rectified frames.
-    const auto manifest = nlohmann::json::parse(
-        io::ReadFile(d + "/labels_" + name + "/manifest.json").value());
+    const auto manifest =
+        nlohmann::json::parse(io::ReadFile(d + "/labels_" + name + "/manifest.json").value());
     EXPECT_EQ(manifest["settings"]["rectified_from"].get<std::string>().rfind(name, 0), 0u)
         << manifest["settings"].dump();
-    const auto frames = nlohmann::json::parse(
-        io::ReadFile(d + "/frames_" + name + "/manifest.json").value());
+    const auto frames =
+        nlohmann::json::parse(io::ReadFile(d + "/frames_" + name + "/manifest.json").value());
     EXPECT_TRUE(frames["identity"].contains("rectified_from")) << frames.dump();
   }
-  const auto pinhole_manifest = nlohmann::json::parse(
-      io::ReadFile(d + "/labels_pinhole/manifest.json").value());
+  const auto pinhole_manifest =
+      nlohmann::json::parse(io::ReadFile(d + "/labels_pinhole/manifest.json").value());
   EXPECT_FALSE(pinhole_manifest["settings"].contains("rectified_from"));
 
   // A relabel from the rectified frames folder gives the same labels. (One test: each test
@@ -99,8 +100,8 @@ TEST_F(LensDistortion, LabelsRelabelsAndInspectThroughALens) {
       "label --bag " + d + "/plumb_bob/session.bag --rig " + d +
       "/plumb_bob/truth/rig.yaml --trajectory " + d +
       "/plumb_bob/truth/trajectory.csv --start_width_px 181 --max_label_rows 75 --plots=false "
-      "--progress=false --overlays=false --occlusion_check=false --out " + d +
-      "/relabel --frames " + d + "/frames_plumb_bob");
+      "--progress=false --overlays=false --occlusion_check=false --out " +
+      d + "/relabel --frames " + d + "/frames_plumb_bob");
   ASSERT_EQ(relabel.exit_code, 0) << relabel.stderr_text;
   const nlohmann::json relabeled =
       Evaluate("--gt " + d + "/labels_plumb_bob --pred " + d + "/relabel");

@@ -33,7 +33,8 @@ class P2PFusion : public ::testing::Test {
   // The simulator's stereo noise at fx 150 (sigma = z^2 0.15 / (150 * 0.21)) is the label
   // default's model with this camera's fx: nothing to pass.
   static testing_util::CommandResult Label(const std::string& out, const std::string& extra) {
-    return RunRoughlabel("label --bag " + Sim() + "/session.bag --start_width_px 181 "
+    return RunRoughlabel("label --bag " + Sim() +
+                         "/session.bag --start_width_px 181 "
                          "--max_label_rows 75 --progress=false --overlays=false --plots=false "
                          "--threads 2 --p2p --out " +
                          Out(out) + " " + extra);
@@ -46,9 +47,9 @@ class P2PFusion : public ::testing::Test {
   }
   static nlohmann::json Evaluate(const std::string& label) {
     const std::string json = Out(label) + ".json";
-    const auto r = RunRoughlabel("evaluate --allow_unpaired --skip_unpredicted --gt " + Sim() +
-                                 " --pred " + Out(label) + " --pred_subdir labels_p2p --json " +
-                                 json);
+    const auto r =
+        RunRoughlabel("evaluate --allow_unpaired --skip_unpredicted --gt " + Sim() + " --pred " +
+                      Out(label) + " --pred_subdir labels_p2p --json " + json);
     EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
     return Json(json);
   }

@@ -66,9 +66,8 @@ TEST(RangeConfusionTest, RefusesBadImages) {
   EXPECT_NE(wrong_size.message().find("3x3"), std::string::npos);
   // A ground-truth value outside the classes is refused as by AccumulateConfusion.
   const cv::Mat bad = (cv::Mat_<uint8_t>(1, 1) << 9);
-  EXPECT_FALSE(AccumulateConfusionByRange(bad, bad, cv::Mat(1, 1, CV_32FC1, cv::Scalar(1)), {},
-                                          &bins)
-                   .ok());
+  EXPECT_FALSE(
+      AccumulateConfusionByRange(bad, bad, cv::Mat(1, 1, CV_32FC1, cv::Scalar(1)), {}, &bins).ok());
 }
 
 }  // namespace

@@ -13,8 +13,7 @@ StatusOr<ImageRectifier> ImageRectifier::Create(const Eigen::Matrix3d& raw_K,
   if (!(raw_K(0, 0) > 0.0) || !(raw_K(1, 1) > 0.0) || raw_width <= 0 || raw_height <= 0) {
     return Status::Error("the distorted camera needs K with fx, fy > 0 and a size (got fx " +
                          std::to_string(raw_K(0, 0)) + ", fy " + std::to_string(raw_K(1, 1)) +
-                         ", " + std::to_string(raw_width) + "x" + std::to_string(raw_height) +
-                         ")");
+                         ", " + std::to_string(raw_width) + "x" + std::to_string(raw_height) + ")");
   }
   if (!rectified.valid()) return Status::Error("the rectified camera is not valid");
   ImageRectifier r;

@@ -10,7 +10,9 @@ double Coeff(const LensDistortion& lens, size_t i) {
   return i < lens.coeffs.size() ? lens.coeffs[i] : 0.0;
 }
 
-size_t MaxCoeffs(DistortionModel model) {
+}  // namespace
+
+size_t MaxDistortionCoeffs(DistortionModel model) {
   switch (model) {
     case DistortionModel::kNone:
       return 0;
@@ -24,8 +26,6 @@ size_t MaxCoeffs(DistortionModel model) {
   return 0;
 }
 
-}  // namespace
-
 bool LensDistortion::IsIdentity() const {
   if (model == DistortionModel::kNone) return true;
   for (double c : coeffs) {
@@ -35,13 +35,13 @@ bool LensDistortion::IsIdentity() const {
 }
 
 Status LensDistortion::Check() const {
-  const size_t max = MaxCoeffs(model);
+  const size_t max = MaxDistortionCoeffs(model);
   const size_t min = model == DistortionModel::kRadTan ? 4 : max;
   if (model != DistortionModel::kNone && (coeffs.size() < min || coeffs.size() > max)) {
-    return Status::Error("distortion model " + DistortionModelName(model) + " takes " +
-                         (min == max ? std::to_string(max) : std::to_string(min) + " or " +
-                                                                 std::to_string(max)) +
-                         " coefficients, got " + std::to_string(coeffs.size()));
+    return Status::Error(
+        "distortion model " + DistortionModelName(model) + " takes " +
+        (min == max ? std::to_string(max) : std::to_string(min) + " or " + std::to_string(max)) +
+        " coefficients, got " + std::to_string(coeffs.size()));
   }
   if (model == DistortionModel::kNone && !IsIdentity()) {
     return Status::Error("no distortion model, but non-zero coefficients");

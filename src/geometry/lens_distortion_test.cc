@@ -25,7 +25,8 @@ TEST(LensDistortionTest, HandWorkedValues) {
   d = Distort(Lens(DistortionModel::kRadTan, {0, 0, 0.01, 0}), {0.2, 0.3});
   EXPECT_NEAR(d.x(), 0.2012, 1e-15);
   EXPECT_NEAR(d.y(), 0.3031, 1e-15);
-  // equidistant, k1 = 0.1: x = (1, 0), θ = π/4, θ_d = θ (1 + 0.1 θ²) = 0.7853982 · 1.0616850 = 0.8338455
+  // equidistant, k1 = 0.1: x = (1, 0), θ = π/4, θ_d = θ (1 + 0.1 θ²) = 0.7853982 · 1.0616850 =
+  // 0.8338455
   d = Distort(Lens(DistortionModel::kEquidistant, {0.1, 0, 0, 0}), {1.0, 0.0});
   const double t = M_PI / 4;
   EXPECT_NEAR(d.x(), t * (1 + 0.1 * t * t), 1e-15);

@@ -1,13 +1,12 @@
 #include "roughlabel/pipeline/calibrate_session.h"
 
-#include "frame_rectification.h"
-
 #include <chrono>
 #include <iomanip>
 #include <opencv2/core.hpp>
 #include <sstream>
 #include <utility>
 
+#include "frame_rectification.h"
 #include "roughlabel/calibration/propagation.h"
 #include "roughlabel/calibration/session_front_end.h"
 #include "roughlabel/core/options_check.h"

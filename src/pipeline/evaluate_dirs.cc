@@ -243,7 +243,8 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
   }
   std::sort(keys.begin(), keys.end(), KeyLess);
   const std::string range_dir = options.gt_dir + "/" + kTruthRangeDir;
-  if (IsDirectory(range_dir)) result.range_confusion = evaluation::MakeRangeConfusion(co.num_classes);
+  if (IsDirectory(range_dir))
+    result.range_confusion = evaluation::MakeRangeConfusion(co.num_classes);
   for (const std::string& key : keys) {
     ImageEvaluation image;
     image.name = key;
@@ -279,9 +280,9 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
   }
   if (!options.coverage_subdir.empty() &&
       IsDirectory(options.pred_dir + "/" + options.coverage_subdir)) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(
-        result.coverage, EvaluateCoverage(options.pred_dir + "/" + options.coverage_subdir,
-                                          result.pred_dir, co.num_classes));
+    ROUGHLABEL_ASSIGN_OR_RETURN(result.coverage,
+                                EvaluateCoverage(options.pred_dir + "/" + options.coverage_subdir,
+                                                 result.pred_dir, co.num_classes));
   }
   result.vehicle_width_m = options.vehicle_width_m;
   if (HasFootprintInputs(options.gt_dir, options.pred_dir)) {

@@ -234,8 +234,8 @@ StatusOr<ExtractedFrames> ExtractFrames(const ExtractFramesOptions& o) {
     if (info && info->distorted()) {
       ROUGHLABEL_ASSIGN_OR_RETURN(const io::ResolvedCamera camera,
                                   io::ResolveCamera(info, Rig{}, o.bag_path));
-      ROUGHLABEL_ASSIGN_OR_RETURN(
-          rectifier, RectifierFor(info, camera, o.camera_info_topic, o.bag_path));
+      ROUGHLABEL_ASSIGN_OR_RETURN(rectifier,
+                                  RectifierFor(info, camera, o.camera_info_topic, o.bag_path));
     }
   }
   const Json identity = Identity(o, bag, DescribeRectification(rectifier));

@@ -21,11 +21,9 @@ StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& info,
   lens.coeffs = info->D;
   // Drivers pad D with zeros (plumb_bob published with 8 or 14 entries): drop trailing zeros
   // beyond what the model takes.
-  const size_t keep = lens.model == geometry::DistortionModel::kRadTan              ? 5
-                      : lens.model == geometry::DistortionModel::kRationalPolynomial ? 8
-                                                                                     : 4;
+  const size_t keep = geometry::MaxDistortionCoeffs(lens.model);
   while (lens.coeffs.size() > keep && lens.coeffs.back() == 0.0) lens.coeffs.pop_back();
-  if (lens.model == geometry::DistortionModel::kRationalPolynomial) lens.coeffs.resize(8, 0.0);
+  if (lens.model == geometry::DistortionModel::kRationalPolynomial) lens.coeffs.resize(keep, 0.0);
   auto rectifier =
       geometry::ImageRectifier::Create(info->K, lens, info->width, info->height, camera.camera);
   if (!rectifier.ok()) return rectifier.status().WithContext(where);

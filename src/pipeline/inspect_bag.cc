@@ -245,8 +245,8 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
         info.detail += ": rectified at read (docs/labeler.md)";
       } else {
         info.ok = false;
-        info.detail += ": " + model.status().message() +
-                       "; record the rectified topic (image_rect) instead";
+        info.detail +=
+            ": " + model.status().message() + "; record the rectified topic (image_rect) instead";
       }
     }
   }

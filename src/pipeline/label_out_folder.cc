@@ -3,6 +3,7 @@
 #include <set>
 #include <vector>
 
+#include "label_outputs.h"
 #include "roughlabel/core/version.h"
 #include "roughlabel/io/files.h"
 #include "roughlabel/io/fingerprint.h"
@@ -92,16 +93,9 @@ Json Settings(const LabelOptions& o) {
   // then not compared) is not resumed by a fused run.
   if (P2PFusionActive(o)) {
     s["p2p"] = "fused";
-    s["p2p_fusion"] = {{"mode", P2PFusionName(o.p2p_fusion)},
-                       {"frames_before", o.p2p_fusion_frames_before},
-                       {"frames_after", o.p2p_fusion_frames_after},
-                       {"frame_step", o.p2p_fusion_frame_step},
-                       {"align", o.p2p_fusion_align},
-                       {"neighbor_stride", o.p2p_fusion_neighbor_stride},
-                       {"max_range_m", o.p2p_fusion_max_range_m},
-                       {"disparity_noise_px", o.p2p_disparity_noise_px},
-                       {"stereo_baseline_m", o.p2p_stereo_baseline_m},
-                       {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+    Json fusion = {{"mode", P2PFusionName(o.p2p_fusion)}};
+    fusion.update(P2PFusionParametersJson(o));  // after "mode": the identity's bytes as before
+    s["p2p_fusion"] = fusion;
   }
   return s;
 }

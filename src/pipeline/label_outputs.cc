@@ -14,6 +14,18 @@
 #include "roughlabel/labeling/render.h"
 
 namespace roughlabel::pipeline {
+
+nlohmann::ordered_json P2PFusionParametersJson(const LabelOptions& o) {
+  return {{"frames_before", o.p2p_fusion_frames_before},
+          {"frames_after", o.p2p_fusion_frames_after},
+          {"frame_step", o.p2p_fusion_frame_step},
+          {"align", o.p2p_fusion_align},
+          {"neighbor_stride", o.p2p_fusion_neighbor_stride},
+          {"max_range_m", o.p2p_fusion_max_range_m},
+          {"disparity_noise_px", o.p2p_disparity_noise_px},
+          {"stereo_baseline_m", o.p2p_stereo_baseline_m},
+          {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+}
 namespace {
 
 std::string Num(double v, const char* fmt = "%.9f") {
@@ -200,15 +212,7 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   if (!s.rectified_from.empty()) settings["rectified_from"] = s.rectified_from;
   settings["p2p"] = o.p2p;
   if (P2PFusionActive(o)) {  // only then: a per-frame run's manifest stays as it was
-    settings["p2p_fusion"] = {{"frames_before", o.p2p_fusion_frames_before},
-                              {"frames_after", o.p2p_fusion_frames_after},
-                       {"frame_step", o.p2p_fusion_frame_step},
-                       {"align", o.p2p_fusion_align},
-                       {"neighbor_stride", o.p2p_fusion_neighbor_stride},
-                              {"max_range_m", o.p2p_fusion_max_range_m},
-                              {"disparity_noise_px", o.p2p_disparity_noise_px},
-                       {"stereo_baseline_m", o.p2p_stereo_baseline_m},
-                              {"gate_sigmas", o.p2p_fusion_gate_sigmas}};
+    settings["p2p_fusion"] = P2PFusionParametersJson(o);
   }
   settings["occlusion_check"] = o.occlusion_check;
   if (o.occlusion_check) {

@@ -13,6 +13,10 @@
 
 namespace roughlabel::pipeline {
 
+// The depth-fusion parameters of a fused p2p run (issue 20 part 1), as the manifest's
+// settings.p2p_fusion records them and the run identity compares them (which adds the mode).
+nlohmann::ordered_json P2PFusionParametersJson(const LabelOptions& o);
+
 // t,a,metric,class,speed,yaw_rate per path sample.
 std::string MetricCsv(const Path& path, const std::vector<double>& a,
                       const std::vector<double>& metric, const std::vector<double>& speed,

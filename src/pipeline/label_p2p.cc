@@ -34,9 +34,9 @@ Status SetP2PCamera(const LabelOptions& options, const PinholeCamera& camera,
   if (!settings->fusion) return Status::Ok();
   settings->fusion->depth.sigma_at_1m_m =
       options.p2p_disparity_noise_px / (camera.fx * options.p2p_stereo_baseline_m);
-  return settings->fusion->depth.Check().WithContext(
-      "--p2p_disparity_noise_px / (fx " + std::to_string(camera.fx) +
-      " px * --p2p_stereo_baseline_m)");
+  return settings->fusion->depth.Check().WithContext("--p2p_disparity_noise_px / (fx " +
+                                                     std::to_string(camera.fx) +
+                                                     " px * --p2p_stereo_baseline_m)");
 }
 
 StatusOr<P2PLabels> ComputeP2PLabels(const cv::Mat& depth_m, const PinholeCamera& camera,

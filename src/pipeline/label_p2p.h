@@ -24,7 +24,7 @@ struct P2PSettings {
   // Set when depth fusion runs (P2PFusionActive): the window and the noise model.
   struct Fusion {
     int frames_before = 0, frames_after = 12;
-    int frame_step = 2;  // every frame_step-th frame of the window (k +- step, 2 step, ...)
+    int frame_step = 2;       // every frame_step-th frame of the window (k +- step, 2 step, ...)
     int neighbor_stride = 2;  // neighbours: the fused depth on every stride-th row and column
     pointcloud::DepthFusionOptions depth;
   };

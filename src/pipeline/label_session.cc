@@ -16,10 +16,10 @@
 #include <sstream>
 #include <vector>
 
+#include "frame_rectification.h"
 #include "label_job_pool.h"
 #include "label_out_folder.h"
 #include "label_outputs.h"
-#include "frame_rectification.h"
 #include "label_p2p.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/core/stopwatch.h"
@@ -330,8 +330,8 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(s.rig.topics.camera_info));
   ROUGHLABEL_ASSIGN_OR_RETURN(f.camera, io::ResolveCamera(info, s.rig, o.bag_path));
   summary->used_camera_info = f.camera.from_camera_info();
-  ROUGHLABEL_ASSIGN_OR_RETURN(
-      f.rectifier, RectifierFor(info, f.camera, s.rig.topics.camera_info, o.bag_path));
+  ROUGHLABEL_ASSIGN_OR_RETURN(f.rectifier,
+                              RectifierFor(info, f.camera, s.rig.topics.camera_info, o.bag_path));
   summary->rectified_from = DescribeRectification(f.rectifier);
   f.sync = o.sync;
   f.sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
@@ -684,10 +684,9 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     if (depth != nullptr && start >= 0 && depth->image.type() == CV_32FC1 &&
         depth->image.size() == cv::Size(f.camera.camera.width, f.camera.camera.height)) {
       w.depth = depth->image;
-      w.world_from_cam =
-          WorldFromRobotAt(f.s.path, start, frame.stamp_s + f.sync.time_offset_s,
-                           f.sync.mode == trajectory::SyncMode::kStamp) *
-          robot_from_cam;
+      w.world_from_cam = WorldFromRobotAt(f.s.path, start, frame.stamp_s + f.sync.time_offset_s,
+                                          f.sync.mode == trajectory::SyncMode::kStamp) *
+                         robot_from_cam;
     }
     window.push_back(std::move(w));
   };
@@ -946,8 +945,8 @@ Status LabelOptions::Check() const {
                          "in 0..100 frames", p2p_fusion_frames_before);
   ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frame_step, 1, 100), "p2p_fusion_frame_step",
                          "in 1..100 frames", p2p_fusion_frame_step);
-  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_neighbor_stride, 1, 16),
-                         "p2p_fusion_neighbor_stride", "in 1..16", p2p_fusion_neighbor_stride);
+  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_neighbor_stride, 1, 16), "p2p_fusion_neighbor_stride",
+                         "in 1..16", p2p_fusion_neighbor_stride);
   ROUGHLABEL_RETURN_IF_ERROR(
       AllInRange({{"p2p_fusion_max_range_m", p2p_fusion_max_range_m, 0.0, 1000.0, "m", true},
                   {"p2p_fusion_gate_sigmas", p2p_fusion_gate_sigmas, 0.0, 100.0, "", true},

@@ -12,7 +12,8 @@ namespace {
 
 bool ValidDepth(float z) { return std::isfinite(z) && z > 0.0f; }
 
-Status CheckImage(const cv::Mat& m, int type, const PinholeCamera& camera, const std::string& what) {
+Status CheckImage(const cv::Mat& m, int type, const PinholeCamera& camera,
+                  const std::string& what) {
   if (m.empty() || m.type() != type || m.cols != camera.width || m.rows != camera.height) {
     return Status::Error(what + " must be " + (type == CV_32FC1 ? "CV_32FC1" : "CV_8UC1") + " " +
                          std::to_string(camera.width) + "x" + std::to_string(camera.height) +
@@ -25,8 +26,8 @@ Status CheckImage(const cv::Mat& m, int type, const PinholeCamera& camera, const
 
 struct Sample {
   int32_t pixel;
-  float z;       // in the target camera
-  float var_s;   // sigma^2 at the range the view saw it
+  float z;      // in the target camera
+  float var_s;  // sigma^2 at the range the view saw it
 };
 
 }  // namespace
@@ -140,8 +141,8 @@ StatusOr<FusedDepth> FuseDepth(const cv::Mat& target_depth, const PinholeCamera&
           const double r = n.dot(ray) * (smp.z - zt);
           const Eigen::Vector3d pn = p.cross(n);
           const Eigen::Vector3d J(e1.dot(pn), e2.dot(pn), 1.0);
-          const double gate = pass == 0 ? o.gate_sigmas * std::sqrt(var) + o.min_gate_m
-                                        : 3.0 * std::sqrt(var);
+          const double gate =
+              pass == 0 ? o.gate_sigmas * std::sqrt(var) + o.min_gate_m : 3.0 * std::sqrt(var);
           if (!(std::abs(r + J.dot(fit)) <= gate)) continue;
           const double w = 1.0 / var;
           A += w * J * J.transpose();
@@ -158,7 +159,8 @@ StatusOr<FusedDepth> FuseDepth(const cv::Mat& target_depth, const PinholeCamera&
       Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
       const Eigen::Vector3d omega = fit[0] * e1 + fit[1] * e2;
       if (omega.norm() > 0.0) {
-        correction.linear() = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+        correction.linear() =
+            Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
       }
       correction.translation() = fit[2] * n;
       poses[i] = correction * poses[i];

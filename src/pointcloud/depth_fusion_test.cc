@@ -100,10 +100,9 @@ TEST(DepthFusion, GateRangeAndRegionKeepWhatTheyShould) {
   cv::Mat region = All(cam);
   region.at<uint8_t>(8, 8) = 0;
   near_view.at<float>(8, 8) = 3.0f;  // outside the region: unused
-  auto fused = FuseDepth(target, cam, region,
-                         {{near_view, Eigen::Isometry3d::Identity()},
-                          {far_view, Eigen::Isometry3d::Identity()}},
-                         o);
+  auto fused = FuseDepth(
+      target, cam, region,
+      {{near_view, Eigen::Isometry3d::Identity()}, {far_view, Eigen::Isometry3d::Identity()}}, o);
   ASSERT_TRUE(fused.ok());
   const cv::Mat& d = fused->depth_m;
   EXPECT_GT(d.at<float>(5, 10), 3.0f);
@@ -133,7 +132,8 @@ TEST(DepthFusion, ANoisyPlaneSeenByFiveFramesIsSmootherThanSeenOnce) {
   };
   const cv::Mat target = seen_from(6.0);
   std::vector<DepthView> views;
-  for (double ahead : {1.0, 2.0, 3.0, 4.0}) views.push_back({seen_from(6.0 - ahead), Shift(0, 0, ahead)});
+  for (double ahead : {1.0, 2.0, 3.0, 4.0})
+    views.push_back({seen_from(6.0 - ahead), Shift(0, 0, ahead)});
   // The centre, which every view sees.
   cv::Mat region(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
   region(cv::Rect(32, 21, 32, 22)).setTo(255);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct LensDistortion {
 // kEquidistant, "" / "none" / "pinhole" -> kNone; anything else is an error listing these.
 StatusOr<DistortionModel> ParseDistortionModel(const std::string& name);
 std::string DistortionModelName(DistortionModel model);  // "none", "plumb_bob", ...
+// How many coefficients the model takes at most: 0, 5 (radtan), 8 (rational), 4 (equidistant).
+size_t MaxDistortionCoeffs(DistortionModel model);
 
 // x_d from x (the equations above).
 Eigen::Vector2d Distort(const LensDistortion& lens, const Eigen::Vector2d& x);

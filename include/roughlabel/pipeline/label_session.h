@@ -136,12 +136,12 @@ struct LabelOptions {
   // Correct each neighbour frame's pose against the frame's own depth (pitch, roll, height
   // about the ground normal) before fusing.
   bool p2p_fusion_align = true;
-  double p2p_fusion_max_range_m = 20.0;    // neighbour depth farther than this is not used (m)
+  double p2p_fusion_max_range_m = 20.0;  // neighbour depth farther than this is not used (m)
   // The stereo noise model: sigma(z) = z^2 disparity_noise / (fx baseline), fx the camera's
   // (the simulator's 0.15 px and 0.21 m, a MultiSense S21).
   double p2p_disparity_noise_px = 0.15;
   double p2p_stereo_baseline_m = 0.21;
-  double p2p_fusion_gate_sigmas = 3.0;     // samples off the reference by more are dropped
+  double p2p_fusion_gate_sigmas = 3.0;  // samples off the reference by more are dropped
   int threads = 1;
 
   // For the manifest: the command line and every flag (name -> value).
@@ -205,9 +205,9 @@ struct LabelSummary {
   imu::GravityDirection imu_gravity;                           // mean specific force, robot frame
   double first_frame_stamp_s = 0.0, last_frame_stamp_s = 0.0;  // camera clock
   uint64_t bag_bytes = 0;
-  double seconds = 0.0;             // wall time of LabelSession
-  LabelStageTimes stages;           // where `seconds` went (never in an output file)
-  bool used_camera_info = false;    // P from CameraInfo (else from the rig's camera:)
+  double seconds = 0.0;           // wall time of LabelSession
+  LabelStageTimes stages;         // where `seconds` went (never in an output file)
+  bool used_camera_info = false;  // P from CameraInfo (else from the rig's camera:)
   // The lens the frames were rectified from at read ("plumb_bob [k1, ...]"; "" = none: the
   // images are rectified already). Issue 18.
   std::string rectified_from;
@@ -231,7 +231,7 @@ StatusOr<P2PFusion> ParseP2PFusion(const std::string& name);  // auto | none | w
 std::string P2PFusionName(P2PFusion fusion);
 // Whether this run's p2p fuses depth: p2p set and p2p_fusion kWindow, or kAuto with a
 // calibration or a trajectory.
-bool P2PFusionActive(const LabelOptions& options);    // labeled | all_valid
+bool P2PFusionActive(const LabelOptions& options);  // labeled | all_valid
 std::string YawRateSourceName(YawRateSource source);
 std::string P2PNeighborsName(P2PNeighbors neighbors);
 

@@ -38,8 +38,8 @@ inline constexpr char kTruthRangeDir[] = "truth/range";
 struct SimulationOptions {
   std::string out_dir;
   sim::SimulatorOptions sim;
-  RigTopics topics;                     // defaults = configs/rig_sim.yaml
-  double start_time_s = 1500000000.0;   // IMU-clock time of the session start (2017-07-14)
+  RigTopics topics;                    // defaults = configs/rig_sim.yaml
+  double start_time_s = 1500000000.0;  // IMU-clock time of the session start (2017-07-14)
   // The camera image as sensor_msgs/Image rgb8, bgr8, rgba8, bgra8, mono8, mono16,
   // bayer_rggb8 / bggr8 / gbrg8 / grbg8, or as CompressedImage jpeg or png.
   std::string image_encoding = "rgb8";
@@ -51,7 +51,7 @@ struct SimulationOptions {
   // CameraInfo carries the model and D, and K = P = the pinhole camera `sim.camera`. Every
   // truth image stays in the pinhole (rectified) camera: what `label` works in.
   geometry::LensDistortion lens;
-  double camera_latency_s = 0.04;       // bag receive time = capture + latency
+  double camera_latency_s = 0.04;  // bag receive time = capture + latency
   // DIR holding an earlier session's files is refused unless set; then those files (and only
   // those: SimulationLayout) are replaced. Other files in DIR are always kept.
   bool overwrite = false;

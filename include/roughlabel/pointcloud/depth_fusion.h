@@ -63,10 +63,10 @@ struct DepthView {
 };
 
 struct FusedDepth {
-  cv::Mat depth_m;         // CV_32FC1, NaN where there is no value
-  int64_t samples = 0;     // kept samples from the neighbour views (not the target's own)
-  int pixels_filled = 0;   // region pixels with a value where the target itself had no depth
-  int views_aligned = 0;   // views whose alignment was fitted and applied
+  cv::Mat depth_m;        // CV_32FC1, NaN where there is no value
+  int64_t samples = 0;    // kept samples from the neighbour views (not the target's own)
+  int pixels_filled = 0;  // region pixels with a value where the target itself had no depth
+  int views_aligned = 0;  // views whose alignment was fitted and applied
 };
 
 // `target_depth` CV_32FC1 of the camera's size, `region` CV_8UC1 of the same size. Errors:
