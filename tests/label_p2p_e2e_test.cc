@@ -100,6 +100,32 @@ TEST(LabelP2PE2E, FlatGroundIsClassZeroOnTheImuMask) {
       }
     }
     EXPECT_GT(valued, 1000) << name;
+    // The p2p overlay: the frame blended with each class's colour where p2p labeled, the
+    // frame itself elsewhere (the IMU overlay is the other picture).
+    const auto overlay = io::ReadImage(out + "/overlays_p2p/" + name + ".jpg");
+    ASSERT_TRUE(overlay.ok()) << name << ": " << overlay.status().message();
+    const auto image = io::ReadImage(out + "/images/" + name + ".png");
+    ASSERT_TRUE(image.ok());
+    ASSERT_EQ(overlay->size(), image->size());
+    double on = 0, off = 0;
+    int n_on = 0, n_off = 0;
+    for (int r = 0; r < kH; r += 3) {
+      for (int c = 0; c < kW; c += 3) {
+        const cv::Vec3b a = overlay->at<cv::Vec3b>(r, c), b = image->at<cv::Vec3b>(r, c);
+        const double diff = std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+        if (p2p->at<uint8_t>(r, c) == 4) {
+          off += diff;
+          ++n_off;
+        } else {
+          on += diff;
+          ++n_on;
+        }
+      }
+    }
+    ASSERT_GT(n_on, 0);
+    ASSERT_GT(n_off, 0);
+    EXPECT_GT(on / n_on, 40.0) << name;    // class 0's blue at alpha 0.45 over the ground
+    EXPECT_LT(off / n_off, 12.0) << name;  // JPEG's error only (and the path's dots)
   }
   // Frame 1 has a 0.15 m step at column 200: pixels next to it are rough (class >= 1), the
   // flat parts away from it stay class 0.

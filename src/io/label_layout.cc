@@ -134,6 +134,8 @@ OutputLayout LabelDirLayout() {
       .FrameFiles(kP2PDistanceDir, ".tiff")
       .FrameFiles(kOverlaysDir, ".jpg")
       .FrameFiles(kOverlaysDir, ".png")
+      .FrameFiles(kOverlaysP2PDir, ".jpg")
+      .FrameFiles(kOverlaysP2PDir, ".png")
       .Link(kImagesDir);  // with --frames: images -> the frames folder's images
   return layout;
 }

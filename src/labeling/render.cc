@@ -35,17 +35,42 @@ cv::Vec3b LabelColour(double value, imu::ImuClasses classes) {
                    static_cast<uint8_t>(255 * b));
 }
 
-cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& metric, imu::ImuClasses classes,
-                      const std::vector<cv::Point2d>& path_pixels, double alpha) {
+namespace {
+
+// The frame as RGB to draw on (a black one of `size` when there is none).
+cv::Mat OverlayBase(const cv::Mat& image, const cv::Size& size) {
   cv::Mat out;
   if (image.empty()) {
-    out = cv::Mat(metric.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+    out = cv::Mat(size, CV_8UC3, cv::Scalar(0, 0, 0));
   } else if (image.channels() == 1) {
     cv::cvtColor(image, out, cv::COLOR_GRAY2RGB);
   } else {
     out = image.clone();
   }
-  CHECK_EQ(out.size(), metric.size());
+  CHECK_EQ(out.size(), size);
+  return out;
+}
+
+void Blend(const cv::Vec3b& colour, double alpha, cv::Vec3b* pixel) {
+  for (int k = 0; k < 3; ++k) {
+    (*pixel)[k] =
+        static_cast<uint8_t>(std::lround((1.0 - alpha) * (*pixel)[k] + alpha * colour[k]));
+  }
+}
+
+void DrawPath(const std::vector<cv::Point2d>& path_pixels, cv::Mat* out) {
+  for (const auto& px : path_pixels) {
+    cv::circle(*out,
+               cv::Point(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y))),
+               1, cv::Scalar(255, 255, 255), cv::FILLED);
+  }
+}
+
+}  // namespace
+
+cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& metric, imu::ImuClasses classes,
+                      const std::vector<cv::Point2d>& path_pixels, double alpha) {
+  cv::Mat out = OverlayBase(image, metric.size());
   for (int r = 0; r < out.rows; ++r) {
     const float* m = metric.ptr<float>(r);
     cv::Vec3b* p = out.ptr<cv::Vec3b>(r);
@@ -53,17 +78,26 @@ cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& metric, imu::ImuClass
       if (std::isnan(m[c])) continue;
       const double value =
           classes == imu::ImuClasses::kContinuous ? m[c] : imu::LabelValue(m[c], classes);
-      const cv::Vec3b colour = LabelColour(value, classes);
-      for (int k = 0; k < 3; ++k) {
-        p[c][k] = static_cast<uint8_t>(std::lround((1.0 - alpha) * p[c][k] + alpha * colour[k]));
-      }
+      Blend(LabelColour(value, classes), alpha, &p[c]);
     }
   }
-  for (const auto& px : path_pixels) {
-    cv::circle(out,
-               cv::Point(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y))),
-               1, cv::Scalar(255, 255, 255), cv::FILLED);
+  DrawPath(path_pixels, &out);
+  return out;
+}
+
+cv::Mat RenderClassOverlay(const cv::Mat& image, const cv::Mat& classes, int no_information,
+                           const std::vector<cv::Point2d>& path_pixels, double alpha) {
+  CHECK_EQ(classes.type(), CV_8UC1);
+  cv::Mat out = OverlayBase(image, classes.size());
+  for (int r = 0; r < out.rows; ++r) {
+    const uint8_t* k = classes.ptr<uint8_t>(r);
+    cv::Vec3b* p = out.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < out.cols; ++c) {
+      if (k[c] == no_information) continue;
+      Blend(LabelColour(k[c], imu::ImuClasses::kCoarse), alpha, &p[c]);
+    }
   }
+  DrawPath(path_pixels, &out);
   return out;
 }
 

@@ -29,6 +29,23 @@ TEST(Render, OverlayBlendsLabeledPixelsOnly) {
   EXPECT_EQ(blank.at<cv::Vec3b>(1, 1), cv::Vec3b(255, 255, 255));
 }
 
+TEST(Render, ClassOverlayBlendsEveryClassButNoInformation) {
+  cv::Mat grey(3, 4, CV_8UC1, cv::Scalar(100));
+  cv::Mat classes(3, 4, CV_8UC1, cv::Scalar(4));  // 4: no information
+  classes.at<uint8_t>(0, 1) = 0;                  // blue (30, 60, 255)
+  classes.at<uint8_t>(1, 2) = 2;                  // orange (255, 160, 0)
+  classes.at<uint8_t>(2, 3) = 3;                  // red (230, 20, 20)
+  const cv::Mat out = RenderClassOverlay(grey, classes, 4, {{0, 2}}, 0.5);
+  ASSERT_EQ(out.type(), CV_8UC3);
+  // 0.5 * 100 + 0.5 * colour, rounded half away from zero.
+  EXPECT_EQ(out.at<cv::Vec3b>(0, 1), cv::Vec3b(65, 80, 178));
+  EXPECT_EQ(out.at<cv::Vec3b>(1, 2), cv::Vec3b(178, 130, 50));
+  EXPECT_EQ(out.at<cv::Vec3b>(2, 3), cv::Vec3b(165, 60, 60));
+  EXPECT_EQ(out.at<cv::Vec3b>(0, 0), cv::Vec3b(100, 100, 100));  // no information
+  EXPECT_EQ(out.at<cv::Vec3b>(2, 0), cv::Vec3b(255, 255, 255));  // a path point
+  EXPECT_EQ(out.at<cv::Vec3b>(1, 3), cv::Vec3b(100, 100, 100));
+}
+
 TEST(Render, ColoursDifferPerClass) {
   EXPECT_NE(LabelColour(0, imu::ImuClasses::kCoarse), LabelColour(3, imu::ImuClasses::kCoarse));
   EXPECT_EQ(LabelColour(0, imu::ImuClasses::kFine)[2], 127);   // dark blue at 0

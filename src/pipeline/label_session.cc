@@ -420,6 +420,7 @@ Status MakeFrameDirs(const FrameSetup& f) {
   if (f.p2p) {
     dirs.push_back(io::kLabelsP2PDir);
     dirs.push_back(io::kP2PDistanceDir);
+    if (f.o.write_overlays) dirs.push_back(io::kOverlaysP2PDir);
   }
   for (const char* d : dirs) ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(f.out.Path(d)));
   return Status::Ok();
@@ -549,11 +550,23 @@ class FrameFiles {
   int written_ = 0;
 };
 
-Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files) {
+// `overlay_image()` gives the frame for the p2p overlay (read once, when needed).
+Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job,
+                     const std::function<StatusOr<cv::Mat>()>& overlay_image, FrameFiles* files) {
   if (!job.have_depth || job.depth_image.size() != job.image.size()) {
     job.row->p2p_note = !job.have_depth ? "no_depth" : "depth_size_mismatch";
     return Status::Ok();
   }
+  const std::string overlay_ext = "." + f.o.overlay_format;
+  auto put_overlay = [&](const cv::Mat& classes) -> Status {
+    if (!f.o.write_overlays || files->Exists(io::kOverlaysP2PDir, overlay_ext)) {
+      return Status::Ok();
+    }
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat image, overlay_image());
+    return files->Put(
+        io::kOverlaysP2PDir, overlay_ext,
+        labeling::RenderClassOverlay(image, classes, f.p2p_no_information, job.path_px));
+  };
   if (files->Exists(io::kLabelsP2PDir, ".png") && files->Exists(io::kP2PDistanceDir, ".tiff")) {
     // Done by an earlier (killed) run: its count, from its classes, as a clean run writes it.
     const auto classes = io::ReadImage(files->Path(io::kLabelsP2PDir, ".png"));
@@ -562,7 +575,7 @@ Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files
                                           " of an earlier run (delete the file and rerun)");
     }
     job.row->p2p_pixels = cv::countNonZero(*classes != f.p2p_no_information);
-    return Status::Ok();
+    return put_overlay(*classes);
   }
   const cv::Mat mask = job.labels->metric == job.labels->metric;  // not NaN -> 255
   auto p2p = ComputeP2PLabels(job.depth_image, f.camera.camera, mask, f.p2p_no_information, *f.p2p,
@@ -571,6 +584,8 @@ Status WriteP2PFiles(const FrameSetup& f, const FrameJob& job, FrameFiles* files
     return p2p.status().WithContext("frame " + std::to_string(job.index) + " (point-to-plane)");
   }
   job.row->p2p_pixels = p2p->valued_pixels;
+  // The overlay before the labels: a run killed in between redoes the frame with both.
+  ROUGHLABEL_RETURN_IF_ERROR(put_overlay(p2p->classes));
   ROUGHLABEL_RETURN_IF_ERROR(files->Put(io::kLabelsP2PDir, ".png", p2p->classes));
   return files->Put(io::kP2PDistanceDir, ".tiff", p2p->distance_m);
 }
@@ -596,9 +611,9 @@ Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int
   times->images.Add(t0);
   t0 = Clock::now();
   const std::string overlay_ext = "." + o.overlay_format;
-  if (o.write_overlays && !files.Exists(io::kOverlaysDir, overlay_ext)) {
-    cv::Mat image = job.image;
-    if (image.empty()) {
+  cv::Mat image = job.image;
+  auto overlay_image = [&]() -> StatusOr<cv::Mat> {
+    if (image.empty()) {  // with a frames folder: its copy
       auto read = io::ReadImage(job.image_path);
       if (!read.ok()) {
         return read.status().WithContext("frame " + std::to_string(job.index) +
@@ -606,14 +621,18 @@ Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int
       }
       image = *read;
     }
+    return image;
+  };
+  if (o.write_overlays && !files.Exists(io::kOverlaysDir, overlay_ext)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(const cv::Mat base, overlay_image());
     ROUGHLABEL_RETURN_IF_ERROR(
         files.Put(io::kOverlaysDir, overlay_ext,
-                  labeling::RenderOverlay(image, labels.metric, o.classes, job.path_px)));
+                  labeling::RenderOverlay(base, labels.metric, o.classes, job.path_px)));
   }
   times->overlay.Add(t0);
   if (f.p2p) {
     t0 = Clock::now();
-    ROUGHLABEL_RETURN_IF_ERROR(WriteP2PFiles(f, job, &files));
+    ROUGHLABEL_RETURN_IF_ERROR(WriteP2PFiles(f, job, overlay_image, &files));
     times->p2p.Add(t0);
   }
   if (files.written() == 0) ++*already_done;

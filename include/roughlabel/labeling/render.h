@@ -21,6 +21,13 @@ cv::Vec3b LabelColour(double value, imu::ImuClasses classes);
 cv::Mat RenderOverlay(const cv::Mat& image, const cv::Mat& metric, imu::ImuClasses classes,
                       const std::vector<cv::Point2d>& path_pixels, double alpha = 0.45);
 
+// The frame with every pixel of `classes` (CV_8UC1, the image's size) other than
+// `no_information` blended with its coarse class colour (0 blue, 1 green, 2 orange, 3 red, as
+// RenderOverlay), and the path points drawn as RenderOverlay does: the point-to-plane labels
+// (Table 3.2 classes) for people, beside the IMU overlay.
+cv::Mat RenderClassOverlay(const cv::Mat& image, const cv::Mat& classes, int no_information,
+                           const std::vector<cv::Point2d>& path_pixels, double alpha = 0.45);
+
 // One panel of a time-series plot.
 struct PlotPanel {
   std::string title;
