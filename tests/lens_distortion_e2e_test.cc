@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/rig_io.h"
 #include "tests/test_util.h"
 
 namespace roughlabel {
@@ -116,6 +117,58 @@ TEST_F(LensDistortion, LabelsRelabelsAndInspectThroughALens) {
     EXPECT_NE(r.stdout_text.find("rectified at read"), std::string::npos) << r.stdout_text;
     EXPECT_NE(r.stdout_text.find("rig topics: ok"), std::string::npos) << r.stdout_text;
   }
+}
+
+TEST_F(LensDistortion, TheRigsLensRectifiesWhenTheBagHasNoCameraInfo) {
+  // A bag without CameraInfo (the rig names a topic the bag lacks) and the plumb_bob session's
+  // lens in the rig (Kalibr's distortion_model / distortion_coeffs, here in our YAML): the same
+  // rectification as from the CameraInfo, so the same images and labels byte for byte
+  // (CameraInfo's P is its K in the simulator, and the rig's camera is that K).
+  const std::string d = *dir_;
+  auto rig = io::LoadRig(d + "/plumb_bob/truth/rig.yaml");
+  ASSERT_TRUE(rig.ok()) << rig.status().message();
+  rig->topics.camera_info = "/no/camera_info";
+  rig->distortion_model = "radtan";
+  rig->distortion_coeffs = {-0.3, 0.08, 0.001, -0.001};
+  ASSERT_TRUE(io::SaveRig(*rig, d + "/rig_lens.yaml", "").ok());
+  rig->distortion_model.clear();
+  rig->distortion_coeffs.clear();
+  ASSERT_TRUE(io::SaveRig(*rig, d + "/rig_no_lens.yaml", "").ok());
+  for (const std::string name : {"rig_lens", "rig_no_lens"}) {
+    const auto label = RunRoughlabel(
+        "label --bag " + d + "/plumb_bob/session.bag --rig " + d + "/" + name +
+        ".yaml --trajectory " + d +
+        "/plumb_bob/truth/trajectory.csv --start_width_px 181 --max_label_rows 75 --plots=false "
+        "--progress=false --overlays=false --threads 2 --out " +
+        d + "/labels_" + name);
+    ASSERT_EQ(label.exit_code, 0) << label.stderr_text;
+  }
+  for (const char* frame : {"000005", "000020"}) {
+    const std::string image = std::string("/images/") + frame + ".png";
+    const auto from_info = io::ReadFile(d + "/labels_plumb_bob" + image);
+    const auto from_rig = io::ReadFile(d + "/labels_rig_lens" + image);
+    const auto raw = io::ReadFile(d + "/labels_rig_no_lens" + image);
+    ASSERT_TRUE(from_info.ok() && from_rig.ok() && raw.ok()) << frame;
+    EXPECT_EQ(*from_rig, *from_info) << frame;
+    EXPECT_NE(*raw, *from_info) << frame;  // without a lens: the raw frame
+  }
+  const nlohmann::json imu =
+      Evaluate("--gt " + d + "/labels_plumb_bob --pred " + d + "/labels_rig_lens");
+  EXPECT_EQ(imu["global_acc"].get<double>(), 1.0);
+  const auto manifest =
+      nlohmann::json::parse(io::ReadFile(d + "/labels_rig_lens/manifest.json").value());
+  EXPECT_EQ(manifest["settings"]["rectified_from"].get<std::string>().rfind("plumb_bob", 0), 0u)
+      << manifest["settings"].dump();
+
+  // A lens model roughlabel does not know is refused, naming the rig's keys.
+  rig->distortion_model = "fov";
+  rig->distortion_coeffs = {0.9};
+  ASSERT_TRUE(io::SaveRig(*rig, d + "/rig_fov.yaml", "").ok());
+  const auto fov = RunRoughlabel("label --bag " + d + "/plumb_bob/session.bag --rig " + d +
+                                 "/rig_fov.yaml --progress=false --out " + d + "/labels_fov");
+  EXPECT_EQ(fov.exit_code, 1);
+  EXPECT_NE(fov.stderr_text.find("distortion_model"), std::string::npos) << fov.stderr_text;
+  EXPECT_NE(fov.stderr_text.find("fov"), std::string::npos) << fov.stderr_text;
 }
 
 TEST(LensDistortionFlags, BadLensFlagsAreRefused) {

@@ -140,6 +140,35 @@ StatusOr<Eigen::Isometry3d> GetTransform(const YAML::Node& node, const std::stri
   return t;
 }
 
+// `distortion_model` and `distortion_coeffs` of a camera block (prefix "cam0." or "camera."):
+// both or neither; the model's name is checked where the images are rectified
+// (pipeline/frame_rectification.h), the numbers here.
+Status GetLens(const YAML::Node& cam, const std::string& source, const std::string& prefix,
+               Rig* rig) {
+  const bool model = static_cast<bool>(cam["distortion_model"]);
+  const bool coeffs = static_cast<bool>(cam["distortion_coeffs"]);
+  if (!model && !coeffs) return Status::Ok();
+  if (model != coeffs) {
+    return Status::Error(
+        Where(source, prefix + (model ? "distortion_coeffs" : "distortion_model")) +
+        " is missing: give both `distortion_model` and `distortion_coeffs` (or "
+        "neither, for rectified images)");
+  }
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      rig->distortion_model,
+      Get<std::string>(cam, "distortion_model", source, prefix + "distortion_model"));
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      rig->distortion_coeffs,
+      Get<std::vector<double>>(cam, "distortion_coeffs", source, prefix + "distortion_coeffs"));
+  for (double d : rig->distortion_coeffs) {
+    if (!std::isfinite(d)) {
+      return Status::Error(Where(source, prefix + "distortion_coeffs") + " holds " +
+                           FormatNumber(d) + ": every coefficient must be a finite number");
+    }
+  }
+  return Status::Ok();
+}
+
 StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   const YAML::Node cam = root["cam0"];
   if (!cam.IsMap()) return Status::Error(Where(source, "cam0") + " must be a mapping");
@@ -189,6 +218,17 @@ StatusOr<Rig> ParseKalibr(const YAML::Node& root, const std::string& source) {
   }
   if (cam["intrinsics"] || cam["resolution"]) {
     ROUGHLABEL_RETURN_IF_ERROR(CheckCameraValues(rig.camera, source, /*kalibr=*/true));
+  }
+  ROUGHLABEL_RETURN_IF_ERROR(GetLens(cam, source, "cam0.", &rig));
+  if (cam["camera_model"]) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(const std::string model,
+                                Get<std::string>(cam, "camera_model", source, "cam0.camera_model"));
+    if (model != "pinhole") {
+      return Status::Error(Where(source, "cam0.camera_model") + " is '" + model +
+                           "': roughlabel reads Kalibr's pinhole camera (with radtan or "
+                           "equidistant distortion) only; recalibrate with `pinhole-radtan` or "
+                           "`pinhole-equi`");
+    }
   }
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(cam, "rostopic", source, "cam0.rostopic", &rig.topics.image));
@@ -311,8 +351,9 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
 
   const YAML::Node camera = root["camera"];
   if (!camera) return Status::Error(source + ": missing key `camera`");
-  ROUGHLABEL_RETURN_IF_ERROR(
-      CheckKeys(camera, {"width", "height", "fx", "fy", "cx", "cy"}, source, "camera."));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
+      camera, {"width", "height", "fx", "fy", "cx", "cy", "distortion_model", "distortion_coeffs"},
+      source, "camera."));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.camera.width, Get<int>(camera, "width", source, "camera.width"));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.camera.height,
                               Get<int>(camera, "height", source, "camera.height"));
@@ -324,6 +365,7 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
   ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cx", source, "camera.cx", &rig.camera.cx));
   ROUGHLABEL_RETURN_IF_ERROR(GetOptional(camera, "cy", source, "camera.cy", &rig.camera.cy));
   ROUGHLABEL_RETURN_IF_ERROR(CheckCameraValues(rig.camera, source, /*kalibr=*/false));
+  ROUGHLABEL_RETURN_IF_ERROR(GetLens(camera, source, "camera.", &rig));
 
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.imu_from_robot, GetTransform(root, "imu_from_robot", source));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.cam_from_robot, GetTransform(root, "cam_from_robot", source));
@@ -384,7 +426,18 @@ std::string RigToYaml(const Rig& rig) {
     << ", camera_info: " << topic(rig.topics.camera_info) << "}\n";
   y << "camera: {width: " << rig.camera.width << ", height: " << rig.camera.height
     << ", fx: " << FormatNumber(rig.camera.fx) << ", fy: " << FormatNumber(rig.camera.fy)
-    << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy) << "}\n";
+    << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy);
+  // Only when given: rig files without a lens stay as they were.
+  if (!rig.distortion_model.empty() || !rig.distortion_coeffs.empty()) {
+    y << ", distortion_model: "
+      << (rig.distortion_model.empty() ? std::string("\"\"") : rig.distortion_model)
+      << ", distortion_coeffs: [";
+    for (size_t i = 0; i < rig.distortion_coeffs.size(); ++i) {
+      y << (i ? ", " : "") << FormatNumber(rig.distortion_coeffs[i]);
+    }
+    y << "]";
+  }
+  y << "}\n";
   y << "imu_from_robot: " << FormatTransform(rig.imu_from_robot) << "\n";
   y << "cam_from_robot: " << FormatTransform(rig.cam_from_robot) << "\n";
   y << "path_height_m: " << FormatNumber(rig.path_height_m) << "\n";

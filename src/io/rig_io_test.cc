@@ -115,6 +115,49 @@ cam0:
   EXPECT_TRUE(rig->imu_from_robot.isApprox(Eigen::Isometry3d::Identity()));
 }
 
+TEST(RigIo, ReadsKalibrsDistortionAndRoundTripsALens) {
+  const std::string kalibr = R"(
+cam0:
+  T_cam_imu: [[0, -1, 0, 0], [0, 0, -1, 0], [1, 0, 0, 0], [0, 0, 0, 1]]
+  camera_model: pinhole
+  distortion_coeffs: [-0.28, 0.07, 0.0002, -0.0001]
+  distortion_model: radtan
+  intrinsics: [600.0, 601.0, 511.5, 271.5]
+  resolution: [1024, 544]
+)";
+  auto rig = ParseRigYaml(kalibr, "camchain.yaml");
+  ASSERT_TRUE(rig.ok()) << rig.status().message();
+  EXPECT_EQ(rig->distortion_model, "radtan");
+  EXPECT_EQ(rig->distortion_coeffs, (std::vector<double>{-0.28, 0.07, 0.0002, -0.0001}));
+  // Our YAML keeps the lens in the camera block (the calibration's rig of a Kalibr input).
+  const std::string yaml = RigToYaml(*rig);
+  EXPECT_NE(yaml.find("cy: 271.5, distortion_model: radtan, distortion_coeffs: [-0.28"),
+            std::string::npos)
+      << yaml;
+  auto again = ParseRigYaml(yaml, "resolved.yaml");
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  EXPECT_EQ(again->distortion_model, "radtan");
+  EXPECT_EQ(again->distortion_coeffs, rig->distortion_coeffs);
+  // A rig without a lens writes none (its file stays as it was).
+  auto plain = ParseRigYaml(kRig, "rig.yaml");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_TRUE(plain->distortion_model.empty() && plain->distortion_coeffs.empty());
+  EXPECT_EQ(RigToYaml(*plain).find("distortion"), std::string::npos);
+
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {Replace(kalibr, "  distortion_model: radtan\n", ""), "cam0.distortion_model"},
+           {Replace(kalibr, "[-0.28, 0.07, 0.0002, -0.0001]", "[-0.28, .nan]"),
+            "cam0.distortion_coeffs"},
+           {Replace(kalibr, "camera_model: pinhole", "camera_model: omni"), "cam0.camera_model"},
+           {Replace(kRig, "cy: 271.5}", "cy: 271.5, distortion_coeffs: [0.1]}"),
+            "camera.distortion_model"}}) {
+    const auto bad = ParseRigYaml(text, "r.yaml");
+    ASSERT_FALSE(bad.ok()) << key;
+    EXPECT_NE(bad.status().message().find("`" + key + "`"), std::string::npos)
+        << bad.status().message();
+  }
+}
+
 TEST(RigIo, KeysOfTheWrongKindAreErrorsNotExceptions) {
   const auto map_topic = ParseRigYaml(
       "cam0:\n  T_cam_imu: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n  rostopic: {a: 1}\n",

@@ -196,6 +196,7 @@ Status FramesStep(const BatchOptions& o, const io::SessionEntry& s, const Sessio
   e.bag_path = s.bag_path;
   e.image_topic = rig->topics.image;
   e.camera_info_topic = rig->topics.camera_info;
+  e.rig = *rig;
   e.frames_dir = d.frames;
   e.overwrite = true;
   e.threads = threads;

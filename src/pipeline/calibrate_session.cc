@@ -127,7 +127,7 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
                               io::ResolveCamera(info, rig, o.bag_path));
   in.camera = camera.camera;
   ROUGHLABEL_ASSIGN_OR_RETURN(const Rectifier rectifier,
-                              RectifierFor(info, camera, rig.topics.camera_info, o.bag_path));
+                              RectifierFor(info, rig, camera, rig.topics.camera_info, o.bag_path));
   auto created = calibration::SessionFrontEnd::Create(std::move(in), FrontEndOptionsFor(o));
   if (!created.ok()) return in_bag(created.status());
   calibration::SessionFrontEnd& front_end = *created;

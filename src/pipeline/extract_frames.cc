@@ -231,11 +231,11 @@ StatusOr<ExtractedFrames> ExtractFrames(const ExtractFramesOptions& o) {
   Rectifier rectifier;
   if (!o.camera_info_topic.empty()) {
     ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, reader->ReadCameraInfo(o.camera_info_topic));
-    if (info && info->distorted()) {
+    if (NeedsRectification(info, o.rig)) {
       ROUGHLABEL_ASSIGN_OR_RETURN(const io::ResolvedCamera camera,
-                                  io::ResolveCamera(info, Rig{}, o.bag_path));
-      ROUGHLABEL_ASSIGN_OR_RETURN(rectifier,
-                                  RectifierFor(info, camera, o.camera_info_topic, o.bag_path));
+                                  io::ResolveCamera(info, o.rig, o.bag_path));
+      ROUGHLABEL_ASSIGN_OR_RETURN(
+          rectifier, RectifierFor(info, o.rig, camera, o.camera_info_topic, o.bag_path));
     }
   }
   const Json identity = Identity(o, bag, DescribeRectification(rectifier));

@@ -5,16 +5,44 @@
 
 namespace roughlabel::pipeline {
 
-StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& info,
+namespace {
+
+// The rig's lens as a CameraInfo would carry it (K from the rig's camera).
+io::CameraInfoData RigLens(const Rig& rig) {
+  io::CameraInfoData lens;
+  lens.width = rig.camera.width;
+  lens.height = rig.camera.height;
+  lens.K << rig.camera.fx, 0.0, rig.camera.cx, 0.0, rig.camera.fy, rig.camera.cy, 0.0, 0.0, 1.0;
+  lens.distortion_model = rig.distortion_model;
+  lens.D = rig.distortion_coeffs;
+  return lens;
+}
+
+}  // namespace
+
+bool NeedsRectification(const std::optional<io::CameraInfoData>& info, const Rig& rig) {
+  return info ? info->distorted() : RigLens(rig).distorted();
+}
+
+StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& bag_info, const Rig& rig,
                                  const io::ResolvedCamera& camera,
                                  const std::string& camera_info_topic,
                                  const std::string& bag_path) {
-  if (!info || !info->distorted()) return Rectifier();
-  const std::string where = "CameraInfo on " + camera_info_topic + " in " + bag_path;
+  const std::optional<io::CameraInfoData> info = bag_info ? bag_info : RigLens(rig);
+  if (!info->distorted()) return Rectifier();
+  const std::string where = bag_info
+                                ? "CameraInfo on " + camera_info_topic + " in " + bag_path
+                                : "the rig's camera distortion_model / distortion_coeffs (" +
+                                      bag_path + " has no CameraInfo on " + camera_info_topic + ")";
   auto model = geometry::ParseDistortionModel(info->distortion_model);
   if (!model.ok()) {
     return Status::Error(where + ": " + model.status().message() +
                          "; rectify the images before labeling (image_proc)");
+  }
+  if (!bag_info && !(info->K(0, 0) > 0.0 && info->K(1, 1) > 0.0)) {
+    return Status::Error(where +
+                         ": the rig's camera has no fx, fy; give its intrinsics (Kalibr's "
+                         "cam0.intrinsics or camera.fx, fy, cx, cy)");
   }
   geometry::LensDistortion lens;
   lens.model = *model;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
 #include "roughlabel/geometry/image_rectifier.h"
 #include "roughlabel/io/bag_reader.h"
@@ -17,12 +18,17 @@ namespace roughlabel::pipeline {
 
 using Rectifier = std::shared_ptr<const geometry::ImageRectifier>;
 
-// Null when there is no CameraInfo or its D is all zero. Errors (naming the topic and the
-// bag): a distortion model roughlabel does not know, a coefficient count the model does not
-// take, a K without focal lengths.
-StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& info,
+// The lens of the bag's CameraInfo (its K, model and D), or, when the bag has none, the rig's
+// (`rig.camera` with `distortion_model` / `distortion_coeffs`, e.g. from Kalibr's camchain).
+// Null when that lens has no non-zero coefficient. Errors (naming the CameraInfo topic and the
+// bag, or the rig's keys): a distortion model roughlabel does not know, a coefficient count
+// the model does not take, a K without focal lengths.
+StatusOr<Rectifier> RectifierFor(const std::optional<io::CameraInfoData>& info, const Rig& rig,
                                  const io::ResolvedCamera& camera,
                                  const std::string& camera_info_topic, const std::string& bag_path);
+
+// True when RectifierFor would rectify: a distorted CameraInfo, or none and a rig lens.
+bool NeedsRectification(const std::optional<io::CameraInfoData>& info, const Rig& rig);
 
 // `visit`, called with rectified copies of each frame (and its depth) when `rectifier` is set;
 // `visit` itself otherwise.

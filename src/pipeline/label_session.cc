@@ -330,8 +330,8 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   ROUGHLABEL_ASSIGN_OR_RETURN(const auto info, bag.ReadCameraInfo(s.rig.topics.camera_info));
   ROUGHLABEL_ASSIGN_OR_RETURN(f.camera, io::ResolveCamera(info, s.rig, o.bag_path));
   summary->used_camera_info = f.camera.from_camera_info();
-  ROUGHLABEL_ASSIGN_OR_RETURN(f.rectifier,
-                              RectifierFor(info, f.camera, s.rig.topics.camera_info, o.bag_path));
+  ROUGHLABEL_ASSIGN_OR_RETURN(
+      f.rectifier, RectifierFor(info, s.rig, f.camera, s.rig.topics.camera_info, o.bag_path));
   summary->rectified_from = DescribeRectification(f.rectifier);
   f.sync = o.sync;
   f.sync.time_offset_s = o.time_offset_override_s.value_or(s.rig.time_offset_s);
@@ -1054,7 +1054,7 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
       // Writes into frames_dir only (never into out_dir): extracted once, then reused.
       ROUGHLABEL_ASSIGN_OR_RETURN(
           setup.frames, ExtractFrames({o.bag_path, s.rig.topics.image, o.frames_dir, false,
-                                       o.threads, o.progress, s.rig.topics.camera_info}));
+                                       o.threads, o.progress, s.rig.topics.camera_info, s.rig}));
       summary.frames_extracted = setup.frames->frames_written;
       const io::FramesIndexRow& first = setup.frames->rows.front();
       ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(setup, static_cast<int>(first.index),

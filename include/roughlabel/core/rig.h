@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "roughlabel/core/camera.h"
 
@@ -29,6 +30,12 @@ struct Rig {
   RigTopics topics;
   // Used when the bag has no CameraInfo; a Kalibr file without `resolution` keeps 1024 x 544.
   PinholeCamera camera{1024, 544};
+  // The lens of `camera`, used with it when the bag has no CameraInfo (a CameraInfo's model
+  // and D win, as its K / P do): Kalibr's cam0.distortion_model / distortion_coeffs, or our
+  // camera.distortion_model / distortion_coeffs. Names as geometry::ParseDistortionModel takes
+  // them (radtan = plumb_bob, equidistant); empty or all-zero coefficients: no distortion.
+  std::string distortion_model;
+  std::vector<double> distortion_coeffs;
   // x_imu = imu_from_robot * x_robot; x_cam = cam_from_robot * x_robot (SPEC §1).
   Eigen::Isometry3d imu_from_robot = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d cam_from_robot = Eigen::Isometry3d::Identity();

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "roughlabel/core/rig.h"
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
 #include "roughlabel/io/frames_layout.h"
@@ -32,6 +33,9 @@ struct ExtractFramesOptions {
   // When the bag's CameraInfo on this topic is distorted, the frames are stored rectified
   // (issue 18, as `label` reads them); empty = stored as published.
   std::string camera_info_topic;
+  // The camera and lens used when the bag has no CameraInfo on that topic (a Kalibr camchain's
+  // distortion, say); the default has none: frames stored as published.
+  Rig rig;
 };
 
 // What a complete frames folder holds (its index and manifest).
