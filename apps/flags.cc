@@ -23,6 +23,8 @@ DEFINE_string(topic_odom, "", "Override the rig's odometry (or TwistStamped) top
 DEFINE_string(topic_image, "", "Override the rig's RGB image topic.");
 DEFINE_string(topic_depth, "", "Override the rig's depth image topic.");
 DEFINE_string(topic_camera_info, "", "Override the rig's CameraInfo topic.");
+DEFINE_string(topic_right_image, "", "Override the rig's right (stereo) image topic.");
+DEFINE_string(topic_right_camera_info, "", "Override the rig's right CameraInfo topic.");
 DEFINE_bool(verbose, false,
             "Also show the libraries' own log output (ROS, PCL, OpenCV, libpng, Ceres, glog) on "
             "stderr; without it stderr carries only roughlabel's messages.");
@@ -52,8 +54,13 @@ bool FlagGiven(const char* name) {
 }
 
 RigTopics TopicOverrideFlags() {
-  return {FLAGS_topic_imu, FLAGS_topic_odom, FLAGS_topic_image, FLAGS_topic_depth,
-          FLAGS_topic_camera_info};
+  return {FLAGS_topic_imu,
+          FLAGS_topic_odom,
+          FLAGS_topic_image,
+          FLAGS_topic_depth,
+          FLAGS_topic_camera_info,
+          FLAGS_topic_right_image,
+          FLAGS_topic_right_camera_info};
 }
 
 std::string CheckSharedFlags() {

@@ -19,6 +19,8 @@ DECLARE_string(topic_odom);
 DECLARE_string(topic_image);
 DECLARE_string(topic_depth);
 DECLARE_string(topic_camera_info);
+DECLARE_string(topic_right_image);
+DECLARE_string(topic_right_camera_info);
 DECLARE_bool(verbose);
 
 namespace roughlabel::apps {

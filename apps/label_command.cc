@@ -92,6 +92,18 @@ std::string ShortNumber(double v) {
     "Depth fusion: and of this many earlier frames.")                                             \
   X(int32, p2p_fusion_frame_step, p2p_fusion_frame_step,                                          \
     "Depth fusion: use every n-th frame of the window (k + n, k + 2n, ...).")                     \
+  X(double, stereo_min_range_m, stereo.min_range_m,                                               \
+    "Stereo depth (rig with a right image, no depth topic): nearest range matched (m); sets "     \
+    "the disparity search fx B / z rounded up to 16.")                                            \
+  X(double, stereo_max_range_m, stereo.max_range_m, "Stereo depth: farther is invalid (m).")      \
+  X(int32, stereo_block_size_px, stereo.block_size_px, "Stereo depth: SGBM block (odd px).")      \
+  X(int32, stereo_uniqueness_percent, stereo.uniqueness_percent,                                  \
+    "Stereo depth: SGBM uniqueness margin (%).")                                                  \
+  X(int32, stereo_disp12_max_diff_px, stereo.disp12_max_diff_px,                                  \
+    "Stereo depth: left-right consistency tolerance (px).")                                       \
+  X(int32, stereo_speckle_window_px, stereo.speckle_window_px,                                    \
+    "Stereo depth: remove disparity speckles smaller than this (px; 0 = off).")                   \
+  X(string, stereo_mode, stereo.mode, "Stereo depth: SGBM mode sgbm, hh or 3way.")                \
   X(bool, p2p_fusion_align, p2p_fusion_align,                                                     \
     "Depth fusion: correct each neighbour frame's pitch, roll and height against the frame's "    \
     "own depth before fusing.")                                                                   \

@@ -50,8 +50,13 @@ struct Command {
   std::vector<std::string> shared_flags;  // flags of apps/flags.cc (or another command) it reads
 };
 
-const std::vector<std::string> kTopics = {"topic_imu", "topic_odom", "topic_image", "topic_depth",
-                                          "topic_camera_info"};
+const std::vector<std::string> kTopics = {"topic_imu",
+                                          "topic_odom",
+                                          "topic_image",
+                                          "topic_depth",
+                                          "topic_camera_info",
+                                          "topic_right_image",
+                                          "topic_right_camera_info"};
 
 std::vector<std::string> Shared(std::vector<std::string> flags, bool topics = false) {
   if (topics) flags.insert(flags.end(), kTopics.begin(), kTopics.end());

@@ -91,6 +91,12 @@ const roughlabel::pipeline::SimulationOptions kDefaults;
   X(string, depth_encoding, depth_encoding,                                                       \
     "simulate: depth as 32FC1 (m), 16UC1 (mm) or compressedDepth (16UC1 in a PNG, "               \
     "compressed_depth_image_transport).")                                                         \
+  X(string, depth_output, depth_output,                                                           \
+    "simulate: depth as the 'depth' topic, as a 'stereo' pair (a right camera image and its "     \
+    "CameraInfo, no depth topic; label computes depth with SGBM) or 'both'.")                     \
+  X(double, stereo_baseline_m, stereo_baseline_m,                                                 \
+    "simulate: with --depth_output stereo|both, the right camera sits this far along the left "   \
+    "camera's x axis (m, > 0).")                                                                  \
   X(double, imu_rate_hz, sim.imu.rate_hz, "simulate: IMU rate (Hz).")                             \
   X(double, odom_rate_hz, sim.odometry.rate_hz, "simulate: odometry rate (Hz).")                  \
   X(double, camera_rate_hz, sim.camera_timing.rate_hz, "simulate: camera rate (Hz).")             \

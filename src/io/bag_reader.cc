@@ -429,8 +429,8 @@ StatusOr<std::optional<ImageFrame>> BagReader::FirstFrame(const std::string& top
 }
 
 Status BagReader::ForEachFrame(const std::string& image_topic, const std::string& depth_topic,
-                               const FrameVisitor& visit, double max_pair_dt_s,
-                               StampStats* stats) const {
+                               const FrameVisitor& visit, double max_pair_dt_s, StampStats* stats,
+                               bool paired_is_depth) const {
   const std::vector<std::string> image_types = {"sensor_msgs/Image", "sensor_msgs/CompressedImage"};
   ROUGHLABEL_RETURN_IF_ERROR(RequireTopic(image_topic, image_types));
   const bool use_depth = !depth_topic.empty();
@@ -474,7 +474,8 @@ Status BagReader::ForEachFrame(const std::string& image_topic, const std::string
       ROUGHLABEL_ASSIGN_OR_RETURN(
           ImageFrame frame,
           DecodeFrame(m, is_image ? &local : nullptr, &buffer,
-                      is_image ? internal::ImageRole::kColour : internal::ImageRole::kDepth));
+                      is_image || !paired_is_depth ? internal::ImageRole::kColour
+                                                   : internal::ImageRole::kDepth));
       if (is_image) {
         ++local.count;
         InsertByStamp(&images, std::move(frame));

@@ -288,8 +288,9 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
   Rig rig;
   const YAML::Node topics = root["topics"];
   if (!topics) return Status::Error(source + ": missing key `topics`");
-  ROUGHLABEL_RETURN_IF_ERROR(
-      CheckKeys(topics, {"imu", "odom", "image", "depth", "camera_info"}, source, "topics."));
+  ROUGHLABEL_RETURN_IF_ERROR(CheckKeys(
+      topics, {"imu", "odom", "image", "depth", "camera_info", "right_image", "right_camera_info"},
+      source, "topics."));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.imu,
                               Get<std::string>(topics, "imu", source, "topics.imu"));
   ROUGHLABEL_ASSIGN_OR_RETURN(rig.topics.odom,
@@ -300,12 +301,25 @@ StatusOr<Rig> ParseOurRig(const YAML::Node& root, const std::string& source) {
       GetOptional(topics, "depth", source, "topics.depth", &rig.topics.depth));
   ROUGHLABEL_RETURN_IF_ERROR(
       GetOptional(topics, "camera_info", source, "topics.camera_info", &rig.topics.camera_info));
+  ROUGHLABEL_RETURN_IF_ERROR(
+      GetOptional(topics, "right_image", source, "topics.right_image", &rig.topics.right_image));
+  ROUGHLABEL_RETURN_IF_ERROR(GetOptional(topics, "right_camera_info", source,
+                                         "topics.right_camera_info",
+                                         &rig.topics.right_camera_info));
+  if (rig.topics.right_image.empty() != rig.topics.right_camera_info.empty()) {
+    return Status::Error(source +
+                         ": `topics.right_image` and `topics.right_camera_info` go together "
+                         "(stereo depth needs the right camera's P for the baseline); give both "
+                         "or neither");
+  }
   for (const auto& [key, topic] :
        {std::pair<const char*, const std::string*>{"topics.imu", &rig.topics.imu},
         {"topics.odom", &rig.topics.odom},
         {"topics.image", &rig.topics.image},
         {"topics.depth", &rig.topics.depth},
-        {"topics.camera_info", &rig.topics.camera_info}}) {
+        {"topics.camera_info", &rig.topics.camera_info},
+        {"topics.right_image", &rig.topics.right_image},
+        {"topics.right_camera_info", &rig.topics.right_camera_info}}) {
     ROUGHLABEL_RETURN_IF_ERROR(CheckTopicName(*topic, source, key));
   }
 
@@ -381,7 +395,13 @@ std::string RigToYaml(const Rig& rig) {
   auto topic = [](const std::string& t) { return t.empty() ? std::string("\"\"") : t; };
   y << "topics: {imu: " << topic(rig.topics.imu) << ", odom: " << topic(rig.topics.odom)
     << ", image: " << topic(rig.topics.image) << ", depth: " << topic(rig.topics.depth)
-    << ", camera_info: " << topic(rig.topics.camera_info) << "}\n";
+    << ", camera_info: " << topic(rig.topics.camera_info);
+  // Only with a stereo pair: rig files without one stay as they were.
+  if (!rig.topics.right_image.empty()) {
+    y << ",\n         right_image: " << rig.topics.right_image
+      << ", right_camera_info: " << topic(rig.topics.right_camera_info);
+  }
+  y << "}\n";
   y << "camera: {width: " << rig.camera.width << ", height: " << rig.camera.height
     << ", fx: " << FormatNumber(rig.camera.fx) << ", fy: " << FormatNumber(rig.camera.fy)
     << ", cx: " << FormatNumber(rig.camera.cx) << ", cy: " << FormatNumber(rig.camera.cy) << "}\n";

@@ -227,3 +227,41 @@ TEST(RigIo, AnEmptyTopicRoundTrips) {
 
 }  // namespace
 }  // namespace roughlabel::io
+
+namespace roughlabel::io {
+namespace {
+
+TEST(RigIo, StereoTopicsAreOptionalGoTogetherAndRoundTrip) {
+  const std::string base = R"(topics: {imu: /imu, odom: /odom, image: /cam, depth: "",
+         camera_info: /info, right_image: /right, right_camera_info: /right_info}
+camera: {width: 1024, height: 544, fx: 600, fy: 600, cx: 511.5, cy: 271.5}
+imu_from_robot: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+cam_from_robot: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+path_height_m: 2.0
+gravity_mps2: 9.81
+time_offset_s: 0.0
+sigmas: {rotation_rad: 0.03, translation_m: 0.05, time_offset_s: 0.05}
+)";
+  auto rig = ParseRigYaml(base, "stereo.yaml");
+  ASSERT_TRUE(rig.ok()) << rig.status().message();
+  EXPECT_EQ(rig->topics.right_image, "/right");
+  EXPECT_EQ(rig->topics.right_camera_info, "/right_info");
+  EXPECT_TRUE(rig->topics.depth.empty());
+  auto again = ParseRigYaml(RigToYaml(*rig), "again.yaml");
+  ASSERT_TRUE(again.ok()) << again.status().message() << RigToYaml(*rig);
+  EXPECT_EQ(again->topics.right_image, "/right");
+  EXPECT_EQ(again->topics.right_camera_info, "/right_info");
+  // A right image without its CameraInfo (the baseline's source) is refused, naming both.
+  std::string alone = base;
+  alone.replace(alone.find(", right_camera_info: /right_info"), 32, "");
+  auto bad = ParseRigYaml(alone, "alone.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("`topics.right_camera_info`"), std::string::npos)
+      << bad.status().message();
+  // A rig without them writes no stereo keys (its bytes are unchanged).
+  Rig mono;
+  EXPECT_EQ(RigToYaml(mono).find("right_image"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace roughlabel::io

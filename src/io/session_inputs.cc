@@ -11,6 +11,8 @@ void ApplyTopicOverrides(const RigTopics& overrides, RigTopics* topics) {
   apply(overrides.image, &topics->image);
   apply(overrides.depth, &topics->depth);
   apply(overrides.camera_info, &topics->camera_info);
+  apply(overrides.right_image, &topics->right_image);
+  apply(overrides.right_camera_info, &topics->right_camera_info);
 }
 
 StatusOr<ResolvedCamera> ResolveCamera(const std::optional<CameraInfoData>& info, const Rig& rig,

@@ -24,7 +24,7 @@ Rig RigWithCamera() {
 
 TEST(ApplyTopicOverrides, EmptyKeepsTheRigsTopic) {
   RigTopics topics;
-  ApplyTopicOverrides(RigTopics{"", "/wheel_odom", "", "", "/info"}, &topics);
+  ApplyTopicOverrides(RigTopics{"", "/wheel_odom", "", "", "/info", "", ""}, &topics);
   EXPECT_EQ(topics.imu, RigTopics().imu);
   EXPECT_EQ(topics.odom, "/wheel_odom");
   EXPECT_EQ(topics.image, RigTopics().image);

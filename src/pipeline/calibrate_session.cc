@@ -16,6 +16,7 @@
 #include "roughlabel/io/output_dir.h"
 #include "roughlabel/io/rig_io.h"
 #include "roughlabel/io/session_inputs.h"
+#include "stereo_frames.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -134,13 +135,17 @@ StatusOr<calibration::CalibrationProblem> RunFrontEnd(const CalibrateSessionOpti
 
   const auto t_front = std::chrono::steady_clock::now();
   cv::setRNGSeed(1);  // OpenCV's RANSAC draws from theRNG(): same inputs, same tracks
-  const Status visit = bag.ForEachFrame(
-      rig.topics.image, rig.topics.depth,
-      Rectified(rectifier, [&](const io::ImageFrame& image, const io::ImageFrame* depth) -> Status {
+  // A rig naming a right image and no depth topic: the front end's depth from the stereo pair
+  // (issue 18, stereo_frames.h).
+  ROUGHLABEL_ASSIGN_OR_RETURN(const std::optional<StereoSource> stereo,
+                              StereoSourceFor(bag, rig, camera, rectifier, o.stereo, o.bag_path));
+  const Status visit = ForEachFrameWithDepth(
+      bag, rig.topics.image, rig.topics.depth, stereo, rectifier,
+      [&](const io::ImageFrame& image, const io::ImageFrame* depth) -> Status {
         front_end.FeedFrame(image.image, depth != nullptr ? depth->image : cv::Mat(), image.stamp_s,
                             image.index);
         return Status::Ok();
-      }));
+      });
   if (!visit.ok()) return in_bag(visit);
   if (const Status st = front_end.EndFrames(); !st.ok()) return in_bag(st);
   if (!o.debug_yaw_csv_path.empty()) {

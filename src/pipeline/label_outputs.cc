@@ -210,6 +210,7 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
   settings["min_speed_mps"] = o.min_speed_mps;
   settings["camera_model"] = o.no_images ? "none" : s.used_camera_info ? "CameraInfo" : "rig";
   if (!s.rectified_from.empty()) settings["rectified_from"] = s.rectified_from;
+  if (!s.stereo_depth_from.empty()) settings["stereo_depth_from"] = s.stereo_depth_from;
   settings["p2p"] = o.p2p;
   if (P2PFusionActive(o)) {  // only then: a per-frame run's manifest stays as it was
     settings["p2p_fusion"] = P2PFusionParametersJson(o);

@@ -34,6 +34,7 @@
 #include "roughlabel/pipeline/extract_frames.h"
 #include "roughlabel/pointcloud/depth_fusion.h"
 #include "roughlabel/pointcloud/roughness.h"
+#include "stereo_frames.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -322,6 +323,8 @@ struct FrameSetup {
   // With frames_dir: the extraction (its index, image stamps, the bag's checksum).
   std::optional<ExtractedFrames> frames;
   Rectifier rectifier;  // null: the bag's images are rectified already
+  // With --p2p, a rig naming a right image and no depth topic: depth from the pair (issue 18).
+  std::optional<StereoSource> stereo;
 };
 
 StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag, const Session& s,
@@ -354,6 +357,11 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.threads = ResolveThreads(o.threads);
   f.p2p = p2p;
   if (f.p2p) ROUGHLABEL_RETURN_IF_ERROR(SetP2PCamera(o, f.camera.camera, &*f.p2p));
+  if (f.p2p) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        f.stereo, StereoSourceFor(bag, s.rig, f.camera, f.rectifier, o.stereo, o.bag_path));
+    if (f.stereo) summary->stereo_depth_from = f.stereo->Describe();
+  }
   if (f.p2p && f.p2p->fusion) {
     // The ground's up direction (robot +z) in the camera frame, for the views' alignment.
     f.p2p->fusion->depth.ground_normal = s.rig.cam_from_robot.linear() * Eigen::Vector3d::UnitZ();
@@ -452,18 +460,19 @@ Status ProbeFirstFrame(const FrameSetup& f, const io::BagReader& bag) {
   const RigTopics& t = f.s.rig.topics;
   ROUGHLABEL_RETURN_IF_ERROR(
       bag.RequireTopic(t.image, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
-  if (f.p2p)
+  if (f.p2p && !f.stereo)
     ROUGHLABEL_RETURN_IF_ERROR(
         bag.RequireTopic(t.depth, {"sensor_msgs/Image", "sensor_msgs/CompressedImage"}));
   bool seen = false;
-  const Status read =
-      bag.ForEachFrame(t.image, f.p2p ? t.depth : "",
-                       [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
-                         ROUGHLABEL_RETURN_IF_ERROR(CheckFrameSizes(
-                             f, frame.index, frame.image.cols, frame.image.rows, depth));
-                         seen = true;
-                         return Status::Error("first frame checked");  // stops the reading
-                       });
+  // With stereo the first pair is matched too: a pair SGBM refuses fails here.
+  const Status read = ForEachFrameWithDepth(
+      bag, t.image, f.p2p ? t.depth : "", f.p2p ? f.stereo : std::nullopt, nullptr,
+      [&](const io::ImageFrame& frame, const io::ImageFrame* depth) -> Status {
+        ROUGHLABEL_RETURN_IF_ERROR(
+            CheckFrameSizes(f, frame.index, frame.image.cols, frame.image.rows, depth));
+        seen = true;
+        return Status::Error("first frame checked");  // stops the reading
+      });
   if (seen) return Status::Ok();
   if (!read.ok()) return read;
   return Status::Error("image topic " + t.image + " in " + f.o.bag_path +
@@ -781,12 +790,11 @@ StatusOr<std::deque<io::FrameRow>> LabelFrames(
     summary->image_stamps = f.frames->image_stamps;
   } else {
     const std::string depth_topic = f.p2p || f.occlusion ? f.s.rig.topics.depth : "";
-    read = bag.ForEachFrame(
-        f.s.rig.topics.image, depth_topic,
-        Rectified(f.rectifier,
-                  [&](const io::ImageFrame& frame, const io::ImageFrame* depth) {
-                    return label_frame(frame, frame.image.cols, frame.image.rows, depth);
-                  }),
+    read = ForEachFrameWithDepth(
+        bag, f.s.rig.topics.image, depth_topic, f.p2p ? f.stereo : std::nullopt, f.rectifier,
+        [&](const io::ImageFrame& frame, const io::ImageFrame* depth) {
+          return label_frame(frame, frame.image.cols, frame.image.rows, depth);
+        },
         0.02, &summary->image_stamps);
   }
   if (read.ok() && fusion) read = submit_ready(true);  // the last frames' windows end here
@@ -911,6 +919,7 @@ Status LabelOptions::Check() const {
   ROUGHLABEL_RETURN_IF_ERROR(InField("metric", metric.Check()));
   // Checked without normalisation too: a nonsense value is a typo either way.
   ROUGHLABEL_RETURN_IF_ERROR(InField("speed_normalization", speed_normalization.Check()));
+  ROUGHLABEL_RETURN_IF_ERROR(InField("stereo", stereo.Check()));
   // Parsed only when --p2p runs, but a misspelt mode is refused on every run.
   if (const auto mode = pointcloud::ParseP2PMode(p2p_mode); !mode.ok()) {
     return Status::Error("`p2p_mode`: " + mode.status().message());

@@ -131,6 +131,18 @@ Status SimulationOptions::Check() const {
                          "in [100, 4e9] s (a ROS time)", start_time_s);
   ROUGHLABEL_CHECK_FIELD(NonNegative(camera_latency_s) && camera_latency_s < 10.0,
                          "camera_latency_s", "in [0, 10) s", camera_latency_s);
+  ROUGHLABEL_CHECK_FIELD(
+      depth_output == "depth" || depth_output == "stereo" || depth_output == "both", "depth_output",
+      "depth, stereo or both", "'" + depth_output + "'");
+  ROUGHLABEL_CHECK_FIELD(
+      std::isfinite(stereo_baseline_m) && stereo_baseline_m > 0.0 && stereo_baseline_m <= 10.0,
+      "stereo_baseline_m", "in (0, 10] m", stereo_baseline_m);
+  if (depth_output != "depth" && (right_image_topic.empty() || right_camera_info_topic.empty())) {
+    return Status::Error(
+        "`right_image_topic` and `right_camera_info_topic` must be named with "
+        "`depth_output` " +
+        depth_output);
+  }
   if (const Status lens_ok = lens.Check(); !lens_ok.ok()) {
     return Status::Error("`lens`: " + lens_ok.message());
   }
@@ -178,6 +190,23 @@ void ApplyLens(const DistortionMaps& maps, sim::SimulatedFrame* frame) {
   frame->depth = depth;
 }
 
+// The right camera's raw image through the lens (colour bilinear, as ApplyLens).
+cv::Mat ApplyLensToImage(const DistortionMaps& maps, const cv::Mat& rgb) {
+  if (maps.empty()) return rgb;
+  cv::Mat out;
+  cv::remap(rgb, out, maps.x, maps.y, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  return out;
+}
+
+Status WriteCameraImage(io::BagWriter* bag, const std::string& topic, double stamp,
+                        const cv::Mat& rgb, const std::string& encoding, double receive) {
+  if (encoding == "jpeg" || encoding == "png") {
+    return bag->WriteCompressedImage(topic, stamp, rgb, encoding, "camera", receive);
+  }
+  return bag->WriteImage(topic, stamp, EncodeCameraImage(rgb, encoding), encoding, "camera",
+                         receive);
+}
+
 // Simulates into `dir` (the staging folder); fills `summary` but its paths.
 Status WriteSession(const SimulationOptions& o, const std::string& dir,
                     std::chrono::steady_clock::time_point t_start, SimulationSummary& summary) {
@@ -187,8 +216,15 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
   summary.time_offset_s = o.sim.camera_timing.time_offset_s;
 
   ROUGHLABEL_ASSIGN_OR_RETURN(sim::Scenario scenario, sim::BuildScenario(o.sim));
-  scenario.true_rig.topics = o.topics;
-  scenario.nominal_rig.topics = o.topics;
+  const bool stereo = o.depth_output != "depth";
+  RigTopics rig_topics = o.topics;
+  if (stereo) {
+    rig_topics.right_image = o.right_image_topic;
+    rig_topics.right_camera_info = o.right_camera_info_topic;
+  }
+  if (o.depth_output == "stereo") rig_topics.depth.clear();
+  scenario.true_rig.topics = rig_topics;
+  scenario.nominal_rig.topics = rig_topics;
   summary.world_cells = scenario.world.num_cells();
   summary.build_s = Seconds(t_start);
 
@@ -221,6 +257,11 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
   Eigen::Matrix3d K_matrix;
   K_matrix << K.fx, 0.0, K.cx, 0.0, K.fy, K.cy, 0.0, 0.0, 1.0;
   const Eigen::Matrix<double, 3, 4> P = K.Projection();
+  // The right camera of the rectified pair (ROS): P[3] = -fx * B.
+  Eigen::Matrix<double, 3, 4> P_right = P;
+  P_right(0, 3) = -K.fx * o.stereo_baseline_m;
+  Eigen::Isometry3d left_from_right = Eigen::Isometry3d::Identity();
+  left_from_right.translation() = Eigen::Vector3d(o.stereo_baseline_m, 0.0, 0.0);
 
   const DistortionMaps lens_maps = MakeDistortionMaps(K, o.lens);
   sim::RenderOptions render_options = o.sim.render;
@@ -272,21 +313,31 @@ Status WriteSession(const SimulationOptions& o, const std::string& dir,
     const sim::FootprintImages footprint =
         sim::FootprintTruth(made.true_depth, K, made.world_from_cam, o.sim.label_rows, &centreline);
     ApplyLens(lens_maps, &made);  // after the truth: it is in the pinhole camera
+    cv::Mat right_rgb;
+    if (stereo) {
+      right_rgb =
+          ApplyLensToImage(lens_maps, renderer.Render(made.world_from_cam * left_from_right).rgb);
+    }
     summary.render_s += Seconds(t_render);
     auto t_write = std::chrono::steady_clock::now();
-    if (o.image_encoding == "jpeg" || o.image_encoding == "png") {
-      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCompressedImage(topics.image, stamp, made.rgb,
-                                                           o.image_encoding, "camera", receive));
-    } else {
-      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteImage(topics.image, stamp,
-                                                 EncodeCameraImage(made.rgb, o.image_encoding),
-                                                 o.image_encoding, "camera", receive));
+    ROUGHLABEL_RETURN_IF_ERROR(
+        WriteCameraImage(bag.get(), topics.image, stamp, made.rgb, o.image_encoding, receive));
+    if (o.depth_output != "stereo") {
+      ROUGHLABEL_RETURN_IF_ERROR(
+          WriteDepth(bag.get(), topics.depth, stamp, made.depth, o, receive));
     }
-    ROUGHLABEL_RETURN_IF_ERROR(WriteDepth(bag.get(), topics.depth, stamp, made.depth, o, receive));
-    ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(
-        topics.camera_info, stamp, K.width, K.height, K_matrix, P, "camera", receive,
-        o.lens.IsIdentity() ? "plumb_bob" : geometry::DistortionModelName(o.lens.model),
-        o.lens.IsIdentity() ? std::vector<double>(5, 0.0) : o.lens.coeffs));
+    const std::string model =
+        o.lens.IsIdentity() ? "plumb_bob" : geometry::DistortionModelName(o.lens.model);
+    const std::vector<double> D = o.lens.IsIdentity() ? std::vector<double>(5, 0.0) : o.lens.coeffs;
+    ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(topics.camera_info, stamp, K.width, K.height,
+                                                    K_matrix, P, "camera", receive, model, D));
+    if (stereo) {
+      ROUGHLABEL_RETURN_IF_ERROR(WriteCameraImage(bag.get(), o.right_image_topic, stamp, right_rgb,
+                                                  o.image_encoding, receive));
+      ROUGHLABEL_RETURN_IF_ERROR(bag->WriteCameraInfo(o.right_camera_info_topic, stamp, K.width,
+                                                      K.height, K_matrix, P_right, "camera_right",
+                                                      receive, model, D));
+    }
     ROUGHLABEL_RETURN_IF_ERROR(
         io::WriteImageAtomic(class_dir + "/" + io::FrameFileName(index, ".png"), made.truth_class));
     ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(

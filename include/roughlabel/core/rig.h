@@ -16,6 +16,11 @@ struct RigTopics {
   std::string image = "/camera/left/image_rect_color";
   std::string depth = "/camera/depth";
   std::string camera_info = "/camera/left/camera_info";
+  // Stereo (issue 18): the right camera of a horizontal pair and its CameraInfo (P[3] =
+  // -fx * baseline_m, ROS convention). "" = none. With a right image and no `depth` topic,
+  // `label` computes depth from the pair at read (geometry/stereo_depth.h).
+  std::string right_image;
+  std::string right_camera_info;
 };
 
 // Standard deviations of the rig's prior, used by calibration.

@@ -108,10 +108,12 @@ class BagReader {
   // `max_pair_dt_s`; nullptr when there is none or `depth_topic` is empty). Stops at the
   // first error `visit` returns. Frames are reordered by stamp within a small window; a
   // frame later than the window can fix is still delivered and counted as out of order.
+  // With `paired_is_depth` false the second topic is decoded as a camera image instead (the
+  // right image of a stereo pair, issue 18).
   using FrameVisitor = std::function<Status(const ImageFrame& image, const ImageFrame* depth)>;
   Status ForEachFrame(const std::string& image_topic, const std::string& depth_topic,
                       const FrameVisitor& visit, double max_pair_dt_s = 0.02,
-                      StampStats* stats = nullptr) const;
+                      StampStats* stats = nullptr, bool paired_is_depth = true) const;
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 #include "roughlabel/calibration/session_front_end.h"
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/geometry/stereo_depth.h"
 #include "roughlabel/pipeline/calibration_report.h"
 
 namespace roughlabel::pipeline {
@@ -23,7 +24,7 @@ struct CalibrateSessionOptions {
   std::string trajectory_out_path;  // "" = <dir of out_path>/trajectory.csv
   std::string report_out_prefix;    // "" = <dir of out_path>/calibration_report (.txt, .json)
   // Topic overrides ("" = the rig file's).
-  RigTopics topics_override{"", "", "", "", ""};
+  RigTopics topics_override{"", "", "", "", "", "", ""};
 
   // The front end (tracks, keyframes, coarse offset, refusals) and the factor graph. The
   // front end's fit_ground_planes follows solver.use_ground_plane, and the gyro noise weights
@@ -35,6 +36,8 @@ struct CalibrateSessionOptions {
   trajectory::StreamCheckOptions streams;
   imu::ImuMountingOptions imu_mounting;
   CalibrationVerdictOptions verdict;
+  // Depth from a stereo pair when the rig names a right image and no depth topic (issue 18).
+  geometry::StereoMatcherOptions stereo;
   // Diagnostics: image vs gyro yaw increments at the nominal offset (t0,t1,image,gyro).
   std::string debug_yaw_csv_path;
 

@@ -20,6 +20,7 @@
 #include "roughlabel/core/rig.h"
 #include "roughlabel/core/sensor_data.h"
 #include "roughlabel/core/status.h"
+#include "roughlabel/geometry/stereo_depth.h"
 #include "roughlabel/imu/mounting_check.h"
 #include "roughlabel/imu/roughness_metric.h"
 #include "roughlabel/imu/speed_normalization.h"
@@ -59,7 +60,7 @@ struct LabelOptions {
   // other output is byte-identical to a run without it. A folder of another bag is refused.
   std::string frames_dir;
   // Topic overrides ("" = the rig file's), applied by io::ApplyTopicOverrides.
-  RigTopics topics_override{"", "", "", "", ""};
+  RigTopics topics_override{"", "", "", "", "", "", ""};
 
   // IMU metric (SPEC §3). metric.sample_rate_hz is replaced by the IMU's (median stamp
   // interval) before bandpower uses it.
@@ -136,6 +137,9 @@ struct LabelOptions {
   // Correct each neighbour frame's pose against the frame's own depth (pitch, roll, height
   // about the ground normal) before fusing.
   bool p2p_fusion_align = true;
+  // Stereo depth (issue 18): the matcher used when the rig names a right image and no depth
+  // topic (geometry/stereo_depth.h; the defaults are docs/decisions.md's).
+  geometry::StereoMatcherOptions stereo;
   double p2p_fusion_max_range_m = 20.0;  // neighbour depth farther than this is not used (m)
   // The stereo noise model: sigma(z) = z^2 disparity_noise / (fx baseline), fx the camera's
   // (the simulator's 0.15 px and 0.21 m, a MultiSense S21).
@@ -211,6 +215,9 @@ struct LabelSummary {
   // The lens the frames were rectified from at read ("plumb_bob [k1, ...]"; "" = none: the
   // images are rectified already). Issue 18.
   std::string rectified_from;
+  // With --p2p and a rig naming a right image and no depth topic: where the depth came from
+  // (StereoSource::Describe, "stereo /camera/right/... (B 0.21 m, ...)"); "" = a depth topic.
+  std::string stereo_depth_from;
   double imu_sample_rate_hz = 0.0;  // 1 / median IMU stamp interval
   // With speed_normalization: the exponent used (given or fitted) and the fit, if fitted.
   double speed_exponent = 0.0;

@@ -51,6 +51,15 @@ struct SimulationOptions {
   // CameraInfo carries the model and D, and K = P = the pinhole camera `sim.camera`. Every
   // truth image stays in the pinhole (rectified) camera: what `label` works in.
   geometry::LensDistortion lens;
+  // What the session publishes for depth (issue 18): "depth" (the depth topic, as before),
+  // "stereo" (a right camera image instead: the left camera displaced by +stereo_baseline_m
+  // along its x axis, same orientation and K, through the same lens, on
+  // `stereo_topics.right_image` with its CameraInfo, P[3] = -fx * B; the rigs name it and no
+  // depth topic) or "both".
+  std::string depth_output = "depth";
+  double stereo_baseline_m = 0.21;  // MultiSense S21, as the depth noise model (sensors.h)
+  std::string right_image_topic = "/camera/right/image_rect_color";
+  std::string right_camera_info_topic = "/camera/right/camera_info";
   double camera_latency_s = 0.04;  // bag receive time = capture + latency
   // DIR holding an earlier session's files is refused unless set; then those files (and only
   // those: SimulationLayout) are replaced. Other files in DIR are always kept.
