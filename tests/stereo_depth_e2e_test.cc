@@ -38,6 +38,11 @@ class StereoDepth : public ::testing::Test {
                                      " --depth_output " + output);
       ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
     }
+    // The same pair through a lens: both images raw, rectified at read before matching.
+    const auto lens = RunRoughlabel("simulate --out " + *dir_ + "/stereo_lens" + kSmall +
+                                    " --depth_output stereo --camera_model plumb_bob "
+                                    "--camera_distortion=-0.3,0.08,0.001,-0.001");
+    ASSERT_EQ(lens.exit_code, 0) << lens.stderr_text;
     // The same drive labelled from the depth topic (`both`: a rig naming depth uses it) and
     // from the stereo pair.
     const std::string d = *dir_;
@@ -47,6 +52,9 @@ class StereoDepth : public ::testing::Test {
     const auto stereo =
         RunRoughlabel(LabelArgs(d + "/stereo", d + "/stereo/truth/rig.yaml", d + "/labels_stereo"));
     ASSERT_EQ(stereo.exit_code, 0) << stereo.stderr_text;
+    const auto stereo_lens = RunRoughlabel(LabelArgs(
+        d + "/stereo_lens", d + "/stereo_lens/truth/rig.yaml", d + "/labels_stereo_lens"));
+    ASSERT_EQ(stereo_lens.exit_code, 0) << stereo_lens.stderr_text;
   }
   static void TearDownTestSuite() { delete dir_; }
   static nlohmann::json Evaluate(const std::string& args) {
@@ -86,11 +94,12 @@ TEST_F(StereoDepth, SimulatesAPairAndLabelsP2PFromIt) {
       << manifest["settings"].dump();
   EXPECT_TRUE(std::filesystem::exists(d + "/labels_stereo/labels_p2p/000010.png"));
 
-  // p2p against the terrain truth: stereo beside the depth topic. At 256 x 136 (fx 150 px, B
-  // 0.21 m) the label rows' disparity is 3-12 px, SGBM's 1/16 px steps and block smoothing
-  // blur the grain, so stereo p2p is not the depth topic's; what is held here: most labeled
-  // pixels get a stereo p2p label (coverage), and its global accuracy is within 15 points of
-  // the depth topic's (measured 2026-12-22, seed 3: see docs/labeler.md for full size).
+  // p2p against the terrain truth: stereo beside the depth topic. At 256 x 136 (fx 150 px,
+  // B 0.21 m) the label rows' disparity is only 3-12 px: stereo depth's median error is
+  // 6.7 cm at 0-5 m against the depth topic's 4.5 cm (stereo_depth_bench on this session),
+  // which adds false rough calls. Measured 2026-12-22: global accuracy 0.923 from stereo, 0.939
+  // from the depth topic, coverage 0.999 both; through plumb_bob 0.900, coverage 0.994. Held:
+  // within 0.05 (about 3x the measured gaps; the outputs are deterministic), coverage > 0.95.
   const std::string scored = " --pred_subdir labels_p2p --allow_unpaired --skip_unpredicted";
   const nlohmann::json from_depth =
       Evaluate("--gt " + d + "/both --pred " + d + "/labels_depth" + scored);
@@ -99,9 +108,23 @@ TEST_F(StereoDepth, SimulatesAPairAndLabelsP2PFromIt) {
   std::cerr << "p2p depth topic: acc " << from_depth["global_acc"] << " coverage "
             << from_depth["coverage"]["fraction"] << "; stereo: acc " << from_stereo["global_acc"]
             << " coverage " << from_stereo["coverage"]["fraction"] << "\n";
-  EXPECT_GT(from_stereo["coverage"]["fraction"].get<double>(), 0.5);
+  EXPECT_GT(from_stereo["coverage"]["fraction"].get<double>(), 0.95);
   EXPECT_NEAR(from_stereo["global_acc"].get<double>(), from_depth["global_acc"].get<double>(),
-              0.15);
+              0.05);
+
+  // Through a plumb_bob lens: both images are rectified before SGBM, so the labels score as
+  // the pinhole pair's (a pair matched raw would lose most matches away from the centre).
+  const nlohmann::json from_lens =
+      Evaluate("--gt " + d + "/stereo_lens --pred " + d + "/labels_stereo_lens" + scored);
+  std::cerr << "p2p stereo through plumb_bob: acc " << from_lens["global_acc"] << " coverage "
+            << from_lens["coverage"]["fraction"] << "\n";
+  EXPECT_NEAR(from_lens["global_acc"].get<double>(), from_stereo["global_acc"].get<double>(), 0.03);
+  EXPECT_GT(from_lens["coverage"]["fraction"].get<double>(),
+            from_stereo["coverage"]["fraction"].get<double>() - 0.05);
+  const auto lens_manifest =
+      nlohmann::json::parse(io::ReadFile(d + "/labels_stereo_lens/manifest.json").value());
+  EXPECT_EQ(lens_manifest["settings"]["rectified_from"].get<std::string>().rfind("plumb_bob", 0),
+            0u);
 }
 
 TEST_F(StereoDepth, BadStereoConfigurationsAreRefused) {
