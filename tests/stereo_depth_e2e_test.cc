@@ -78,6 +78,14 @@ TEST_F(StereoDepth, SimulatesAPairAndLabelsP2PFromIt) {
   const std::string rig = io::ReadFile(d + "/stereo/rig_nominal.yaml").value();
   EXPECT_NE(rig.find("right_image: /camera/right/image_rect_color"), std::string::npos) << rig;
   EXPECT_NE(rig.find("depth: \"\""), std::string::npos) << rig;
+  // `inspect --rig` checks the pair and reports the baseline.
+  const auto rig_check =
+      RunRoughlabel("inspect " + d + "/stereo/session.bag --rig " + d + "/stereo/rig_nominal.yaml");
+  ASSERT_EQ(rig_check.exit_code, 0) << rig_check.stderr_text;
+  EXPECT_NE(rig_check.stdout_text.find("baseline 0.2100 m"), std::string::npos)
+      << rig_check.stdout_text;
+  EXPECT_NE(rig_check.stdout_text.find("rig topics: ok"), std::string::npos)
+      << rig_check.stdout_text;
   // Same seed, same world and truth whatever the depth output.
   EXPECT_EQ(io::ReadFile(d + "/both/truth/terrain_p2p_class/000010.png").value(),
             io::ReadFile(d + "/stereo/truth/terrain_p2p_class/000010.png").value());

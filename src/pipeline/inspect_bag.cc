@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "roughlabel/geometry/lens_distortion.h"
+#include "roughlabel/geometry/stereo_depth.h"
 #include "roughlabel/io/rig_io.h"
 
 namespace roughlabel::pipeline {
@@ -251,6 +252,33 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
     }
   }
   report.checks.push_back(info);
+  if (!t.right_image.empty()) {
+    // Stereo depth (issue 18): the right image at the left's size, and a baseline in its P.
+    RigTopicCheck right = TopicPresence(bag, "right_image", t.right_image, images);
+    cv::Size right_size;
+    if (right.ok) DecodeFirst(*reader, false, &right, &right_size);
+    if (right.ok && !image_size.empty() && right_size != image_size) {
+      right.ok = false;
+      right.detail += Printf(" (the left image is %dx%d: a stereo pair needs one size)",
+                             image_size.width, image_size.height);
+    }
+    report.checks.push_back(right);
+    RigTopicCheck right_info{"right_camera_info", t.right_camera_info, "", true};
+    const auto r = reader->ReadCameraInfo(t.right_camera_info);
+    if (!r.ok() || !r->has_value()) {
+      right_info.ok = false;
+      right_info.detail = !r.ok() ? r.status().message()
+                                  : "missing: stereo depth needs the right camera's P (baseline)";
+    } else {
+      const auto baseline = geometry::BaselineFromRightProjection((*r)->P);
+      right_info.ok = baseline.ok();
+      right_info.detail = baseline.ok()
+                              ? Printf("baseline %.4f m (P[3] = %.3f)", *baseline, (*r)->P(0, 3))
+                              : baseline.status().message();
+      if (!t.depth.empty()) right_info.detail += "; the rig's depth topic is used, not stereo";
+    }
+    report.checks.push_back(right_info);
+  }
   for (const auto& c : report.checks) report.problems += c.ok ? 0 : 1;
   return report;
 }

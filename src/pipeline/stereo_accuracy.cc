@@ -1,8 +1,8 @@
 #include "roughlabel/pipeline/stereo_accuracy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <sstream>
 

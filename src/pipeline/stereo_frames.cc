@@ -1,5 +1,6 @@
 #include "stereo_frames.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
