@@ -263,7 +263,7 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
                              image_size.width, image_size.height);
     }
     report.checks.push_back(right);
-    RigTopicCheck right_info{"right_camera_info", t.right_camera_info, "", true};
+    RigTopicCheck right_info{"right_info", t.right_camera_info, "", true};
     const auto r = reader->ReadCameraInfo(t.right_camera_info);
     if (!r.ok() || !r->has_value()) {
       right_info.ok = false;
