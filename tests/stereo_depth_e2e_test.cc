@@ -5,11 +5,14 @@
 // are refused with a reason and no output.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "roughlabel/io/files.h"
+#include "roughlabel/io/rig_io.h"
 #include "tests/test_util.h"
 
 namespace roughlabel {
@@ -169,6 +172,35 @@ TEST_F(StereoDepth, BadStereoConfigurationsAreRefused) {
       RunRoughlabel("simulate --out " + d + "/unknown" + kSmall + " --depth_output lidar");
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.stderr_text.find("--depth_output"), std::string::npos) << unknown.stderr_text;
+}
+
+// `calibrate` takes its front end's depth from the pair too: on the calibration test's
+// session (tests/calibrate_e2e_test.cc) with the right camera instead of depth, the rotation
+// and offset are recovered within that test's bounds (measured by hand 2026-12-22: 0.119 deg,
+// -0.11 ms, from 2.0 deg and 35 ms; docs/labeler.md).
+TEST(StereoCalibrate, RecoversOffsetAndRotationFromStereoDepth) {
+  const std::string dir = MakeTempDir("stereo_calibrate");
+  const auto sim = RunRoughlabel(
+      "simulate --out " + dir +
+      "/sim --seed 3 --duration_s 20 --rest_s 0.5 --camera_width 512 --camera_height 272 "
+      "--camera_fx 300 --camera_fy 300 --truth_label_rows 150 --time_offset_s 0.035 "
+      "--truth_p2p_source heightmap --depth_output stereo");
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const auto cal = RunRoughlabel("calibrate --bag " + dir + "/sim/session.bag --rig " + dir +
+                                 "/sim/rig_nominal.yaml --out " + dir + "/cal/C.yaml --threads 2");
+  ASSERT_EQ(cal.exit_code, 0) << cal.stderr_text;
+  const auto truth = io::LoadRig(dir + "/sim/truth/rig.yaml");
+  const auto c = io::LoadRig(dir + "/cal/C.yaml");
+  ASSERT_TRUE(truth.ok() && c.ok());
+  EXPECT_LT(std::abs(c->time_offset_s - truth->time_offset_s), 0.003);
+  const double deg =
+      Eigen::AngleAxisd(c->cam_from_robot.rotation() * truth->cam_from_robot.rotation().transpose())
+          .angle() *
+      180.0 / M_PI;
+  EXPECT_LT(deg, 0.4);
+  const auto report =
+      nlohmann::json::parse(io::ReadFile(dir + "/cal/calibration_report.json").value());
+  EXPECT_EQ(report["frames_with_depth"].get<int>(), report["frames"].get<int>());
 }
 
 }  // namespace
