@@ -34,7 +34,7 @@ SessionInputs StraightDrive(double duration_s, double speed_mps) {
   in.camera.fx = in.camera.fy = 200.0;
   in.camera.cx = 160.0;
   in.camera.cy = 120.0;
-  in.rig.topics = {"/imu", "/odom", "/image", "/depth", "/info"};
+  in.rig.topics = {"/imu", "/odom", "/image", "/depth", "/info", "", ""};
   in.rig.cam_from_robot.linear() = RobotFromOpticalRotation().transpose();
   in.rig.time_offset_s = 0.01;
   return in;
