@@ -160,6 +160,17 @@ TEST_F(LensDistortion, TheRigsLensRectifiesWhenTheBagHasNoCameraInfo) {
   EXPECT_EQ(manifest["settings"]["rectified_from"].get<std::string>().rfind("plumb_bob", 0), 0u)
       << manifest["settings"].dump();
 
+  // `inspect --rig` says the rig's lens will rectify the frames.
+  const auto inspect =
+      RunRoughlabel("inspect " + d + "/plumb_bob/session.bag --rig " + d + "/rig_lens.yaml");
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.stderr_text;
+  EXPECT_NE(inspect.stdout_text.find("none: the rig's camera is used"), std::string::npos)
+      << inspect.stdout_text;
+  EXPECT_NE(inspect.stdout_text.find("distortion radtan [-0.3, 0.08, 0.001, -0.001]: rectified "
+                                     "at read"),
+            std::string::npos)
+      << inspect.stdout_text;
+
   // A lens model roughlabel does not know is refused, naming the rig's keys.
   rig->distortion_model = "fov";
   rig->distortion_coeffs = {0.9};

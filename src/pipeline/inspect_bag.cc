@@ -212,6 +212,20 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
     report.checks.push_back(depth);
   }
   RigTopicCheck info{"camera_info", t.camera_info, "", true};
+  // A lens (the CameraInfo's, or the rig's when there is none): what read will rectify.
+  auto describe_lens = [&info](const std::string& model_name, const std::vector<double>& D) {
+    std::string d;
+    for (double v : D) d += (d.empty() ? "" : ", ") + Printf("%g", v);
+    info.detail += "; distortion " + model_name + " [" + d + "]";
+    const auto model = geometry::ParseDistortionModel(model_name);
+    if (model.ok()) {
+      info.detail += ": rectified at read (docs/labeler.md)";
+    } else {
+      info.ok = false;
+      info.detail +=
+          ": " + model.status().message() + "; record the rectified topic (image_rect) instead";
+    }
+  };
   const auto camera_info = reader->ReadCameraInfo(t.camera_info);
   if (!camera_info.ok()) {
     info.ok = false;
@@ -220,6 +234,9 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
     info.detail = "none: the rig's camera is used (" + Printf("%dx%d fx %.1f fy %.1f)",
                                                               rig->camera.width, rig->camera.height,
                                                               rig->camera.fx, rig->camera.fy);
+    io::CameraInfoData rig_lens;
+    rig_lens.D = rig->distortion_coeffs;
+    if (rig_lens.distorted()) describe_lens(rig->distortion_model, rig->distortion_coeffs);
   } else {
     const io::CameraInfoData& c = **camera_info;
     info.detail = Printf("%dx%d fx %.2f fy %.2f cx %.2f cy %.2f", c.width, c.height, c.P(0, 0),
@@ -237,19 +254,7 @@ StatusOr<RigTopicsReport> InspectRigTopics(const std::string& rig_path,
           "CameraInfo is used",
           r.width, r.height, r.fx, r.fy, r.cx, r.cy);
     }
-    if (c.distorted()) {
-      std::string d;
-      for (double v : c.D) d += (d.empty() ? "" : ", ") + Printf("%g", v);
-      info.detail += "; distortion " + c.distortion_model + " [" + d + "]";
-      const auto model = geometry::ParseDistortionModel(c.distortion_model);
-      if (model.ok()) {
-        info.detail += ": rectified at read (docs/labeler.md)";
-      } else {
-        info.ok = false;
-        info.detail +=
-            ": " + model.status().message() + "; record the rectified topic (image_rect) instead";
-      }
-    }
+    if (c.distorted()) describe_lens(c.distortion_model, c.D);
   }
   report.checks.push_back(info);
   if (!t.right_image.empty()) {

@@ -12,14 +12,23 @@
 #include <vector>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/evaluation/footprint.h"
 #include "roughlabel/geometry/stereo_depth.h"
 
 namespace roughlabel::pipeline {
 
+inline std::vector<double> EvaluateRangeEdgesM() {
+  std::vector<double> edges(evaluation::kFootprintBinLowM.begin(),
+                            evaluation::kFootprintBinLowM.end());
+  edges.push_back(1e9);
+  return edges;
+}
+
 struct StereoAccuracyOptions {
   std::string session_dir;  // a `simulate` output: session.bag, truth/rig.yaml, truth/range/
   std::string rig_path;     // "" = session_dir/truth/rig.yaml
-  std::vector<double> range_edges_m = {0.0, 5.0, 10.0, 20.0, 1e9};  // true z bins (m)
+  // True z bins (m): evaluate's range bins (evaluation/footprint.h), the last one open.
+  std::vector<double> range_edges_m = EvaluateRangeEdgesM();
   geometry::StereoMatcherOptions matcher;
   int max_frames = 0;  // 0 = every frame
 };
