@@ -6,10 +6,34 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+#include <vector>
 
 namespace roughlabel::testing_util {
 namespace fs = std::filesystem;
+
+namespace {
+std::mutex g_temp_dirs_mutex;
+std::vector<fs::path>& TempDirs() {
+  static std::vector<fs::path> dirs;
+  return dirs;
+}
+
+class TempDirCleaner : public testing::EmptyTestEventListener {
+  void OnTestProgramEnd(const testing::UnitTest& unit_test) override {
+    if (!unit_test.Passed() || std::getenv("ROUGHLABEL_KEEP_TEST_DIRS") != nullptr) return;
+    std::lock_guard<std::mutex> lock(g_temp_dirs_mutex);
+    for (const fs::path& dir : TempDirs()) {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+    TempDirs().clear();
+  }
+};
+}  // namespace
+
+testing::TestEventListener* NewTempDirCleaner() { return new TempDirCleaner; }
 
 std::string MakeTempDir(const std::string& name) {
   const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
@@ -18,6 +42,10 @@ std::string MakeTempDir(const std::string& name) {
                        ("roughlabel_" + test + "_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  {
+    std::lock_guard<std::mutex> lock(g_temp_dirs_mutex);
+    TempDirs().push_back(dir);
+  }
   return dir.string();
 }
 

@@ -3,11 +3,20 @@
 
 #include <string>
 
+namespace testing {
+class TestEventListener;
+}
+
 namespace roughlabel::testing_util {
 
 // A fresh empty directory under the system temp dir, unique to this test and process. It is
-// left in place after the test so that a failure can be inspected.
+// removed when the test program ends with every test passed (e2e sessions are hundreds of MB,
+// and a CI disk fills up), and kept when a test failed, or when $ROUGHLABEL_KEEP_TEST_DIRS is
+// set, so that a failure can be inspected.
 std::string MakeTempDir(const std::string& name);
+// The gtest listener that removes MakeTempDir's directories at the end of a passing run;
+// test_main.cc appends it.
+::testing::TestEventListener* NewTempDirCleaner();
 // Path of the `roughlabel` binary (from $ROUGHLABEL_BIN, set by CTest).
 std::string RoughlabelBinary();
 // tests/data/<name> in the source tree.
