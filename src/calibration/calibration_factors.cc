@@ -1,4 +1,6 @@
 // CalibrationGraph's factors (calibration_graph.h): visual, motion between keyframes, priors.
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +14,13 @@ namespace roughlabel::calibration::internal {
 
 Status CalibrationGraph::AddVisualFactors() {
   ceres::Problem& pb = *problem_graph_;
+  for (int k = 0; k < num_kf_; ++k) {
+    KeyframeState& kf = keyframes_[k];
+    const FrameTiming timing{&dr_, problem_.keyframe_stamps_s[k], kf_time_[k]};
+    CHECK_EQ(carry_.AddFrame(
+                 {timing, kf.pose.data(), &global_.offset, global_.motion.data(), kf.tilt.data()}),
+             k);
+  }
   for (size_t l = 0; l < landmarks_.size(); ++l) {
     LandmarkBlock& landmark = landmarks_[l];
     const Track& track = problem_.tracks[landmark.track];
@@ -33,20 +42,19 @@ Status CalibrationGraph::AddVisualFactors() {
     landmark.used = true;
     for (const TrackObservation* op : usable) {
       const TrackObservation& o = *op;
-      KeyframeState& kf = keyframes_[o.keyframe];
-      const FrameTiming timing{&dr_, problem_.keyframe_stamps_s[o.keyframe], kf_time_[o.keyframe]};
       VisualObservation v;
+      KeyframeState& kf = keyframes_[o.keyframe];
       v.landmark = static_cast<int>(l);
       v.params = {kf.pose.data(),           global_.rig.data(),    &global_.offset,
                   landmark.position.data(), global_.motion.data(), kf.tilt.data()};
-      v.reprojection =
-          ReprojectionCost::Create(timing, problem_.camera, o.pixel, options_.pixel_sigma_px);
+      v.reprojection = new CarriedReprojectionCost(&carry_, o.keyframe, problem_.camera, o.pixel,
+                                                   options_.pixel_sigma_px);
       v.reprojection_id = pb.AddResidualBlock(v.reprojection, loss_.get(), v.params);
       ++result_.num_observations;
       if (options_.use_depth_factors && std::isfinite(o.depth_m) && o.depth_m > 0) {
         v.depth_sigma_m =
             DepthSigma(o.depth_m, options_.depth_sigma0_m, options_.depth_sigma_per_m2);
-        v.depth = DepthCost::Create(timing, o.depth_m, v.depth_sigma_m);
+        v.depth = new CarriedDepthCost(&carry_, o.keyframe, o.depth_m, v.depth_sigma_m);
         v.depth_id = pb.AddResidualBlock(v.depth, loss_.get(), v.params);
       }
       visual_.push_back(std::move(v));

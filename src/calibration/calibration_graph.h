@@ -18,9 +18,11 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "roughlabel/calibration/calibrator.h"
+#include "roughlabel/calibration/frame_carry.h"
 #include "roughlabel/calibration/parameter_blocks.h"
 #include "roughlabel/calibration/propagation.h"
 #include "warm_start.h"
@@ -121,6 +123,8 @@ class CalibrationGraph {
   void AddGyroBiasPriors();
   void AddRigAndGaugePriors();
   void RemoveUnderdeterminedLandmarks();
+  // Appends the solve's iterations and Ceres's time split to result().solves.
+  void RecordSolve(const std::string& stage, const ceres::Solver::Summary& summary);
   Status Finish();
   void FillParameterTable();
 
@@ -141,6 +145,9 @@ class CalibrationGraph {
   std::vector<VisualObservation> visual_;
   // One loss for every visual factor, kept alive here (the problem does not own it).
   std::unique_ptr<ceres::LossFunction> loss_;
+  // Each keyframe's carried pose (frame k = keyframe k), shared by its visual factors; the
+  // problem's evaluation callback (declared before the problem, which refers to it).
+  FrameCarryCache carry_;
   std::unique_ptr<ceres::Problem> problem_graph_;
   std::shared_ptr<ceres::ParameterBlockOrdering> ordering_;
   ceres::Solver::Options solver_options_;

@@ -59,11 +59,24 @@ void CalibrationGraph::RmsErrors(double* rms_px, double* rms_m) const {
   *rms_m = nm > 0 ? std::sqrt(sm / nm) : 0.0;
 }
 
+void CalibrationGraph::RecordSolve(const std::string& stage,
+                                   const ceres::Solver::Summary& summary) {
+  CalibrationResult::SolveRecord r;
+  r.stage = stage;
+  r.iterations = static_cast<int>(summary.iterations.size());
+  r.total_time_s = summary.total_time_in_seconds;
+  r.jacobian_time_s = summary.jacobian_evaluation_time_in_seconds;
+  r.residual_time_s = summary.residual_evaluation_time_in_seconds;
+  r.linear_solver_time_s = summary.linear_solver_time_in_seconds;
+  result_.solves.push_back(r);
+}
+
 // Landmarks first in the elimination order (the Schur complement), every other block after.
 Status CalibrationGraph::Solve() {
   result_.num_keyframes = num_kf_;
   result_.num_landmarks = static_cast<int>(std::count_if(
       landmarks_.begin(), landmarks_.end(), [](const LandmarkBlock& l) { return l.used; }));
+  carry_.Update(false);  // the costs are evaluated outside the solver below
   RmsErrors(&result_.initial_reprojection_rms_px, &result_.initial_depth_rms_m);
   ordering_ = std::make_shared<ceres::ParameterBlockOrdering>();
   for (LandmarkBlock& l : landmarks_) {
@@ -84,6 +97,7 @@ Status CalibrationGraph::Solve() {
   solve_start_ = std::chrono::steady_clock::now();
   ceres::Solve(solver_options_, problem_graph_.get(), &summary_);
   result_.iterations = static_cast<int>(summary_.iterations.size());
+  RecordSolve("solve", summary_);
   if (!summary_.IsSolutionUsable()) {
     return Status::Error("the calibration solve failed (" + summary_.message +
                          "): check the rig's initial extrinsics and the session's data");
@@ -93,6 +107,7 @@ Status CalibrationGraph::Solve() {
 
 Status CalibrationGraph::RemoveOutliersAndResolve() {
   if (options_.outlier_threshold_px > 0) {
+    carry_.Update(false);  // at the solution (the solver's last point may be a rejected step)
     ceres::Problem& pb = *problem_graph_;
     int removed = 0;
     for (VisualObservation& o : visual_) {
@@ -116,6 +131,7 @@ Status CalibrationGraph::RemoveOutliersAndResolve() {
       ceres::Solver::Summary second;
       ceres::Solve(solver_options_, &pb, &second);
       result_.iterations += static_cast<int>(second.iterations.size());
+      RecordSolve("without outliers", second);
       summary_ = second;
     }
   }
@@ -156,6 +172,7 @@ Status CalibrationGraph::Finish() {
     return Status::Error("the calibration solve failed (" + result_.termination +
                          "): check the rig's initial extrinsics and the session's data");
   }
+  carry_.Update(false);
   RmsErrors(&result_.final_reprojection_rms_px, &result_.final_depth_rms_m);
   result_.num_landmarks = static_cast<int>(std::count_if(
       landmarks_.begin(), landmarks_.end(), [](const LandmarkBlock& l) { return l.used; }));

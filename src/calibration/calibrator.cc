@@ -174,6 +174,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblem& problem,
   out->initial_depth_rms_m = r.initial_depth_rms_m;
   out->iterations += r.iterations;
   out->solve_time_s += r.solve_time_s;
+  for (CalibrationResult::SolveRecord& rec : out->solves) rec.stage = "re-anchored " + rec.stage;
+  out->solves.insert(out->solves.begin(), r.solves.begin(), r.solves.end());
   return out;
 }
 

@@ -28,6 +28,18 @@ std::string Num(double x, int precision = 9) {
   return s.str();
 }
 
+// One line per ceres::Solve: where the solver's time went (Ceres's Summary split).
+std::string SolveBreakdown(const calibration::CalibrationResult& r) {
+  std::string out;
+  for (const auto& rec : r.solves) {
+    out += "    " + rec.stage + ": " + std::to_string(rec.iterations) + " iterations, " +
+           Num(rec.total_time_s, 4) + " s (Jacobians " + Num(rec.jacobian_time_s, 4) +
+           " s, residuals " + Num(rec.residual_time_s, 4) + " s, linear solver " +
+           Num(rec.linear_solver_time_s, 4) + " s)\n";
+  }
+  return out;
+}
+
 // Inside a double-quoted YAML scalar: no quote or backslash.
 std::string YamlQuoted(std::string text) {
   for (char& c : text) {
@@ -176,6 +188,7 @@ std::string FormatCalibrationReport(const CalibrateSessionSummary& s) {
     << r.final_depth_rms_m << " m\n"
     << "  solver         " << r.iterations << " iterations, " << r.solve_time_s << " s; "
     << r.termination << "\n"
+    << SolveBreakdown(r)
     << (r.reanchored ? "  re-anchored    keyframe variables moved from the coarse offset to " +
                            Num(r.first_pass_time_offset_s * 1e3, 6) +
                            " ms and solved again (iterations and time: both passes)\n"
@@ -264,6 +277,15 @@ std::string CalibrationReportJson(const CalibrateSessionSummary& s) {
   j["iterations"] = r.iterations;
   j["solve_time_s"] = r.solve_time_s;
   j["covariance_time_s"] = r.covariance_time_s;
+  j["solves"] = nlohmann::json::array();
+  for (const auto& rec : r.solves) {
+    j["solves"].push_back({{"stage", rec.stage},
+                           {"iterations", rec.iterations},
+                           {"total_time_s", rec.total_time_s},
+                           {"jacobian_time_s", rec.jacobian_time_s},
+                           {"residual_time_s", rec.residual_time_s},
+                           {"linear_solver_time_s", rec.linear_solver_time_s}});
+  }
   j["front_end_time_s"] = s.front_end_time_s;
   j["total_time_s"] = s.total_time_s;
   j["termination"] = r.termination;

@@ -175,6 +175,17 @@ struct CalibrationResult {
   int iterations = 0;
   double solve_time_s = 0.0;
   double covariance_time_s = 0.0;
+  // Each ceres::Solve in order (first pass, its re-solve without outliers, the re-anchored pass
+  // and its re-solve), with Ceres's own time split: where the solve time goes.
+  struct SolveRecord {
+    std::string stage;
+    int iterations = 0;
+    double total_time_s = 0.0;
+    double jacobian_time_s = 0.0;       // residuals and Jacobians (the cost functions)
+    double residual_time_s = 0.0;       // residuals only (line search, step evaluation)
+    double linear_solver_time_s = 0.0;  // Schur elimination + SuiteSparse Cholesky
+  };
+  std::vector<SolveRecord> solves;
   std::string termination;  // Ceres's termination type and message
   // Ceres reported CONVERGENCE (of the pass returned; false when a re-anchored second pass
   // failed and the first pass's answer is kept).

@@ -41,13 +41,16 @@ Eigen::Matrix<T, 3, 1> WorldToRobot(const T& x, const T& y, const T& z, const T&
   return Eigen::Matrix<T, 3, 1>(bx, cr * ay + sr * bz, -sr * ay + cr * bz);  // Rx^T
 }
 
-// The landmark in the camera's optical frame at the frame's true time: the keyframe's pose and
-// tilt carried from the keyframe variable's IMU time to the frame's (stamp + offset), then
-// world -> robot -> camera.
+// The frame's robot pose at its true time (stamp + offset): the keyframe's pose and tilt
+// carried from the keyframe variable's IMU time, as {x, y, θ, roll, pitch, z} (kCarried*).
+// It depends on the keyframe's blocks and the globals only, not on the landmark: one value
+// serves every observation of the frame (frame_carry.h computes it once per evaluation).
+enum CarriedIndex { kCarriedX, kCarriedY, kCarriedTheta, kCarriedRoll, kCarriedPitch, kCarriedZ };
+constexpr int kCarriedSize = 6;
+
 template <typename T>
-Eigen::Matrix<T, 3, 1> LandmarkInCamera(const FrameTiming& timing, const T* pose, const T* rig,
-                                        const T* offset, const T* landmark, const T* motion,
-                                        const T* tilt) {
+void CarryFrame(const FrameTiming& timing, const T* pose, const T* offset, const T* motion,
+                const T* tilt, T* carried_frame) {
   const double t0 = timing.keyframe_imu_time_s;
   const T t = timing.frame_stamp_s + offset[0];
   T carried[kPoseSize];
@@ -56,12 +59,48 @@ Eigen::Matrix<T, 3, 1> LandmarkInCamera(const FrameTiming& timing, const T* pose
   const Eigen::Matrix<T, 3, 1> w = timing.dr->GyroIntegralAt(t) - timing.dr->GyroIntegralAt(T(t0));
   T carried_tilt[kTiltSize];
   CarryTilt(tilt, w, inc.dx_m, carried_tilt);
+  carried_frame[kCarriedX] = carried[kPoseX];
+  carried_frame[kCarriedY] = carried[kPoseY];
+  carried_frame[kCarriedTheta] = carried[kPoseTheta];
+  carried_frame[kCarriedRoll] = carried_tilt[kTiltRoll];
+  carried_frame[kCarriedPitch] = carried_tilt[kTiltPitch];
+  carried_frame[kCarriedZ] = carried_tilt[kTiltZ];
+}
+
+// A landmark in the camera's optical frame from the carried robot pose: world -> robot ->
+// camera.
+template <typename T>
+Eigen::Matrix<T, 3, 1> CameraPointFromCarried(const T* carried, const T* rig, const T* landmark) {
   const Eigen::Matrix<T, 3, 1> p_robot =
-      WorldToRobot(carried[kPoseX], carried[kPoseY], carried_tilt[kTiltZ], carried[kPoseTheta],
-                   carried_tilt[kTiltRoll], carried_tilt[kTiltPitch], landmark);
+      WorldToRobot(carried[kCarriedX], carried[kCarriedY], carried[kCarriedZ],
+                   carried[kCarriedTheta], carried[kCarriedRoll], carried[kCarriedPitch], landmark);
   const Eigen::Map<const Eigen::Quaternion<T>> robot_from_cam_q(rig + kRigQuaternion);
   const Eigen::Map<const Eigen::Matrix<T, 3, 1>> cam_position(rig + kRigPosition);
   return robot_from_cam_q.conjugate() * (p_robot - cam_position);
+}
+
+// The landmark in the camera's optical frame at the frame's true time: CarryFrame, then
+// CameraPointFromCarried.
+template <typename T>
+Eigen::Matrix<T, 3, 1> LandmarkInCamera(const FrameTiming& timing, const T* pose, const T* rig,
+                                        const T* offset, const T* landmark, const T* motion,
+                                        const T* tilt) {
+  T carried[kCarriedSize];
+  CarryFrame(timing, pose, offset, motion, tilt, carried);
+  return CameraPointFromCarried(carried, rig, landmark);
+}
+
+// The reprojection residual of a camera point, in units of sigma_px (false: behind the
+// camera).
+template <typename T>
+bool ReprojectionResidual(const PinholeCamera& camera, const Eigen::Vector2d& pixel,
+                          double sigma_px, const Eigen::Matrix<T, 3, 1>& pc, T* residual) {
+  if (!(ScalarValue(pc.z()) > 1e-6)) return false;  // behind the camera
+  const T u = (camera.fx * pc.x() + camera.cx * pc.z() + camera.tx) / pc.z();
+  const T v = (camera.fy * pc.y() + camera.cy * pc.z() + camera.ty) / pc.z();
+  residual[0] = (u - pixel.x()) / sigma_px;
+  residual[1] = (v - pixel.y()) / sigma_px;
+  return true;
 }
 
 // Reprojection of a landmark into an observing frame, 2 residuals in units of sigma_px.
@@ -76,12 +115,7 @@ class ReprojectionCost {
                   const T* tilt, T* residual) const {
     const Eigen::Matrix<T, 3, 1> pc =
         LandmarkInCamera(timing_, pose, rig, offset, landmark, motion, tilt);
-    if (!(ScalarValue(pc.z()) > 1e-6)) return false;  // behind the camera
-    const T u = (camera_.fx * pc.x() + camera_.cx * pc.z() + camera_.tx) / pc.z();
-    const T v = (camera_.fy * pc.y() + camera_.cy * pc.z() + camera_.ty) / pc.z();
-    residual[0] = (u - pixel_.x()) / sigma_px_;
-    residual[1] = (v - pixel_.y()) / sigma_px_;
-    return true;
+    return ReprojectionResidual(camera_, pixel_, sigma_px_, pc, residual);
   }
 
   static ceres::CostFunction* Create(const FrameTiming& timing, const PinholeCamera& camera,
