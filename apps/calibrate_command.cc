@@ -121,6 +121,9 @@ const roughlabel::pipeline::CalibrateSessionOptions kDefaults;
     "calibrate: use only the first N images (0 = all).")                                           \
   X(double, calib_min_duration_s, front_end.min_duration_s,                                        \
     "calibrate: refuse sessions shorter than this (s).")                                           \
+  X(bool, calib_shared_frame_carry, solver.shared_frame_carry,                                     \
+    "calibrate: differentiate each frame's carried pose once per evaluation, not per "             \
+    "observation (false: the all-in-one autodiff factors, same maths; the benchmark baseline).")   \
   X(double, calib_function_tolerance, solver.ceres.function_tolerance,                             \
     "calibrate: Ceres function tolerance.")                                                        \
   X(int32, calib_max_iterations, solver.ceres.max_num_iterations,                                  \
@@ -145,6 +148,9 @@ const roughlabel::pipeline::CalibrateSessionOptions kDefaults;
 CALIBRATE_FLAGS(ROUGHLABEL_DEFINE_FLAG)
 DEFINE_string(calib_loss, roughlabel::calibration::RobustLossName(kDefaults.solver.loss).c_str(),
               "calibrate: robust loss on visual factors: huber|cauchy|none.");
+DEFINE_string(calib_linear_solver,
+              roughlabel::calibration::LinearSolverName(kDefaults.solver.ceres).c_str(),
+              "calibrate: Ceres linear solver: sparse_schur|dense_schur|iterative_schur.");
 DEFINE_double(calib_search_range_s, kDefaults.front_end.search.max_offset_s,
               "calibrate: coarse time-offset search over nominal +- this (s).");
 
@@ -155,6 +161,7 @@ const FieldFlags& CalibrateFieldFlags() {
                                     {"rig_path", "rig"},
                                     {"out_path", "out"},
                                     {"solver.loss", "calib_loss"},
+                                    {"solver.linear_solver", "calib_linear_solver"},
                                     {"front_end.search.min_offset_s", "calib_search_range_s"},
                                     {"front_end.search.max_offset_s", "calib_search_range_s"},
                                     {"solver.ceres.num_threads", "threads"}};
@@ -174,6 +181,11 @@ StatusOr<pipeline::CalibrateSessionOptions> CalibrateOptionsFromFlags() {
         WithFlagNames(InField("solver", loss.status()).message(), CalibrateFieldFlags()));
   }
   options.solver.loss = *loss;
+  const Status solver =
+      calibration::SetLinearSolver(FLAGS_calib_linear_solver, &options.solver.ceres);
+  if (!solver.ok()) {
+    return Status::Error(WithFlagNames(InField("solver", solver).message(), CalibrateFieldFlags()));
+  }
   if (FlagGiven("calib_search_range_s")) {
     if (!InRange(FLAGS_calib_search_range_s, 0.0, 3600.0)) {
       return Status::Error("--calib_search_range_s must be in [0, 3600] s (got " +

@@ -77,6 +77,17 @@ TEST(Calibrate, RecoversOffsetAndRotationOfASimulatedSession) {
   EXPECT_NEAR(dx, dp.x(), 0.01);
   EXPECT_NEAR(dy, dp.y(), 0.01);
   EXPECT_NEAR(dz, dp.z(), 0.01);
+  // Each solve's time split (issue 19): re-anchored, so two passes of a solve and a re-solve
+  // without outliers (or none removed), whose iterations add up to the total.
+  ASSERT_TRUE(j["solves"].is_array());
+  ASSERT_GE(j["solves"].size(), 2u);
+  int solve_iterations = 0;
+  for (const auto& solve : j["solves"]) {
+    solve_iterations += solve["iterations"].get<int>();
+    EXPECT_GE(solve["total_time_s"].get<double>(), solve["jacobian_time_s"].get<double>());
+  }
+  EXPECT_EQ(solve_iterations, j["iterations"].get<int>());
+  EXPECT_EQ(j["solves"].back()["stage"].get<std::string>().rfind("re-anchored", 0), 0u);
   // The other outputs: trajectory at IMU rate on the IMU clock, report text and JSON.
   const auto traj = io::ReadTrajectoryCsv(dir + "/cal/trajectory.csv");
   ASSERT_TRUE(traj.ok()) << traj.status().message();

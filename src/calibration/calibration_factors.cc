@@ -47,14 +47,21 @@ Status CalibrationGraph::AddVisualFactors() {
       v.landmark = static_cast<int>(l);
       v.params = {kf.pose.data(),           global_.rig.data(),    &global_.offset,
                   landmark.position.data(), global_.motion.data(), kf.tilt.data()};
-      v.reprojection = new CarriedReprojectionCost(&carry_, o.keyframe, problem_.camera, o.pixel,
-                                                   options_.pixel_sigma_px);
+      const FrameTiming timing{&dr_, problem_.keyframe_stamps_s[o.keyframe], kf_time_[o.keyframe]};
+      v.reprojection =
+          options_.shared_frame_carry
+              ? static_cast<ceres::CostFunction*>(new CarriedReprojectionCost(
+                    &carry_, o.keyframe, problem_.camera, o.pixel, options_.pixel_sigma_px))
+              : ReprojectionCost::Create(timing, problem_.camera, o.pixel, options_.pixel_sigma_px);
       v.reprojection_id = pb.AddResidualBlock(v.reprojection, loss_.get(), v.params);
       ++result_.num_observations;
       if (options_.use_depth_factors && std::isfinite(o.depth_m) && o.depth_m > 0) {
         v.depth_sigma_m =
             DepthSigma(o.depth_m, options_.depth_sigma0_m, options_.depth_sigma_per_m2);
-        v.depth = new CarriedDepthCost(&carry_, o.keyframe, o.depth_m, v.depth_sigma_m);
+        v.depth = options_.shared_frame_carry
+                      ? static_cast<ceres::CostFunction*>(
+                            new CarriedDepthCost(&carry_, o.keyframe, o.depth_m, v.depth_sigma_m))
+                      : DepthCost::Create(timing, o.depth_m, v.depth_sigma_m);
         v.depth_id = pb.AddResidualBlock(v.depth, loss_.get(), v.params);
       }
       visual_.push_back(std::move(v));

@@ -92,6 +92,33 @@ StatusOr<RobustLoss> ParseRobustLoss(const std::string& name) {
   return Status::Error("`loss` must be huber, cauchy or none, not '" + name + "'");
 }
 
+Status SetLinearSolver(const std::string& name, ceres::Solver::Options* o) {
+  // Schur types only: the graph orders the landmarks first for the elimination.
+  if (name == "sparse_schur") {
+    o->linear_solver_type = ceres::SPARSE_SCHUR;
+  } else if (name == "dense_schur") {
+    o->linear_solver_type = ceres::DENSE_SCHUR;
+  } else if (name == "iterative_schur") {
+    o->linear_solver_type = ceres::ITERATIVE_SCHUR;
+    o->preconditioner_type = ceres::SCHUR_JACOBI;
+  } else {
+    return Status::Error(
+        "`linear_solver` must be sparse_schur, dense_schur or iterative_schur, not '" + name + "'");
+  }
+  return Status::Ok();
+}
+
+std::string LinearSolverName(const ceres::Solver::Options& o) {
+  switch (o.linear_solver_type) {
+    case ceres::DENSE_SCHUR:
+      return "dense_schur";
+    case ceres::ITERATIVE_SCHUR:
+      return "iterative_schur";
+    default:
+      return "sparse_schur";
+  }
+}
+
 std::string RobustLossName(RobustLoss loss) {
   switch (loss) {
     case RobustLoss::kHuber:

@@ -21,6 +21,7 @@
 #include "label_out_folder.h"
 #include "label_outputs.h"
 #include "label_p2p.h"
+#include "label_signals.h"
 #include "roughlabel/core/options_check.h"
 #include "roughlabel/core/stopwatch.h"
 #include "roughlabel/io/bag_reader.h"
@@ -38,6 +39,13 @@
 
 namespace roughlabel::pipeline {
 namespace {
+
+using internal::CheckOptions;
+using internal::ComputePath;
+using internal::LoadRig;
+using internal::ReadSignals;
+using internal::Session;
+using internal::WriteSignalOutputs;
 
 using Clock = std::chrono::steady_clock;
 
@@ -72,208 +80,6 @@ class AtomicSeconds {
 struct JobTimes {
   AtomicSeconds images, overlay, p2p;
 };
-
-// Everything computed before the frames are read.
-struct Session {
-  Rig rig;
-  std::vector<ImuSample> imu;
-  std::vector<SpeedSample> odom;
-  // Aligned with `path`: the IMU samples the path was computed at.
-  Path path;
-  std::vector<double> a, metric, speed, yaw_rate;
-};
-
-// The options that can be refused before the bag is opened.
-Status CheckOptions(const LabelOptions& o) {
-  if (o.bag_path.empty()) return Status::Error("`bag_path` is required (a ROS1 bag)");
-  if (o.out_dir.empty()) return Status::Error("`out_dir` is required (the output directory)");
-  ROUGHLABEL_RETURN_IF_ERROR(o.Check());
-  if (o.p2p && o.no_images) return Status::Error("`p2p` needs the camera; drop `no_images`");
-  if (!o.frames_dir.empty() && o.no_images) {
-    return Status::Error("`frames_dir` holds camera frames; drop it or `no_images`");
-  }
-  return Status::Ok();
-}
-
-// A calibration `label` may use: not one `calibrate` marked failed, with finite values and
-// standard deviations.
-Status CheckCalibrationUsable(const std::string& path, const Rig& cal) {
-  const std::string where = "`calibration_path` " + path;
-  ROUGHLABEL_ASSIGN_OR_RETURN(const io::CalibrationVerdict v, io::ReadCalibrationVerdict(path));
-  if (!v.verdict.empty() && v.verdict != io::kCalibrationUsable) {
-    return Status::Error(where + " is not usable (calibrate's verdict: " + v.verdict +
-                         "); fix the cause and run `roughlabel calibrate` again, or label "
-                         "with the nominal rig alone");
-  }
-  if (!v.non_finite_std_devs.empty()) {
-    return Status::Error(where + " has a non-finite standard deviation for " +
-                         v.non_finite_std_devs.front() +
-                         ": the solve did not determine it; run `roughlabel calibrate` again");
-  }
-  if (!std::isfinite(cal.time_offset_s) || !cal.cam_from_robot.matrix().allFinite() ||
-      !cal.imu_from_robot.matrix().allFinite()) {
-    return Status::Error(where +
-                         " has a NaN or infinite time_offset_s, cam_from_robot or "
-                         "imu_from_robot; run `roughlabel calibrate` again");
-  }
-  return Status::Ok();
-}
-
-// The rig file, the calibration's extrinsics and time offset over it, the topic overrides.
-Status LoadRig(const LabelOptions& o, Rig* rig) {
-  if (!o.rig_path.empty()) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(*rig, io::LoadRig(o.rig_path));
-  } else if (!o.no_images) {
-    return Status::Error(
-        "`rig_path` is required (a rig YAML, SPEC §2, e.g. configs/rig_sim.yaml); "
-        "only `no_images` runs without one");
-  }
-  if (!o.calibration_path.empty()) {
-    auto cal = io::LoadRig(o.calibration_path);
-    if (!cal.ok()) return cal.status().WithContext("`calibration_path`");
-    ROUGHLABEL_RETURN_IF_ERROR(CheckCalibrationUsable(o.calibration_path, *cal));
-    rig->cam_from_robot = cal->cam_from_robot;
-    rig->imu_from_robot = cal->imu_from_robot;
-    rig->time_offset_s = cal->time_offset_s;
-  }
-  io::ApplyTopicOverrides(o.topics_override, &rig->topics);
-  return Status::Ok();
-}
-
-// Drops the non-finite samples (counted in the summary) and refuses a stream with too many,
-// a stamp jump, stamps that do not advance, or an IMU whose gravity the rig does not put on
-// robot +z.
-Status CheckStreams(const LabelOptions& o, Session* s, LabelSummary* summary) {
-  const RigTopics& t = s->rig.topics;
-  summary->imu_health = trajectory::DropNonFiniteImu(&s->imu);
-  summary->odom_health = trajectory::DropNonFiniteSpeed(&s->odom);
-  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
-      summary->imu_health, "IMU topic " + t.imu + " in " + o.bag_path, true, o.streams));
-  ROUGHLABEL_RETURN_IF_ERROR(trajectory::CheckStreamHealth(
-      summary->odom_health, "odometry topic " + t.odom + " in " + o.bag_path, true, o.streams));
-  summary->imu_gravity =
-      imu::MeasureGravityDirection(s->imu, s->rig.imu_from_robot.linear().transpose());
-  return imu::CheckImuMounting(summary->imu_gravity,
-                               "IMU topic " + t.imu + " in " + o.bag_path + " with rig " +
-                                   (o.calibration_path.empty() ? o.rig_path : o.calibration_path),
-                               o.imu_mounting);
-}
-
-Status ReadSignals(const LabelOptions& o, const io::BagReader& bag, Session* s,
-                   LabelSummary* summary) {
-  const RigTopics& t = s->rig.topics;
-  ROUGHLABEL_ASSIGN_OR_RETURN(s->imu, bag.ReadImu(t.imu, &summary->imu_stamps));
-  ROUGHLABEL_ASSIGN_OR_RETURN(s->odom, bag.ReadSpeed(t.odom, &summary->odom_stamps));
-  ROUGHLABEL_RETURN_IF_ERROR(CheckStreams(o, s, summary));
-  if (s->imu.size() < 2) {
-    return Status::Error("IMU topic " + t.imu + " in " + o.bag_path + " has " +
-                         std::to_string(s->imu.size()) +
-                         " messages; labeling needs at least 2 (check --topic_imu)");
-  }
-  if (s->odom.empty()) {
-    return Status::Error("odometry topic " + t.odom + " in " + o.bag_path +
-                         " has no messages; the forward speed comes from it (check --topic_odom)");
-  }
-  summary->imu_samples = static_cast<int>(s->imu.size());
-  summary->odom_samples = static_cast<int>(s->odom.size());
-  summary->duration_s = s->imu.back().t_s - s->imu.front().t_s;
-  return Status::Ok();
-}
-
-// The --trajectory resampled at the IMU stamps; `first` is the first stamp it covers.
-StatusOr<Path> ResampledTrajectory(const LabelOptions& o, const std::vector<double>& stamps,
-                                   size_t* first) {
-  auto traj = io::ReadTrajectoryCsv(o.trajectory_path);
-  if (!traj.ok()) return traj.status().WithContext("`trajectory_path`");
-  int first_kept = -1;
-  auto path = trajectory::ResampleTrajectory(*traj, stamps, &first_kept);
-  if (!path.ok()) return path.status().WithContext("`trajectory_path` " + o.trajectory_path);
-  if (path->size() < 2) {
-    return Status::Error(
-        "`trajectory_path` " + o.trajectory_path + " spans " + std::to_string(traj->front().t_s) +
-        ".." + std::to_string(traj->back().t_s) + " s, which does not overlap the IMU stamps " +
-        std::to_string(stamps.front()) + ".." + std::to_string(stamps.back()) +
-        " s (is it on the same clock?)");
-  }
-  *first = static_cast<size_t>(first_kept);
-  return path;
-}
-
-// a, the metric, speed and yaw rate at the IMU stamps, and the path: dead reckoning (eq.
-// 4.1) or the given trajectory; the signals are cut to the samples the path covers.
-Status ComputePath(const LabelOptions& o, Session* s, LabelSummary* summary) {
-  const Eigen::Matrix3d robot_from_imu = s->rig.imu_from_robot.linear().transpose();
-  std::vector<double> a = imu::VerticalAcceleration(s->imu, robot_from_imu, s->rig.gravity_mps2);
-  std::vector<double> stamps(s->imu.size());
-  for (size_t i = 0; i < s->imu.size(); ++i) stamps[i] = s->imu[i].t_s;
-  imu::ImuMetricOptions metric_options = o.metric;
-  metric_options.sample_rate_hz = summary->imu_sample_rate_hz = imu::MedianSampleRateHz(stamps);
-  auto metric = imu::RoughnessMetric(a, metric_options);
-  if (!metric.ok()) {
-    return InField("metric", metric.status()).WithContext("IMU topic " + s->rig.topics.imu);
-  }
-  std::vector<double> yaw = o.yaw_rate_source == YawRateSource::kGyro
-                                ? imu::RobotYawRate(s->imu, robot_from_imu)
-                                : trajectory::InterpolateYawRate(s->odom, stamps);
-  std::vector<double> speed = trajectory::InterpolateSpeed(s->odom, stamps);
-  if (o.speed_normalization.enabled) {
-    const imu::SpeedNormalizationOptions& n = o.speed_normalization;
-    if (n.exponent) {
-      summary->speed_exponent = *n.exponent;
-    } else {
-      auto fit = imu::FitSpeedExponent(*metric, speed, n.min_speed_mps);
-      if (!fit.ok()) {
-        return InField("speed_normalization", fit.status())
-            .WithContext("odometry topic " + s->rig.topics.odom);
-      }
-      summary->speed_fit = *fit;
-      summary->speed_exponent = fit->exponent;
-    }
-    *metric = imu::NormalizeBySpeed(*metric, speed, summary->speed_exponent, n.min_speed_mps,
-                                    n.reference_speed_mps);
-  }
-  size_t first = 0;
-  if (o.trajectory_path.empty()) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(s->path, trajectory::DeadReckon(stamps, speed, yaw));
-  } else {
-    ROUGHLABEL_ASSIGN_OR_RETURN(s->path, ResampledTrajectory(o, stamps, &first));
-  }
-  const size_t n = s->path.size();
-  s->a.assign(a.begin() + first, a.begin() + first + n);
-  s->metric.assign(metric->begin() + first, metric->begin() + first + n);
-  s->speed.assign(speed.begin() + first, speed.begin() + first + n);
-  s->yaw_rate.assign(yaw.begin() + first, yaw.begin() + first + n);
-  for (size_t i = 1; i < n; ++i) {
-    summary->path_length_m +=
-        std::hypot(s->path[i].x_m - s->path[i - 1].x_m, s->path[i].y_m - s->path[i - 1].y_m);
-  }
-  return Status::Ok();
-}
-
-// "calibration/trajectory.csv" for ".../run_1/calibration/trajectory.csv": a plot title that
-// names the file without making the image depend on where the folders are.
-std::string ShortPath(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::filesystem::path parent = p.parent_path().filename();
-  return (parent.empty() ? p.filename() : parent / p.filename()).generic_string();
-}
-
-Status WriteSignalOutputs(const LabelOptions& o, const io::LabelLayout& out, const Session& s) {
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteTrajectoryCsv(out.Path(io::kPathCsv), s.path));
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteFileAtomic(
-      out.Path(io::kMetricCsv), MetricCsv(s.path, s.a, s.metric, s.speed, s.yaw_rate, o.classes)));
-  if (!o.write_plots) return Status::Ok();
-  ROUGHLABEL_RETURN_IF_ERROR(io::MakeDirectories(out.Path(io::kPlotsDir)));
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
-      out.PlotPath(io::kImuSignalPlot),
-      SignalPlot(s.path, s.a, s.metric, s.speed, o.metric, o.speed_normalization, o.classes)));
-  ROUGHLABEL_RETURN_IF_ERROR(io::WriteImageAtomic(
-      out.PlotPath(io::kPathPlot),
-      labeling::RenderPathPlot(s.path, o.trajectory_path.empty()
-                                           ? "dead-reckoned path (eq. 4.1), start green, end red"
-                                           : "trajectory " + ShortPath(o.trajectory_path))));
-  return Status::Ok();
-}
 
 class Progress {
  public:
@@ -934,107 +740,6 @@ Status WriteOutputs(const LabelOptions& o, const OutFolderPlan& folder, const Se
 
 }  // namespace
 
-Status LabelOptions::Check() const {
-  ROUGHLABEL_RETURN_IF_ERROR(InField("metric", metric.Check()));
-  // Checked without normalisation too: a nonsense value is a typo either way.
-  ROUGHLABEL_RETURN_IF_ERROR(InField("speed_normalization", speed_normalization.Check()));
-  ROUGHLABEL_RETURN_IF_ERROR(InField("stereo", stereo.Check()));
-  // Parsed only when --p2p runs, but a misspelt mode is refused on every run.
-  if (const auto mode = pointcloud::ParseP2PMode(p2p_mode); !mode.ok()) {
-    return Status::Error("`p2p_mode`: " + mode.status().message());
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(InField("sync", sync.Check()));
-  if (time_offset_override_s) {
-    ROUGHLABEL_CHECK_FIELD(InRange(*time_offset_override_s, -86400.0, 86400.0),
-                           "time_offset_override_s", "in [-86400, 86400] s",
-                           *time_offset_override_s);
-  }
-  ROUGHLABEL_RETURN_IF_ERROR(InField("projection", projection.Check()));
-  ROUGHLABEL_RETURN_IF_ERROR(InField("labeler", labeler.Check()));
-  ROUGHLABEL_CHECK_FIELD(vehicle_width_m == 0.0 || InRange(vehicle_width_m, 0.01, 10.0),
-                         "vehicle_width_m", "0 (the rig's) or in [0.01, 10] m", vehicle_width_m);
-  ROUGHLABEL_RETURN_IF_ERROR(InField("occlusion", occlusion.Check()));
-  ROUGHLABEL_CHECK_FIELD(InRange(min_speed_mps, 0.0, 100.0), "min_speed_mps", "in [0, 100] m/s",
-                         min_speed_mps);
-  ROUGHLABEL_CHECK_FIELD(overlay_format == "jpg" || overlay_format == "png", "overlay_format",
-                         "jpg or png", "'" + overlay_format + "'");
-  ROUGHLABEL_CHECK_FIELD(max_frames >= 0, "max_frames", ">= 0 (0 = all)", max_frames);
-  ROUGHLABEL_CHECK_FIELD(threads >= 0, "threads", ">= 0 (0 = all cores)", threads);
-  ROUGHLABEL_RETURN_IF_ERROR(InField("streams", streams.Check()));
-  ROUGHLABEL_RETURN_IF_ERROR(InField("imu_mounting", imu_mounting.Check()));
-  ROUGHLABEL_CHECK_FIELD(InRange(min_labeled_fraction, 0.0, 1.0), "min_labeled_fraction",
-                         "in [0, 1]", min_labeled_fraction);
-  // Checked without --p2p too: a nonsense value is a typo either way.
-  ROUGHLABEL_CHECK_FIELD(Positive(p2p_radius_m) && p2p_radius_m <= 10.0, "p2p_radius_m",
-                         "in (0, 10] m", p2p_radius_m);
-  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frames_after, 0, 100), "p2p_fusion_frames_after",
-                         "in 0..100 frames", p2p_fusion_frames_after);
-  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frames_before, 0, 100), "p2p_fusion_frames_before",
-                         "in 0..100 frames", p2p_fusion_frames_before);
-  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_frame_step, 1, 100), "p2p_fusion_frame_step",
-                         "in 1..100 frames", p2p_fusion_frame_step);
-  ROUGHLABEL_CHECK_FIELD(InRange(p2p_fusion_neighbor_stride, 1, 16), "p2p_fusion_neighbor_stride",
-                         "in 1..16", p2p_fusion_neighbor_stride);
-  ROUGHLABEL_RETURN_IF_ERROR(
-      AllInRange({{"p2p_fusion_max_range_m", p2p_fusion_max_range_m, 0.0, 1000.0, "m", true},
-                  {"p2p_fusion_gate_sigmas", p2p_fusion_gate_sigmas, 0.0, 100.0, "", true},
-                  {"p2p_disparity_noise_px", p2p_disparity_noise_px, 0.0, 100.0, "px", true},
-                  {"p2p_stereo_baseline_m", p2p_stereo_baseline_m, 0.0, 100.0, "m", true}}));
-  return Status::Ok();
-}
-
-double VehicleWidthM(const LabelOptions& options, const Rig& rig) {
-  if (options.vehicle_width_m > 0.0) return options.vehicle_width_m;
-  return rig.vehicle_width_m > 0.0 ? rig.vehicle_width_m : kDefaultVehicleWidthM;
-}
-
-std::string YawRateSourceName(YawRateSource source) {
-  return source == YawRateSource::kOdom ? "odom" : "gyro";
-}
-
-std::string P2PNeighborsName(P2PNeighbors neighbors) {
-  return neighbors == P2PNeighbors::kAllValid ? "all_valid" : "labeled";
-}
-
-StatusOr<YawRateSource> ParseYawRateSource(const std::string& name) {
-  if (name == "gyro") return YawRateSource::kGyro;
-  if (name == "odom") return YawRateSource::kOdom;
-  return Status::Error("unknown --yaw_rate_source '" + name + "': use gyro or odom");
-}
-
-StatusOr<P2PFusion> ParseP2PFusion(const std::string& name) {
-  if (name == "auto") return P2PFusion::kAuto;
-  if (name == "none") return P2PFusion::kNone;
-  if (name == "window") return P2PFusion::kWindow;
-  return Status::Error("unknown --p2p_fusion '" + name +
-                       "': use auto (window with --calibration or --trajectory, else none), "
-                       "none (per-frame depth) or window");
-}
-
-std::string P2PFusionName(P2PFusion fusion) {
-  switch (fusion) {
-    case P2PFusion::kNone:
-      return "none";
-    case P2PFusion::kWindow:
-      return "window";
-    default:
-      return "auto";
-  }
-}
-
-bool P2PFusionActive(const LabelOptions& o) {
-  if (!o.p2p) return false;
-  if (o.p2p_fusion == P2PFusion::kWindow) return true;
-  return o.p2p_fusion == P2PFusion::kAuto &&
-         (!o.calibration_path.empty() || !o.trajectory_path.empty());
-}
-
-StatusOr<P2PNeighbors> ParseP2PNeighbors(const std::string& name) {
-  if (name == "labeled") return P2PNeighbors::kLabeled;
-  if (name == "all_valid") return P2PNeighbors::kAllValid;
-  return Status::Error("unknown --p2p_neighbors '" + name + "': use labeled or all_valid");
-}
-
 StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   const auto t0 = Clock::now();
   Laps laps;
@@ -1082,71 +787,6 @@ StatusOr<LabelSummary> LabelSession(const LabelOptions& o) {
   ROUGHLABEL_RETURN_IF_ERROR(WriteOutputs(o, folder, s, frames, *bag, &summary));
   summary.seconds = SecondsSince(t0);
   return summary;
-}
-
-std::string FormatLabelSummary(const LabelSummary& s) {
-  std::ostringstream out;
-  out.precision(3);
-  out << "IMU " << s.imu_samples << " samples over " << s.duration_s << " s, path "
-      << s.path_length_m << " m";
-  const int dropped = s.imu_health.non_finite_dropped + s.odom_health.non_finite_dropped;
-  if (dropped > 0) {
-    out << " (" << s.imu_health.non_finite_dropped << " IMU and "
-        << s.odom_health.non_finite_dropped << " odometry samples with NaN/inf dropped)";
-  }
-  if (s.frames > 0) {
-    out << "; labeled " << s.frames_labeled << " of " << s.frames << " frames";
-    if (!s.reasons.empty()) {
-      out << " (";
-      bool first = true;
-      for (const auto& [reason, count] : s.reasons) {
-        out << (first ? "" : ", ") << count << " " << reason;
-        first = false;
-      }
-      out << ")";
-    }
-    if (s.frames_already_done > 0) out << ", " << s.frames_already_done << " already done";
-    if (s.frames_extracted > 0) out << ", " << s.frames_extracted << " frames extracted";
-    if (s.occlusion_active) {
-      out << "; occlusion check removed " << s.occluded_pixels << " pixels in "
-          << s.occlusion_frames_checked << " frames";
-      if (s.occlusion_frames_without_depth > 0) {
-        out << " (" << s.occlusion_frames_without_depth << " labeled frames without depth)";
-      }
-    }
-  }
-  out << " in " << s.seconds << " s -> " << s.out_dir;
-  return out.str();
-}
-
-std::string FormatLabelStages(const LabelSummary& s) {
-  const LabelStageTimes& t = s.stages;
-  std::ostringstream out;
-  const double frames = std::max(1, s.frames);
-  auto line = [&](const char* stage, double seconds, const char* what) {
-    char buf[200];
-    std::snprintf(buf, sizeof(buf), "timing: %-16s %9.4f s %9.3f ms/frame  %s\n", stage, seconds,
-                  1e3 * seconds / frames, what);
-    out << buf;
-  };
-  line("total", s.seconds, "wall");
-  line("open", t.open_s, "wall");
-  line("read_signals", t.read_signals_s, "wall");
-  line("compute_path", t.compute_path_s, "wall");
-  line("setup_frames", t.setup_frames_s, "wall");
-  line("frames", t.frames_s, "wall");
-  line("frame_read", t.frame_read_s, "wall, reading thread");
-  line("frame_label", t.frame_label_s, "wall, reading thread");
-  line("frame_wait", t.frame_wait_s, "wall, reading thread");
-  line("signal_outputs", t.signal_outputs_s, "pool job");
-  line("checksum", t.checksum_s, "pool job");
-  line("job_images", t.job_images_s, "summed over the pool");
-  line("job_overlay", t.job_overlay_s, "summed over the pool");
-  line("job_p2p", t.job_p2p_s, "summed over the pool");
-  line("finish", t.finish_s, "wall");
-  out << "timing: " << s.frames << " frames, pool of " << t.pool_threads << " thread"
-      << (t.pool_threads == 1 ? " (inline)" : "s") << "\n";
-  return out.str();
 }
 
 }  // namespace roughlabel::pipeline

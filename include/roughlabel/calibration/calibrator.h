@@ -24,6 +24,10 @@ namespace roughlabel::calibration {
 enum class RobustLoss { kNone, kHuber, kCauchy };
 StatusOr<RobustLoss> ParseRobustLoss(const std::string& name);  // huber | cauchy | none
 std::string RobustLossName(RobustLoss loss);
+// The Schur linear solver by name: sparse_schur (SuiteSparse Cholesky of the reduced camera
+// system), dense_schur, iterative_schur (conjugate gradients, Schur-Jacobi preconditioner).
+Status SetLinearSolver(const std::string& name, ceres::Solver::Options* o);
+std::string LinearSolverName(const ceres::Solver::Options& o);
 
 // SPARSE_SCHUR with SuiteSparse, at most 100 iterations, function tolerance 1e-8, gradient and
 // parameter tolerance 1e-14 (the parameter tolerance is relative to the norm of all parameters,
@@ -36,6 +40,10 @@ struct CalibrationOptions {
   double depth_sigma0_m = 0.02;       // depth sigma = sigma0 + k z²
   double depth_sigma_per_m2 = 0.003;  // k (1/m)
   bool use_depth_factors = true;
+  // The visual factors differentiate each frame's carried pose once per evaluation
+  // (frame_carry.h) instead of once per observation: the same maths, ~4x less Jacobian time.
+  // false: the all-in-one autodiff factors (visual_cost.h), the benchmark's baseline.
+  bool shared_frame_carry = true;
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 2.0;  // in units of sigma
   // Dead-reckoning factor noise over a keyframe interval dt. Along track: the odometry's white
