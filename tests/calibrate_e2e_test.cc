@@ -209,7 +209,8 @@ TEST(Calibrate, MissingInputsAreErrors) {
   for (const std::string flag :
        {"--calib_klt_window_px 1", "--calib_klt_max_iterations 0", "--calib_dr_min_sigma_m 0",
         "--calib_accel_noise_density 0", "--calib_accel_bias_sigma_mps2 0",
-        "--calib_gravity_mps2 1", "--calib_reanchor_threshold_s -1"}) {
+        "--calib_gravity_mps2 1", "--calib_reanchor_threshold_s -1",
+        "--calib_linear_solver cholesky"}) {
     const auto setting = RunRoughlabel(
         "calibrate --bag /nonexistent.bag --rig x.yaml --out "
         "/tmp/x.yaml " +

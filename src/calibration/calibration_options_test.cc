@@ -83,5 +83,19 @@ TEST(CalibrationOptionsTest, RobustLossNamesRoundTrip) {
             "`loss` must be huber, cauchy or none, not 'tukey'");
 }
 
+TEST(CalibrationOptionsTest, LinearSolverNamesRoundTripAndTheDefaultIsSparseSchur) {
+  EXPECT_EQ(LinearSolverName(DefaultCalibrationSolverOptions()), "sparse_schur");
+  for (const std::string name : {"sparse_schur", "dense_schur", "iterative_schur"}) {
+    ceres::Solver::Options o = DefaultCalibrationSolverOptions();
+    ASSERT_TRUE(SetLinearSolver(name, &o).ok()) << name;
+    EXPECT_EQ(LinearSolverName(o), name);
+  }
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_QR;
+  EXPECT_EQ(SetLinearSolver("dense_qr", &o).message(),
+            "`linear_solver` must be sparse_schur, dense_schur or iterative_schur, not 'dense_qr'");
+  EXPECT_EQ(o.linear_solver_type, ceres::DENSE_QR);  // unchanged on an error
+}
+
 }  // namespace
 }  // namespace roughlabel::calibration
