@@ -8,8 +8,7 @@
 #include <cmath>
 #include <memory>
 
-#include "roughlabel/calibration/prior_cost.h"
-#include "roughlabel/calibration/synthetic.h"
+#include "visual_factor_fixture.h"
 
 namespace roughlabel::calibration {
 namespace {
@@ -19,43 +18,12 @@ constexpr double kSameMathsTolerance = 1e-12;
 // Relative precision of the Jacobian against central differences (cost_functions_test.cc).
 constexpr double kJacobianTolerance = 1e-6;
 
-std::vector<MotionSample> TurningMotion() {
-  std::vector<MotionSample> m;
-  for (int i = 0; i <= 400; ++i) {
-    const double t = i * 0.005;
-    m.push_back({10.0 + t, 4.0 + std::sin(t), 0.3 * std::cos(2 * t), 0.2 * std::sin(7 * t),
-                 -0.15 * std::cos(5 * t)});
-  }
-  return m;
-}
-
-struct Fixture {
-  DeadReckoningTable dr{TurningMotion()};
-  std::array<double, 3> pose = {1.0, -2.0, 0.3};
-  std::array<double, 7> rig;
-  double offset = 0.031;
-  std::array<double, 3> landmark;
-  std::array<double, 2> motion = {1.02, 0.003};
-  std::array<double, 3> tilt = {0.04, 0.02, -0.03};  // z, roll, pitch
-  std::unique_ptr<ceres::Manifold> rig_manifold{NewRigManifold()};
+struct Fixture : VisualFactorFixture {
   FrameCarryCache cache;
   int frame = -1;
   Fixture() {
-    const Eigen::Isometry3d rfc = SyntheticCamFromRobot().inverse();
-    const Eigen::Quaterniond q(rfc.rotation());
-    rig = {q.x(),
-           q.y(),
-           q.z(),
-           q.w(),
-           rfc.translation().x(),
-           rfc.translation().y(),
-           rfc.translation().z()};
-    landmark = {pose[0] + 12 * std::cos(0.3) - 2 * std::sin(0.3),
-                pose[1] + 12 * std::sin(0.3) + 2 * std::cos(0.3), -2.0};
     frame = cache.AddFrame({Timing(), pose.data(), &offset, motion.data(), tilt.data()});
   }
-  // The frame is at IMU time 10.7425, mid-way between two IMU samples.
-  FrameTiming Timing() const { return {&dr, 10.7115, 10.70}; }
   std::vector<const double*> Params() const {
     return {pose.data(), rig.data(), &offset, landmark.data(), motion.data(), tilt.data()};
   }
