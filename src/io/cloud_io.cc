@@ -216,11 +216,9 @@ Status WriteRoughnessCloud(const std::string& path, const std::vector<Eigen::Vec
       }
     }
   });
-  size_t total = out.size();
-  for (const std::string& piece : text) total += piece.size();
-  out.reserve(total);
-  for (const std::string& piece : text) out += piece;
-  return WriteFileAtomic(path, out);
+  std::vector<std::string_view> all = {out};
+  all.insert(all.end(), text.begin(), text.end());
+  return WriteFileAtomic(path, all);
 }
 
 Status WriteXyzText(const std::string& path, const std::vector<Eigen::Vector3d>& points) {

@@ -97,16 +97,34 @@ StatusOr<std::string> ReadFile(const std::string& path) {
     return Status::Error("cannot open " + path + ": " + why +
                          " (does it exist and is it readable?)");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // A regular file is read in one piece into a string of its size (a stringstream grows by
+  // doubling and copies once more at the end: three copies of a 7 MB cloud); a pipe or a
+  // file that grows while read falls back to reading the rest in chunks.
+  std::string bytes;
+  const auto size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  if (!ec && size > 0) {
+    bytes.resize(size);
+    in.read(bytes.data(), static_cast<std::streamsize>(size));
+    bytes.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (!in.bad() && !in.eof()) {
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) {
+      bytes.append(chunk, static_cast<size_t>(in.gcount()));
+    }
+  }
   if (in.bad()) {
     const std::string why = std::strerror(errno);
     return Status::Error("error reading " + path + ": " + why);
   }
-  return ss.str();
+  return bytes;
 }
 
 Status WriteFileAtomic(const std::string& path, const std::string& contents) {
+  return WriteFileAtomic(path, std::vector<std::string_view>{contents});
+}
+
+Status WriteFileAtomic(const std::string& path, const std::vector<std::string_view>& pieces) {
   const std::string temp = TempName(path);
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
@@ -114,7 +132,9 @@ Status WriteFileAtomic(const std::string& path, const std::string& contents) {
       const std::string why = std::strerror(errno);  // saved before anything else runs
       return Status::Error("cannot write " + path + ": " + why + " (does the directory exist?)");
     }
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    for (const std::string_view piece : pieces) {
+      if (!out.write(piece.data(), static_cast<std::streamsize>(piece.size()))) break;
+    }
     out.flush();
     if (!out) {
       const std::string why = std::strerror(errno);  // saved before remove() can change errno

@@ -1,10 +1,14 @@
 #include "roughlabel/io/files.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string_view>
+#include <thread>
+#include <vector>
 
 namespace roughlabel::io {
 namespace {
@@ -85,6 +89,33 @@ TEST(Files, ReadingADirectoryIsAnError) {
   ASSERT_FALSE(dir.ok());
   EXPECT_NE(dir.status().message().find("is a directory"), std::string::npos)
       << dir.status().message();
+}
+
+TEST(Files, ReadFileGivesEveryByteOfAFileAnEmptyFileAndAPipe) {
+  std::string bytes;
+  for (int i = 0; i < 200000; ++i) bytes += static_cast<char>(i * 7 % 256);  // NULs too
+  const std::string file = TempDir() + "/bytes.bin";
+  ASSERT_TRUE(
+      WriteFileAtomic(file, std::vector<std::string_view>{std::string_view(bytes).substr(0, 1000),
+                                                          std::string_view(bytes).substr(1000)})
+          .ok());
+  const auto back = ReadFile(file);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_TRUE(*back == bytes);
+  std::ofstream(TempDir() + "/empty.txt");
+  const auto empty = ReadFile(TempDir() + "/empty.txt");
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty->empty());
+  // A FIFO has no size: read to its end in chunks.
+  const std::string fifo = TempDir() + "/fifo";
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
+  const auto piped = ReadFile(fifo);
+  writer.join();
+  ASSERT_TRUE(piped.ok()) << piped.status().message();
+  EXPECT_EQ(piped->size(), bytes.size());
+  EXPECT_TRUE(*piped == bytes);
 }
 
 TEST(Files, AFailedRenameSaysWhy) {

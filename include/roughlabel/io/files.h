@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "roughlabel/core/sensor_data.h"
@@ -15,6 +16,8 @@ Status MakeDirectories(const std::string& path);
 bool FileExists(const std::string& path);
 StatusOr<std::string> ReadFile(const std::string& path);
 Status WriteFileAtomic(const std::string& path, const std::string& contents);
+// The pieces one after the other, as one file (no joined copy of a large text in memory).
+Status WriteFileAtomic(const std::string& path, const std::vector<std::string_view>& pieces);
 // Encodes by extension (.png, .jpg, .tiff; float TIFFs stay float) and writes atomically.
 // PNG/TIFF output is deterministic: the same image gives the same bytes.
 Status WriteImageAtomic(const std::string& path, const cv::Mat& image,
