@@ -2,9 +2,9 @@
 # Calibration time on whole sessions (issue 19: < 60 s on 2 cores for a 60 s session): each
 # session calibrated with the defaults and with the baseline, the all-in-one autodiff visual
 # factors (--calib_shared_frame_carry=false, the same maths), interleaved so that machine load
-# hits both. Prints per session the total, front-end and solve times with the solver's
-# Jacobian and linear-solver split, the ratio baseline / defaults, the rig errors against
-# truth/rig.yaml, and whether both runs gave the same calibration; then the medians.
+# hits both (which of the two runs first alternates from session to session). Prints per session the total, front-end and solve times with the solver's
+# Jacobian and linear-solver split, the ratio baseline / defaults, both runs' rig errors
+# against truth/rig.yaml, and whether they gave the same calibration; then the medians.
 #
 #   scripts/bench_calibration.sh BUILD_DIR OUT_DIR SESSION_DIR...
 #
@@ -19,15 +19,21 @@ fi
 build=$1
 out=$2
 shift 2
-bin="$build/apps/roughlabel"
-[ -x "$bin" ] || { echo "bench_calibration: $bin not built" >&2; exit 1; }
 mkdir -p "$out"
+# Absolute paths: the runs happen in the repository root (flagfiles include each other by
+# repository-relative paths).
+out="$(realpath "$out")"
+bin="$(realpath "$build")/apps/roughlabel"
+[ -x "$bin" ] || { echo "bench_calibration: $bin not built" >&2; exit 1; }
 echo "bench_calibration: load average $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
 rows="$out/rows.tsv"
 : > "$rows"
+order=(defaults baseline)
 for session in "$@"; do
+  session="$(realpath "$session")"
   name="$(basename "$session")"
-  for variant in defaults baseline; do
+  # Which runs first alternates from session to session (page cache, machine load).
+  for variant in "${order[@]}"; do
     dir="$out/$name/$variant"
     rm -rf "$dir"
     mkdir -p "$dir"
@@ -43,6 +49,7 @@ for session in "$@"; do
     errors="$("$here/rig_errors.py" "$session/truth/rig.yaml" "$dir/C.yaml")"
     printf '%s\t%s\t%s\t%s\n' "$name" "$variant" "$dir/calibration_report.json" "$errors" >> "$rows"
   done
+  order=("${order[1]}" "${order[0]}")
 done
 /usr/bin/python3 - "$rows" <<'PYEOF'
 import json, statistics, sys
@@ -68,13 +75,18 @@ for n in names:
               f"({r['jac']:.1f} / {r['lin']:.1f}) | {r['iters']}")
     d, b = runs[(n, "defaults")], runs[(n, "baseline")]
     # The same maths summed in another order: equal to rounding, not to the last bit.
-    diff = max(abs(d["params"][k] - b["params"][k]) for k in d["params"])
-    same = d["params"].keys() == b["params"].keys() and diff <= 1e-6
+    keys_same = d["params"].keys() == b["params"].keys()
+    diff = max((abs(d["params"][k] - b["params"][k]) for k in d["params"]), default=0.0) \
+        if keys_same else float("inf")
+    same = keys_same and diff <= 1e-6
     ratios.append(b["total"] / d["total"])
     totals.append(d["total"])
     print(f"{n}: baseline / defaults {ratios[-1]:.2f}x; defaults {d['errors']}; "
+          f"baseline {b['errors']}; "
           f"largest parameter difference from the baseline {diff:.1e} "
           f"({'the same calibration' if same else 'THE CALIBRATION DIFFERS'})")
+if not totals:
+    sys.exit("bench_calibration: no session measured")
 print(f"median total: defaults {statistics.median(totals):.1f} s (max {max(totals):.1f} s, "
       f"target < 60 s: {'met' if max(totals) < 60 else 'NOT met'}); "
       f"median ratio baseline / defaults {statistics.median(ratios):.2f}x")

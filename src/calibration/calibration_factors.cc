@@ -14,7 +14,7 @@ namespace roughlabel::calibration::internal {
 
 Status CalibrationGraph::AddVisualFactors() {
   ceres::Problem& pb = *problem_graph_;
-  for (int k = 0; k < num_kf_; ++k) {
+  for (int k = 0; options_.shared_frame_carry && k < num_kf_; ++k) {
     KeyframeState& kf = keyframes_[k];
     const FrameTiming timing{&dr_, problem_.keyframe_stamps_s[k], kf_time_[k]};
     CHECK_EQ(carry_.AddFrame(

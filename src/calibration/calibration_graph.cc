@@ -169,7 +169,7 @@ Status CalibrationGraph::InitialiseVariables(const WarmStart* warm) {
 void CalibrationGraph::AddParameterBlocks() {
   ceres::Problem::Options problem_options;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.evaluation_callback = &carry_;
+  if (options_.shared_frame_carry) problem_options.evaluation_callback = &carry_;
   problem_graph_ = std::make_unique<ceres::Problem>(problem_options);
   ceres::Problem& pb = *problem_graph_;
   pb.AddParameterBlock(global_.rig.data(), kRigSize, NewRigManifold());

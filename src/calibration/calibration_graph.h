@@ -92,6 +92,9 @@ struct SigmaSource {
 class CalibrationGraph {
  public:
   CalibrationGraph(const CalibrationProblem& problem, const CalibrationOptions& options);
+  // The problem points into the graph's blocks and its carry cache: not copyable or movable.
+  CalibrationGraph(const CalibrationGraph&) = delete;
+  CalibrationGraph& operator=(const CalibrationGraph&) = delete;
 
   // Bad data in the problem (too few keyframes, stamps out of order, no accelerometer, ...).
   Status Validate() const;

@@ -83,6 +83,17 @@ TEST(CalibrationOptionsTest, RobustLossNamesRoundTrip) {
             "`loss` must be huber, cauchy or none, not 'tukey'");
 }
 
+TEST(CalibrationOptionsTest, TheSharedCarryRefusesCeresOptionsThatBypassItsCallback) {
+  for (const bool gradients : {true, false}) {
+    CalibrationOptions o;
+    o.ceres.check_gradients = gradients;
+    o.ceres.use_inner_iterations = !gradients;
+    EXPECT_NE(o.Check().message().find("`shared_frame_carry`=false"), std::string::npos);
+    o.shared_frame_carry = false;
+    EXPECT_TRUE(o.Check().ok()) << o.Check().message();
+  }
+}
+
 TEST(CalibrationOptionsTest, LinearSolverNamesRoundTripAndTheDefaultIsSparseSchur) {
   EXPECT_EQ(LinearSolverName(DefaultCalibrationSolverOptions()), "sparse_schur");
   for (const std::string name : {"sparse_schur", "dense_schur", "iterative_schur"}) {

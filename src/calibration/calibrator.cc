@@ -160,6 +160,13 @@ Status CalibrationOptions::Check() const {
                          "in 0..100000", ceres.max_num_iterations);
   ROUGHLABEL_CHECK_FIELD(InRange(ceres.function_tolerance, 0.0, 1.0), "ceres.function_tolerance",
                          "in [0, 1]", ceres.function_tolerance);
+  // The shared frame carry is an evaluation callback (frame_carry.h): Ceres's gradient checker
+  // and inner iterations evaluate the factors without calling it.
+  if (shared_frame_carry && (ceres.check_gradients || ceres.use_inner_iterations)) {
+    return Status::Error(
+        "`ceres.check_gradients` and `ceres.use_inner_iterations` cannot be used with "
+        "`shared_frame_carry` (an evaluation callback): set `shared_frame_carry`=false");
+  }
   std::string ceres_error;
   if (!ceres.IsValid(&ceres_error)) return Status::Error("`ceres`: " + ceres_error);
   return Status::Ok();

@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cstring>
 
 namespace roughlabel::calibration {
 
@@ -26,14 +27,18 @@ std::array<double, kCarryInputSize> Inputs(const FrameCarryCache::Frame& f) {
 
 // The carry blocks' values the cost was given are the ones the cache was computed from (a
 // stale cache is a programmer error: Update() was not called after the blocks changed).
-void CheckInputs(const CarriedFrame& c, double const* const* parameters) {
+void CheckInputs(const CarriedFrame& c, double const* const* parameters, bool jacobians) {
   FrameCarryCache::Frame given;
   given.pose = parameters[0];
   given.offset = parameters[2];
   given.motion = parameters[4];
   given.tilt = parameters[5];
-  CHECK(Inputs(given) == c.inputs)
+  const std::array<double, kCarryInputSize> in = Inputs(given);
+  // Bitwise: a NaN block (a diverged solve) is the same NaN the cache saw, not a stale cache.
+  CHECK(std::memcmp(in.data(), c.inputs.data(), sizeof(in)) == 0)
       << "FrameCarryCache is stale: call Update() after changing the parameter blocks";
+  CHECK(!jacobians || c.has_jacobian)
+      << "FrameCarryCache was updated without Jacobians: call Update(true)";
 }
 
 // Residual r(carried, rig, landmark) with its Jacobians: r differentiated by 16-wide jets over
@@ -111,6 +116,7 @@ void FrameCarryCache::Update(bool with_jacobians) {
     CarriedFrame& out = carried_[f];
     const std::array<double, kCarryInputSize> in = Inputs(frame);
     out.inputs = in;
+    out.has_jacobian = with_jacobians;
     if (!with_jacobians) {
       CarryFrame(frame.timing, frame.pose, frame.offset, frame.motion, frame.tilt,
                  out.value.data());
@@ -131,7 +137,7 @@ void FrameCarryCache::Update(bool with_jacobians) {
 
 bool CarriedReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
                                        double** jacobians) const {
-  CheckInputs(cache_->frame(frame_), parameters);
+  CheckInputs(cache_->frame(frame_), parameters, jacobians != nullptr);
   return EvaluateThroughCarry<2>(
       *cache_, frame_, parameters, residuals, jacobians,
       [this](const auto* carried, const auto* rig, const auto* landmark, auto* r) {
@@ -142,7 +148,7 @@ bool CarriedReprojectionCost::Evaluate(double const* const* parameters, double* 
 
 bool CarriedDepthCost::Evaluate(double const* const* parameters, double* residuals,
                                 double** jacobians) const {
-  CheckInputs(cache_->frame(frame_), parameters);
+  CheckInputs(cache_->frame(frame_), parameters, jacobians != nullptr);
   return EvaluateThroughCarry<1>(
       *cache_, frame_, parameters, residuals, jacobians,
       [this](const auto* carried, const auto* rig, const auto* landmark, auto* r) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "visual_factor_fixture.h"
@@ -151,6 +152,25 @@ TEST(FrameCarry, AStaleCacheIsAProgrammerError) {
   f.offset += 0.001;  // the blocks moved, the cache was not updated
   double r;
   EXPECT_DEATH(carried.Evaluate(f.Params().data(), &r, nullptr), "FrameCarryCache is stale");
+}
+
+TEST(FrameCarry, JacobiansFromACacheUpdatedWithoutThemAreAProgrammerError) {
+  Fixture f;
+  f.cache.Update(false);
+  const CarriedDepthCost carried(&f.cache, f.frame, 11.0, 0.3);
+  double r, j[7];
+  double* jacobians[] = {nullptr, j, nullptr, nullptr, nullptr, nullptr};
+  EXPECT_DEATH(carried.Evaluate(f.Params().data(), &r, jacobians), "without Jacobians");
+}
+
+TEST(FrameCarry, ANaNBlockIsNotMistakenForAStaleCache) {
+  Fixture f;
+  f.offset = std::numeric_limits<double>::quiet_NaN();  // a diverged solve
+  f.cache.Update(false);
+  const CarriedDepthCost carried(&f.cache, f.frame, 11.0, 0.3);
+  double r = 0;
+  carried.Evaluate(f.Params().data(), &r, nullptr);  // no CHECK failure
+  EXPECT_TRUE(std::isnan(r));
 }
 
 }  // namespace

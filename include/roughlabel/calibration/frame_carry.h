@@ -31,6 +31,7 @@ struct CarriedFrame {
   // d value / d (pose, offset, motion, tilt), row-major kCarriedSize x kCarryInputSize; valid
   // after an update with Jacobians.
   std::array<double, kCarriedSize * kCarryInputSize> jacobian{};
+  bool has_jacobian = false;  // the last update computed `jacobian`
 };
 
 class FrameCarryCache : public ceres::EvaluationCallback {
