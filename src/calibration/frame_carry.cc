@@ -15,25 +15,22 @@ constexpr int kColOffset = kColPose + kPoseSize;
 constexpr int kColMotion = kColOffset + kOffsetSize;
 constexpr int kColTilt = kColMotion + kMotionSize;
 
-// The carry's inputs of a frame, read from the blocks, in column order.
-std::array<double, kCarryInputSize> Inputs(const FrameCarryCache::Frame& f) {
+// The carry's inputs, read from the blocks, in column order.
+std::array<double, kCarryInputSize> Inputs(const double* pose, const double* offset,
+                                           const double* motion, const double* tilt) {
   std::array<double, kCarryInputSize> in;
-  std::copy(f.pose, f.pose + kPoseSize, in.begin() + kColPose);
-  in[kColOffset] = f.offset[0];
-  std::copy(f.motion, f.motion + kMotionSize, in.begin() + kColMotion);
-  std::copy(f.tilt, f.tilt + kTiltSize, in.begin() + kColTilt);
+  std::copy(pose, pose + kPoseSize, in.begin() + kColPose);
+  in[kColOffset] = offset[0];
+  std::copy(motion, motion + kMotionSize, in.begin() + kColMotion);
+  std::copy(tilt, tilt + kTiltSize, in.begin() + kColTilt);
   return in;
 }
 
 // The carry blocks' values the cost was given are the ones the cache was computed from (a
 // stale cache is a programmer error: Update() was not called after the blocks changed).
 void CheckInputs(const CarriedFrame& c, double const* const* parameters, bool jacobians) {
-  FrameCarryCache::Frame given;
-  given.pose = parameters[0];
-  given.offset = parameters[2];
-  given.motion = parameters[4];
-  given.tilt = parameters[5];
-  const std::array<double, kCarryInputSize> in = Inputs(given);
+  const std::array<double, kCarryInputSize> in =
+      Inputs(parameters[0], parameters[2], parameters[4], parameters[5]);
   // Bitwise: a NaN block (a diverged solve) is the same NaN the cache saw, not a stale cache.
   CHECK(std::memcmp(in.data(), c.inputs.data(), sizeof(in)) == 0)
       << "FrameCarryCache is stale: call Update() after changing the parameter blocks";
@@ -114,7 +111,8 @@ void FrameCarryCache::Update(bool with_jacobians) {
   for (size_t f = 0; f < frames_.size(); ++f) {
     const Frame& frame = frames_[f];
     CarriedFrame& out = carried_[f];
-    const std::array<double, kCarryInputSize> in = Inputs(frame);
+    const std::array<double, kCarryInputSize> in =
+        Inputs(frame.pose, frame.offset, frame.motion, frame.tilt);
     out.inputs = in;
     out.has_jacobian = with_jacobians;
     if (!with_jacobians) {
