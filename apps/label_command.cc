@@ -70,6 +70,9 @@ std::string ShortNumber(double v) {
   X(bool, overlays, write_overlays, "Write overlays/NNNNNN.<overlay_format>.")                    \
   X(string, overlay_format, overlay_format, "Overlay encoding: jpg | png.")                       \
   X(bool, plots, write_plots, "Write plots/imu_signal.png and plots/path.png.")                   \
+  X(bool, write_label_time, write_label_time,                                                     \
+    "Write labels_time/NNNNNN.tiff: when each labeled pixel's path point was driven (s after "    \
+    "the frame's corrected stamp); evaluate's felt precision uses it.")                           \
   X(int32, max_frames, max_frames, "Label at most this many frames (0 = all).")                   \
   X(bool, progress, progress, "Progress on stderr (frames, frames/s, ETA).")                      \
   X(bool, occlusion_check, occlusion_check,                                                       \

@@ -1,10 +1,13 @@
 // End-to-end tests of issue 20's footprint truth and occlusion check: `simulate` writes
 // truth/footprint and truth/range; `label` with and without --occlusion_check; `evaluate`
 // reports footprint precision and recall per range bin, and the check does not lower the
-// precision; --occlusion_check=false labels exactly as a check that removes nothing.
+// precision; --occlusion_check=false labels exactly as a check that removes nothing; with
+// --write_label_time `evaluate` adds the felt precision (evaluation/felt_footprint.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -158,6 +161,78 @@ TEST_F(Footprint, MetricFootprintIsNarrowerAndMorePrecise) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.stderr_text.find("unknown --footprint 'wide'"), std::string::npos)
       << bad.stderr_text;
+}
+
+TEST_F(Footprint, LabelTimeGivesFeltPrecision) {
+  ASSERT_EQ(Label("untimed", "--occlusion_check=false").exit_code, 0);
+  const auto timed = Label("timed", "--occlusion_check=false --write_label_time");
+  ASSERT_EQ(timed.exit_code, 0) << timed.stderr_text;
+  // The time changes no other output, and only a timed run has labels_time/ and "felt".
+  for (const char* f : {"labels_imu/000030.png", "labels_imu_value/000030.tiff", "frames.csv"}) {
+    EXPECT_EQ(io::FileChecksum(*dir_ + "/untimed/" + f).value(),
+              io::FileChecksum(*dir_ + "/timed/" + f).value())
+        << f;
+  }
+  EXPECT_FALSE(io::FileExists(*dir_ + "/untimed/labels_time/000030.tiff"));
+  EXPECT_FALSE(Evaluate("untimed").contains("felt"));
+  const cv::Mat value = cv::imread(*dir_ + "/timed/labels_imu_value/000030.tiff",
+                                   cv::IMREAD_UNCHANGED);
+  const cv::Mat time = cv::imread(*dir_ + "/timed/labels_time/000030.tiff", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(time.type(), CV_32FC1);
+  ASSERT_EQ(time.size(), value.size());
+  int labeled = 0;
+  for (int v = 0; v < time.rows; ++v) {
+    for (int u = 0; u < time.cols; ++u) {
+      ASSERT_EQ(std::isnan(time.at<float>(v, u)), std::isnan(value.at<float>(v, u))) << u << " " << v;
+      labeled += std::isnan(time.at<float>(v, u)) ? 0 : 1;
+    }
+  }
+  ASSERT_GT(labeled, 0);
+  // The bottom row's centre is painted before the top of the label: the path goes away.
+  float bottom = NAN, top = NAN;
+  for (int v = time.rows - 1; v >= 0 && std::isnan(bottom); --v) bottom = time.at<float>(v, 128);
+  for (int v = 0; v < time.rows && std::isnan(top); ++v) top = time.at<float>(v, 128);
+  EXPECT_GT(bottom, 0.0f);
+  EXPECT_GT(top, bottom);
+
+  const nlohmann::json e = Evaluate("timed");
+  ASSERT_TRUE(e.contains("felt")) << e.dump();
+  const auto& felt = e["felt"];
+  EXPECT_DOUBLE_EQ(felt["vehicle_length_m"].get<double>(), 2.0);
+  ASSERT_EQ(felt["bins"].size(), 4u);
+  // The same pixels as the footprint's: every labeled pixel with truth has a time on the path.
+  EXPECT_EQ(felt["all"]["timed"].get<int64_t>() + felt["untimed"].get<int64_t>(),
+            e["footprint"]["all"]["labeled"].get<int64_t>());
+  // The true rig and path paint where the robot was: about as precise as on the path at all.
+  const double on_path = e["footprint"]["all"]["precision"].get<double>();
+  EXPECT_GT(felt["all"]["precision"].get<double>(), on_path - 0.1);
+
+  // Moved 2 s later, every label still lies on the path but ahead of where the robot was then.
+  const std::string shifted = *dir_ + "/shifted";
+  ASSERT_EQ(std::system(("cp -r " + *dir_ + "/timed " + shifted).c_str()), 0);
+  for (int i = 0; i < 200; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/labels_time/%06d.tiff", i);
+    cv::Mat t = cv::imread(shifted + name, cv::IMREAD_UNCHANGED);
+    if (t.empty()) continue;
+    t += 2.0;
+    ASSERT_TRUE(cv::imwrite(shifted + name, t));
+  }
+  const nlohmann::json moved = Evaluate("shifted");
+  EXPECT_DOUBLE_EQ(moved["footprint"]["all"]["precision"].get<double>(), on_path);
+  EXPECT_LT(moved["felt"]["all"]["precision"].get<double>(),
+            0.5 * felt["all"]["precision"].get<double>());
+
+  // An earlier folder without the times is not resumed by a run that writes them.
+  const auto refused = Label("untimed", "--occlusion_check=false --write_label_time");
+  EXPECT_EQ(refused.exit_code, 1);
+}
+
+TEST_F(Footprint, EvaluateRefusesABadVehicleLength) {
+  const auto r = RunRoughlabel("evaluate --allow_unpaired --gt " + Sim() + " --pred " + Sim() +
+                               " --vehicle_length_m -1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.stderr_text.find("--vehicle_length_m"), std::string::npos) << r.stderr_text;
 }
 
 TEST_F(Footprint, EvaluateRefusesABadVehicleWidth) {

@@ -130,6 +130,7 @@ OutputLayout LabelDirLayout() {
       .FrameFiles(kLabelsImuDir, ".png")
       .FrameFiles(kLabelsImuValueDir, ".tiff")
       .FrameFiles(kVelocityMaskDir, ".tiff")
+      .FrameFiles(kLabelsTimeDir, ".tiff")
       .FrameFiles(kLabelsP2PDir, ".png")
       .FrameFiles(kP2PDistanceDir, ".tiff")
       .FrameFiles(kOverlaysDir, ".jpg")

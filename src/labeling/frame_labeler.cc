@@ -35,7 +35,9 @@ FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
   std::vector<LabelPoint> points;
   points.reserve(out.projected.size());
   for (const ProjectedPathPoint& p : out.projected) {
-    points.push_back({p.u, p.v, metric[p.path_index], p.z_cam, p.half_width_px});
+    // Time after the frame's own sample on the path (the IMU clock's origin is far from 0).
+    points.push_back({p.u, p.v, metric[p.path_index], p.z_cam, p.half_width_px,
+                      path[p.path_index].t_s - path[start_index].t_s});
   }
   LabelerOptions labeler = options.labeler;
   labeler.width = camera.width;

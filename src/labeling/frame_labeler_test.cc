@@ -52,6 +52,19 @@ TEST(LabelFrame, LabeledFrame) {
   EXPECT_TRUE(std::isnan(f.labels.metric.at<float>(200, 512)));  // above the 300 label rows
 }
 
+TEST(LabelFrame, RecordsTheTimeAfterTheStartSample) {
+  FrameLabelerOptions o;
+  o.labeler.record_time = true;
+  const Drive d = Straight(2.0);
+  const FrameLabel f = LabelFrame(d.path, d.metric, d.speed, 2, ForwardCamera(), kCamera, o);
+  ASSERT_TRUE(f.labeled());
+  ASSERT_EQ(f.labels.time_s.type(), CV_64FC1);
+  // From sample 2 (t = 0.2 s, x = 1 m), sample 10 (t = 1.0 s) is 4 m ahead and paints row 522.
+  EXPECT_NEAR(f.labels.time_s.at<double>(522, 512), 0.8, 1e-12);
+  EXPECT_TRUE(std::isnan(f.labels.time_s.at<double>(200, 512)));
+  EXPECT_TRUE(Label(d, 2).labels.time_s.empty());  // not asked for
+}
+
 TEST(LabelFrame, NoImuWithoutAStartIndex) {
   const FrameLabel f = Label(Straight(2.0), -1);
   EXPECT_EQ(f.reason, kReasonNoImu);

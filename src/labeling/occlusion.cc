@@ -40,10 +40,12 @@ int ClearOccludedPixels(const cv::Mat& depth, const OcclusionOptions& o, int no_
     const float* d = depth.ptr<float>(v);
     float* m = labels->metric.ptr<float>(v);
     uint8_t* c = categorical ? labels->classes.ptr<uint8_t>(v) : nullptr;
+    double* t = labels->time_s.empty() ? nullptr : labels->time_s.ptr<double>(v);
     for (int u = 0; u < labels->metric.cols; ++u) {
       if (std::isnan(m[u]) || !IsOccluded(d[u], z[u], o)) continue;
       m[u] = kNaN;
       if (c != nullptr) c[u] = static_cast<uint8_t>(no_information);
+      if (t != nullptr) t[u] = std::numeric_limits<double>::quiet_NaN();
       ++cleared;
     }
   }

@@ -75,6 +75,23 @@ TEST(OcclusionTest, ClearOccludedPixelsHandWorked) {
   EXPECT_NE(r.classes.at<uint8_t>(3, 4), 4);
 }
 
+TEST(OcclusionTest, ClearedPixelsLoseTheirTime) {
+  LabelerOptions options;
+  options.width = 5;
+  options.height = 4;
+  options.start_width_px = 5;
+  options.max_label_rows = 0;
+  options.record_time = true;
+  LabelPoint p{2.0, 3.0, 10.0, 6.0};
+  p.time_s = 0.75;
+  LabelResult r = LabelRows({p}, options);
+  cv::Mat depth(4, 5, CV_32FC1, cv::Scalar(6.0f));
+  depth.at<float>(3, 3) = 2.0f;  // a crest: cleared
+  EXPECT_EQ(ClearOccludedPixels(depth, OcclusionOptions{}, 4, &r), 1);
+  EXPECT_TRUE(std::isnan(r.time_s.at<double>(3, 3)));
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(3, 2), 0.75);
+}
+
 TEST(OcclusionTest, ComparesEachPixelWithThePointThatPaintedIt) {
   // Where the path turns, two points share row 3: z = 6 m paints columns 0..4 (h 2), then
   // z = 9 m overwrites 1..3 (h 1). Depth 6 m everywhere: columns 1..3 are 3 m short of 9 m

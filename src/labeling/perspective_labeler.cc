@@ -12,13 +12,17 @@ namespace {
 // Paints columns centre +- half of `row` with the metric, and (when `classes` is not empty)
 // its class, computed from the double-precision metric.
 void PaintRow(LabelResult& result, imu::ImuClasses mode, int row, long centre, long half,
-              double value, double range_m) {
+              double value, double range_m, double time_s) {
   const long lo = std::max(0L, centre - half);
   const long hi = std::min(static_cast<long>(result.metric.cols) - 1, centre + half);
   float* p = result.metric.ptr<float>(row);
   for (long c = lo; c <= hi; ++c) p[c] = static_cast<float>(value);
   float* z = result.range_m.ptr<float>(row);
   for (long c = lo; c <= hi; ++c) z[c] = static_cast<float>(range_m);
+  if (!result.time_s.empty()) {
+    double* t = result.time_s.ptr<double>(row);
+    for (long c = lo; c <= hi; ++c) t[c] = time_s;
+  }
   if (!result.classes.empty()) {
     const uint8_t k = static_cast<uint8_t>(imu::LabelValue(value, mode));
     uint8_t* q = result.classes.ptr<uint8_t>(row);
@@ -39,6 +43,11 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
   std::fill_n(result.metric.ptr<float>(0), result.metric.total(), kNaN);
   result.range_m.create(H, W, CV_32FC1);
   std::fill_n(result.range_m.ptr<float>(0), result.range_m.total(), kNaN);
+  if (options.record_time) {
+    result.time_s.create(H, W, CV_64FC1);
+    std::fill_n(result.time_s.ptr<double>(0), result.time_s.total(),
+                std::numeric_limits<double>::quiet_NaN());
+  }
   result.rows.assign(H, RowLabel{});
   const bool categorical = options.classes != imu::ImuClasses::kContinuous;
   const int no_info = categorical ? static_cast<int>(imu::NoInformationValue(options.classes)) : 0;
@@ -76,13 +85,15 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
       const long row = std::lround(p.v);
       if (row < 0 || row >= H) continue;
       const long centre = std::lround(p.u);
-      PaintRow(result, options.classes, static_cast<int>(row), centre, h, p.metric, p.z_cam_m);
+      PaintRow(result, options.classes, static_cast<int>(row), centre, h, p.metric, p.z_cam_m,
+               p.time_s);
       RowLabel& r = result.rows[row];
       r.labeled = true;
       r.centre_px = static_cast<double>(centre);
       r.half_width_px = static_cast<double>(h);
       r.metric = p.metric;
       r.range_m = p.z_cam_m;
+      r.time_s = p.time_s;
       row_point[row] = i;
     }
   }
@@ -102,8 +113,9 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
           g.half_width_px = a.half_width_px + alpha * (b.half_width_px - a.half_width_px);
           g.metric = a.metric + alpha * (b.metric - a.metric);
           g.range_m = 1.0 / (1.0 / a.range_m + alpha * (1.0 / b.range_m - 1.0 / a.range_m));
+          g.time_s = a.time_s + alpha * (b.time_s - a.time_s);
           PaintRow(result, options.classes, r, std::lround(g.centre_px),
-                   std::lround(g.half_width_px), g.metric, g.range_m);
+                   std::lround(g.half_width_px), g.metric, g.range_m, g.time_s);
         }
       }
       previous = row;
@@ -117,6 +129,9 @@ LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOption
     row_point[row] = -1;
     std::fill_n(result.metric.ptr<float>(row), W, kNaN);
     std::fill_n(result.range_m.ptr<float>(row), W, kNaN);
+    if (!result.time_s.empty()) {
+      std::fill_n(result.time_s.ptr<double>(row), W, std::numeric_limits<double>::quiet_NaN());
+    }
     if (categorical)
       std::fill_n(result.classes.ptr<uint8_t>(row), W, static_cast<uint8_t>(no_info));
   }
@@ -150,6 +165,17 @@ StatusOr<Footprint> ParseFootprint(const std::string& name) {
 
 std::string FootprintName(Footprint footprint) {
   return footprint == Footprint::kThesis ? "thesis" : "metric";
+}
+
+cv::Mat LabelTimeImage(const LabelResult& labels, double offset_s) {
+  CHECK_EQ(labels.time_s.type(), CV_64FC1);
+  cv::Mat out(labels.time_s.size(), CV_32FC1);
+  for (int r = 0; r < out.rows; ++r) {
+    const double* t = labels.time_s.ptr<double>(r);
+    float* o = out.ptr<float>(r);
+    for (int c = 0; c < out.cols; ++c) o[c] = static_cast<float>(t[c] + offset_s);  // NaN stays
+  }
+  return out;
 }
 
 cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps) {

@@ -200,5 +200,41 @@ TEST(PerspectiveLabeler, EmptyInputAndVelocityMask) {
   EXPECT_EQ(cv::countNonZero(mask), 725);
 }
 
+TEST(PerspectiveLabeler, RecordsWhenEachPixelsPointWasDriven) {
+  // Points at rows 500 and 496 (times 1.0 and 3.0 s), a gap of three rows between them, and a
+  // point at row 200 (above the 300 label rows, cleared).
+  std::vector<LabelPoint> pts = {{500.0, 500.0, 5.0}, {500.0, 496.0, 5.0}, {500.0, 200.0, 5.0}};
+  pts[0].time_s = 1.0;
+  pts[1].time_s = 3.0;
+  pts[2].time_s = 9.0;
+  EXPECT_TRUE(LabelRows(pts, Options()).time_s.empty());  // off by default
+  LabelerOptions o = Options();
+  o.record_time = true;
+  const LabelResult r = LabelRows(pts, o);
+  ASSERT_EQ(r.time_s.type(), CV_64FC1);
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(500, 500), 1.0);
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(500, 138), 1.0);  // the row's left end (h = 362)
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(496, 500), 3.0);
+  // Gap rows 499, 498, 497: linear in the row index, 1 + 2 * k / 4.
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(499, 500), 1.5);
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(498, 500), 2.0);
+  EXPECT_DOUBLE_EQ(r.time_s.at<double>(497, 500), 2.5);
+  EXPECT_DOUBLE_EQ(r.rows[498].time_s, 2.0);
+  EXPECT_TRUE(std::isnan(r.time_s.at<double>(500, 137)));  // unlabeled
+  EXPECT_TRUE(std::isnan(r.time_s.at<double>(200, 500)));  // cleared above the label rows
+  // The gap up to row 200 is filled before the clearing: row 350 keeps its interpolated time.
+  EXPECT_NEAR(r.time_s.at<double>(350, 500), 9.0 - 6.0 * 150.0 / 296.0, 1e-12);
+  EXPECT_TRUE(std::isnan(r.time_s.at<double>(243, 500)));  // the first cleared row
+  // As float, after an offset (the frame's stamp against its path sample).
+  const cv::Mat t = LabelTimeImage(r, -0.25);
+  ASSERT_EQ(t.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(t.at<float>(498, 500), 1.75f);
+  EXPECT_TRUE(std::isnan(t.at<float>(0, 0)));
+  // Recording the time changes nothing else.
+  const LabelResult plain = LabelRows(pts, Options());
+  EXPECT_EQ(cv::norm(plain.classes, r.classes, cv::NORM_INF), 0.0);
+  EXPECT_EQ(plain.labeled_pixels, r.labeled_pixels);
+}
+
 }  // namespace
 }  // namespace roughlabel::labeling

@@ -99,6 +99,27 @@ nlohmann::json FootprintToJson(const evaluation::FootprintCounts& f, double vehi
   return j;
 }
 
+nlohmann::json FeltToJson(const evaluation::FeltCounts& f, double width_m, double length_m) {
+  auto cell = [](const evaluation::FeltCell& c) {
+    return nlohmann::json{
+        {"precision", Optional(c.precision())}, {"timed", c.timed}, {"felt", c.felt}};
+  };
+  nlohmann::json j;
+  j["vehicle_width_m"] = width_m;
+  j["vehicle_length_m"] = length_m;
+  j["images"] = f.images;
+  j["untimed"] = f.untimed;
+  j["bins"] = nlohmann::json::array();
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    nlohmann::json bin = cell(f.bins[b]);
+    bin["range"] = evaluation::FootprintBinName(b);
+    bin["low_m"] = evaluation::kFootprintBinLowM[b];
+    j["bins"].push_back(bin);
+  }
+  j["all"] = cell(f.All());
+  return j;
+}
+
 nlohmann::json RangeBinsJson(const std::vector<evaluation::EvaluationMetrics>& bins) {
   nlohmann::json j = nlohmann::json::array();
   for (int b = 0; b < static_cast<int>(bins.size()); ++b) {
@@ -155,8 +176,16 @@ std::optional<double> Coverage::fraction() const {
 Status EvaluateOptions::Check() const {
   ROUGHLABEL_CHECK_FIELD(vehicle_width_m > 0.0 && vehicle_width_m <= 10.0, "vehicle_width_m",
                          "in (0, 10] m (the footprint truth is +inf beyond 5 m)", vehicle_width_m);
+  ROUGHLABEL_CHECK_FIELD(vehicle_length_m > 0.0 && vehicle_length_m <= 20.0, "vehicle_length_m",
+                         "in (0, 20] m", vehicle_length_m);
   return InField("confusion", confusion.Check());
 }
+
+namespace {
+evaluation::FeltOptions FeltOptionsOf(const EvaluateOptions& o) {
+  return {0.5 * o.vehicle_width_m, 0.5 * o.vehicle_length_m};
+}
+}  // namespace
 
 bool HasFootprintInputs(const std::string& sim_dir, const std::string& label_dir) {
   return IsDirectory(sim_dir + "/" + kTruthFootprintDir) &&
@@ -290,6 +319,11 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
         result.footprint,
         EvaluateFootprint(options.gt_dir, options.pred_dir, options.vehicle_width_m));
   }
+  result.vehicle_length_m = options.vehicle_length_m;
+  if (HasFeltInputs(options.gt_dir, options.pred_dir)) {
+    ROUGHLABEL_ASSIGN_OR_RETURN(result.felt,
+                                EvaluateFelt(options.gt_dir, options.pred_dir, FeltOptionsOf(options)));
+  }
   return result;
 }
 
@@ -321,6 +355,10 @@ std::string FormatEvaluation(const EvaluationResult& r) {
     out += "\n";
   }
   if (r.footprint) out += "\n" + evaluation::FormatFootprintTable(*r.footprint, r.vehicle_width_m);
+  if (r.felt) {
+    out += "\n" + evaluation::FormatFeltTable(
+                      *r.felt, {0.5 * r.vehicle_width_m, 0.5 * r.vehicle_length_m});
+  }
   return out;
 }
 
@@ -370,6 +408,7 @@ std::string EvaluationToJson(const EvaluationResult& r) {
   }
   j["unpaired"] = r.unpaired;
   if (r.footprint) j["footprint"] = FootprintToJson(*r.footprint, r.vehicle_width_m);
+  if (r.felt) j["felt"] = FeltToJson(*r.felt, r.vehicle_width_m, r.vehicle_length_m);
   if (!r.range_metrics.empty()) j["range_bins"] = RangeBinsJson(r.range_metrics);
   if (r.coverage) {
     j["coverage"] = {{"labeled", r.coverage->labeled},

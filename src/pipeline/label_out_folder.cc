@@ -82,6 +82,7 @@ Json Settings(const LabelOptions& o) {
   s["overlays"] = o.write_overlays;
   s["overlay_format"] = o.overlay_format;
   s["plots"] = o.write_plots;
+  if (o.write_label_time) s["label_time"] = true;  // only when set: earlier identities hold
   s["max_frames"] = o.max_frames;
   s["p2p"] = o.p2p;
   s["p2p_radius_m"] = o.p2p_radius_m;

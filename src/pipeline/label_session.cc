@@ -154,6 +154,7 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   f.labeler.projection.path_height_m = s.rig.path_height_m;
   f.labeler.labeler = o.labeler;
   f.labeler.labeler.classes = o.classes;
+  f.labeler.labeler.record_time = o.write_label_time;
   if (o.labeler.footprint == labeling::Footprint::kMetric) {
     f.labeler.projection.track_half_width_m = 0.5 * VehicleWidthM(o, s.rig);
   }
@@ -230,6 +231,7 @@ Status MakeFrameDirs(const FrameSetup& f) {
     dirs.push_back(io::kImagesDir);
   }
   if (f.categorical) dirs.push_back(io::kLabelsImuDir);
+  if (f.o.write_label_time) dirs.push_back(io::kLabelsTimeDir);
   if (f.o.write_overlays) dirs.push_back(io::kOverlaysDir);
   if (f.p2p) {
     dirs.push_back(io::kLabelsP2PDir);
@@ -423,6 +425,12 @@ Status WriteFrameFiles(const FrameSetup& f, const FrameJob& job, std::atomic<int
   ROUGHLABEL_RETURN_IF_ERROR(
       files.Put(io::kVelocityMaskDir, ".tiff",
                 labeling::VelocityMask(labels.metric, job.row->mean_speed_mps)));
+  if (o.write_label_time) {
+    // time_s counts from the frame's sample on the path; the file from its corrected stamp.
+    const double offset_s = f.s.path[job.row->start_index].t_s - job.row->corrected_stamp_s;
+    ROUGHLABEL_RETURN_IF_ERROR(
+        files.Put(io::kLabelsTimeDir, ".tiff", labeling::LabelTimeImage(labels, offset_s)));
+  }
   times->images.Add(t0);
   t0 = Clock::now();
   const std::string overlay_ext = "." + o.overlay_format;

@@ -3,6 +3,7 @@
 // image messages), the per-session files, and frames.csv's writer and reader side by side.
 //
 //   DIR/images/NNNNNN.png  labels_imu/  labels_imu_value/  velocity_mask/  overlays/
+//   labels_time/ (optional)
 //   labels_p2p/  p2p_distance/  plots/imu_signal.png  plots/path.png
 //   frames.csv  path.csv  metric.csv  manifest.json
 // With `label --frames F`, images is a relative symlink to F/images (io/frames_layout.h).
@@ -23,6 +24,9 @@ inline constexpr char kImagesDir[] = "images";                    // RGB frames,
 inline constexpr char kLabelsImuDir[] = "labels_imu";             // uint8 IMU classes, .png
 inline constexpr char kLabelsImuValueDir[] = "labels_imu_value";  // float metric, .tiff
 inline constexpr char kVelocityMaskDir[] = "velocity_mask";       // float speed, .tiff
+// With `label --write_label_time`: per labeled pixel, when the path point that painted it was
+// driven, seconds after the frame's corrected stamp (frames.csv), float .tiff, NaN elsewhere.
+inline constexpr char kLabelsTimeDir[] = "labels_time";
 inline constexpr char kLabelsP2PDir[] = "labels_p2p";             // uint8 p2p classes, .png
 inline constexpr char kP2PDistanceDir[] = "p2p_distance";         // float metres, .tiff
 inline constexpr char kOverlaysDir[] = "overlays";                // for people, .jpg / .png

@@ -53,6 +53,8 @@ struct FrameLabel {
 //  - LabelRows of the projected points with their metric; mean_speed_mps = mean of speed_mps
 //    over the used points (0 if none); no labeled pixel: path_above_label_rows; mean speed
 //    below min_speed_mps: robot_stopped.
+// Each point's LabelPoint::time_s is path[j].t_s - path[start_index].t_s (used only with
+// options.labeler.record_time).
 FrameLabel LabelFrame(const Path& path, const std::vector<double>& metric,
                       const std::vector<double>& speed_mps, int start_index,
                       const Eigen::Isometry3d& cam_from_robot, const PinholeCamera& camera,

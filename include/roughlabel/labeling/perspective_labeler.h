@@ -20,6 +20,9 @@ struct LabelPoint {
   // Footprint::kMetric: the half-width (px) to paint this point's row with (the projected
   // wheel tracks, ProjectedPathPoint::half_width_px); NaN = the point paints nothing.
   double half_width_px = std::numeric_limits<double>::quiet_NaN();
+  // When the path point was driven (s, any origin the caller chooses; NaN = unknown). Only
+  // LabelerOptions::record_time uses it.
+  double time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 // How wide each path point's row is painted (issue 20, part 3).
@@ -44,6 +47,9 @@ struct LabelerOptions {
   int max_label_rows = 300;
   bool fill_gaps = true;  // interpolate centre, half-width and metric across unlabeled rows
   imu::ImuClasses classes = imu::ImuClasses::kCoarse;
+  // Also fill LabelResult::time_s: per labeled pixel, LabelPoint::time_s of the point (or gap
+  // row) that painted it. Off by default: the image costs a fill and a pass per frame.
+  bool record_time = false;
 
   // width, height, start_width_px >= 1; shrink_px_per_point >= 0.
   Status Check() const;
@@ -59,6 +65,8 @@ struct RowLabel {
   // Camera-frame z (m) of the path point that painted the row last; on a gap row 1 / z is
   // interpolated linearly in the row index (exact for a ground plane). NaN = unknown.
   double range_m = std::numeric_limits<double>::quiet_NaN();
+  // LabelPoint::time_s of that point; on a gap row linear in the row index. NaN = unknown.
+  double time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LabelResult {
@@ -68,6 +76,10 @@ struct LabelResult {
   // points share a row at different z, so the per-pixel value, not the row's, is the one the
   // occlusion check compares with the depth.
   cv::Mat range_m;
+  // CV_64FC1 with LabelerOptions::record_time (else empty): per labeled pixel, the
+  // LabelPoint::time_s of the point (or gap row) that painted it, NaN elsewhere. Lets an
+  // evaluation ask whether the label lies where the robot was when it felt the metric.
+  cv::Mat time_s;
   // CV_8UC1 classes (coarse / fine), the no-information value elsewhere; empty when the
   // classes are continuous (the metric image is then the label).
   cv::Mat classes;
@@ -90,6 +102,10 @@ struct LabelResult {
 // Classes (Table 3.1, or the 36 fine classes) come from the double-precision metric of the
 // point or interpolated row that painted each pixel.
 LabelResult LabelRows(const std::vector<LabelPoint>& points, const LabelerOptions& options);
+
+// LabelResult::time_s + offset_s as CV_32FC1 (NaN where unlabeled), e.g. the seconds after a
+// frame's stamp: float keeps ~2 us at 30 s. `labels.time_s` must not be empty.
+cv::Mat LabelTimeImage(const LabelResult& labels, double offset_s);
 
 // §5.4.2.3: the mean speed on labeled pixels (metric not NaN), 0 elsewhere. CV_32FC1.
 cv::Mat VelocityMask(const cv::Mat& metric, double mean_speed_mps);

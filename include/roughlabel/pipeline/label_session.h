@@ -101,6 +101,9 @@ struct LabelOptions {
   bool write_overlays = true;          // overlays/NNNNNN.<overlay_format>
   std::string overlay_format = "jpg";  // jpg (small) | png (lossless)
   bool write_plots = true;             // plots/imu_signal.png, plots/path.png
+  // labels_time/NNNNNN.tiff: when each labeled pixel's path point was driven, seconds after
+  // the frame's corrected stamp; `evaluate` scores against it where the robot was then.
+  bool write_label_time = false;
   int max_frames = 0;                  // stop after this many frames (0 = all)
   bool progress = true;                // frames done, frames/s, ETA on stderr every ~2 s
   // An out_dir holding another run's outputs (other bag, rig, calibration, trajectory or
