@@ -31,9 +31,9 @@ const roughlabel::pipeline::EvaluateOptions kDefaults;
     "of it from the driven centreline (1.4 = the simulated track). label --footprint metric: the " \
     "wheel tracks' distance (not given: the rig's vehicle_width_m, or 1.4).")                      \
   X(double, vehicle_length_m, vehicle_length_m,                                                    \
-    "evaluate: vehicle length (m) for felt precision when --pred has labels_time/ (label "        \
-    "--write_label_time): the seen ground must lie within half of it along the heading of where " \
-    "the robot was when the label's path point was driven (2.0 = the simulated wheelbase).")     \
+    "evaluate: vehicle length (m) for felt precision when --pred has labels_time/ (label "         \
+    "--write_label_time): the seen ground must lie within half of it along the heading of where "  \
+    "the robot was when the label's path point was driven (2.0 = the simulated wheelbase).")       \
   X(bool, allow_unpaired, allow_unpaired,                                                          \
     "evaluate: skip files present on one side only instead of failing.")                           \
   X(bool, skip_unpredicted, confusion.skip_unpredicted,                                            \

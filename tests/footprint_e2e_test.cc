@@ -175,15 +175,16 @@ TEST_F(Footprint, LabelTimeGivesFeltPrecision) {
   }
   EXPECT_FALSE(io::FileExists(*dir_ + "/untimed/labels_time/000030.tiff"));
   EXPECT_FALSE(Evaluate("untimed").contains("felt"));
-  const cv::Mat value = cv::imread(*dir_ + "/timed/labels_imu_value/000030.tiff",
-                                   cv::IMREAD_UNCHANGED);
+  const cv::Mat value =
+      cv::imread(*dir_ + "/timed/labels_imu_value/000030.tiff", cv::IMREAD_UNCHANGED);
   const cv::Mat time = cv::imread(*dir_ + "/timed/labels_time/000030.tiff", cv::IMREAD_UNCHANGED);
   ASSERT_EQ(time.type(), CV_32FC1);
   ASSERT_EQ(time.size(), value.size());
   int labeled = 0;
   for (int v = 0; v < time.rows; ++v) {
     for (int u = 0; u < time.cols; ++u) {
-      ASSERT_EQ(std::isnan(time.at<float>(v, u)), std::isnan(value.at<float>(v, u))) << u << " " << v;
+      ASSERT_EQ(std::isnan(time.at<float>(v, u)), std::isnan(value.at<float>(v, u)))
+          << u << " " << v;
       labeled += std::isnan(time.at<float>(v, u)) ? 0 : 1;
     }
   }

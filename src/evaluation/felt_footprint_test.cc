@@ -50,9 +50,9 @@ TEST(FeltFootprint, CountsTheGroundUnderTheVehicleAtThePointsTime) {
   time.at<float>(0, 0) = kNaN;                     // unlabeled
   time.at<float>(0, 2) = 5.0f;                     // 15 s: after the true path ends
   FeltCounts counts;
-  ASSERT_TRUE(AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{},
-                             &counts)
-                  .ok());
+  ASSERT_TRUE(
+      AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{}, &counts)
+          .ok());
   // Seen points relative to (1, 0): row v = 1 sees along -3, -1, +1 (u = 0, 1, 2), lateral 0;
   // rows 0 and 2 see lateral +2 and -2. Inside |along| <= 1, |lateral| <= 0.7: (1, 1), (2, 1).
   EXPECT_EQ(counts.bins[0].timed, 7);  // 9 - unlabeled - untimed
@@ -62,14 +62,14 @@ TEST(FeltFootprint, CountsTheGroundUnderTheVehicleAtThePointsTime) {
   EXPECT_DOUBLE_EQ(*counts.All().precision(), 2.0 / 7.0);
   // A longer vehicle reaches the pixel 3 m behind; a wider one the side rows.
   FeltCounts longer;
-  ASSERT_TRUE(AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, {0.7, 3.0},
-                             &longer)
-                  .ok());
+  ASSERT_TRUE(
+      AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, {0.7, 3.0}, &longer)
+          .ok());
   EXPECT_EQ(longer.bins[0].felt, 3);
   FeltCounts wider;
-  ASSERT_TRUE(AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, {2.0, 1.0},
-                             &wider)
-                  .ok());
+  ASSERT_TRUE(
+      AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, {2.0, 1.0}, &wider)
+          .ok());
   EXPECT_EQ(wider.bins[0].felt, 5);  // (1,0) (2,0) (1,2) (2,2) (1,1) (2,1) less the untimed (2,0)
 }
 
@@ -81,9 +81,9 @@ TEST(FeltFootprint, TheHeadingTurnsTheRectangle) {
   const Path path = {{10.0, 0.0, -2.0, M_PI / 2}, {11.0, 0.0, 0.0, M_PI / 2}};
   const cv::Mat time(3, 3, CV_32FC1, cv::Scalar(0.5f));
   FeltCounts counts;
-  ASSERT_TRUE(AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{},
-                             &counts)
-                  .ok());
+  ASSERT_TRUE(
+      AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{}, &counts)
+          .ok());
   // Seen y: row 0 -> 2, row 1 -> 0, row 2 -> -2; relative along = y + 1: 3, 1, -1. Lateral
   // = -x: only column 1 (x = 0) is within 0.7 m. Felt: (1, 1) and (1, 2).
   EXPECT_EQ(counts.bins[0].timed, 9);
@@ -97,9 +97,9 @@ TEST(FeltFootprint, BinsByTheTruthRangeAndSkipsPixelsWithoutTruth) {
   const Path path = {{10.0, 0.0, 0.0, 0.0}, {11.0, 2.0, 0.0, 0.0}};
   const cv::Mat time(3, 3, CV_32FC1, cv::Scalar(0.5f));
   FeltCounts counts;
-  ASSERT_TRUE(AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{},
-                             &counts)
-                  .ok());
+  ASSERT_TRUE(
+      AccumulateFelt(time, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{}, &counts)
+          .ok());
   EXPECT_EQ(counts.bins[0].timed, 7);
   EXPECT_EQ(counts.bins[2].timed, 1);
   // (2, 1) at 12 m sees (12, 0): 11 m ahead of the robot, not felt.
@@ -112,8 +112,8 @@ TEST(FeltFootprint, BadImagesAreErrors) {
   const Path path = {{10.0, 0.0, 0.0, 0.0}, {11.0, 2.0, 0.0, 0.0}};
   FeltCounts counts;
   const cv::Mat small(2, 3, CV_32FC1, cv::Scalar(0.5f));
-  const Status size =
-      AccumulateFelt(small, d.range, d.camera, d.world_from_cam, 10.0, path, FeltOptions{}, &counts);
+  const Status size = AccumulateFelt(small, d.range, d.camera, d.world_from_cam, 10.0, path,
+                                     FeltOptions{}, &counts);
   ASSERT_FALSE(size.ok());
   EXPECT_NE(size.message().find("differ in size"), std::string::npos) << size.message();
   const cv::Mat bytes(3, 3, CV_8UC1, cv::Scalar(1));

@@ -321,8 +321,8 @@ StatusOr<EvaluationResult> EvaluateDirectories(const EvaluateOptions& options) {
   }
   result.vehicle_length_m = options.vehicle_length_m;
   if (HasFeltInputs(options.gt_dir, options.pred_dir)) {
-    ROUGHLABEL_ASSIGN_OR_RETURN(result.felt,
-                                EvaluateFelt(options.gt_dir, options.pred_dir, FeltOptionsOf(options)));
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        result.felt, EvaluateFelt(options.gt_dir, options.pred_dir, FeltOptionsOf(options)));
   }
   return result;
 }
@@ -356,8 +356,8 @@ std::string FormatEvaluation(const EvaluationResult& r) {
   }
   if (r.footprint) out += "\n" + evaluation::FormatFootprintTable(*r.footprint, r.vehicle_width_m);
   if (r.felt) {
-    out += "\n" + evaluation::FormatFeltTable(
-                      *r.felt, {0.5 * r.vehicle_width_m, 0.5 * r.vehicle_length_m});
+    out += "\n" + evaluation::FormatFeltTable(*r.felt,
+                                              {0.5 * r.vehicle_width_m, 0.5 * r.vehicle_length_m});
   }
   return out;
 }

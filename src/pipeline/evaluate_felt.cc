@@ -27,7 +27,7 @@ StatusOr<std::map<int64_t, Eigen::Isometry3d>> ReadTruthCameraPoses(const std::s
   std::string line;
   if (!std::getline(in, line)) return Status::Error(path + " is empty");
   const std::vector<std::string> header = io::SplitCsvLine(line);
-  const char* const kNames[] = {"index", "cam_x",  "cam_y",  "cam_z",
+  const char* const kNames[] = {"index",  "cam_x",  "cam_y",  "cam_z",
                                 "cam_qw", "cam_qx", "cam_qy", "cam_qz"};
   int column[8];
   for (int k = 0; k < 8; ++k) {
@@ -54,8 +54,8 @@ StatusOr<std::map<int64_t, Eigen::Isometry3d>> ReadTruthCameraPoses(const std::s
       }
     }
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = Eigen::Quaterniond(value[4], value[5], value[6], value[7]).normalized()
-                        .toRotationMatrix();
+    pose.linear() =
+        Eigen::Quaterniond(value[4], value[5], value[6], value[7]).normalized().toRotationMatrix();
     pose.translation() = Eigen::Vector3d(value[1], value[2], value[3]);
     poses[static_cast<int64_t>(value[0])] = pose;
   }

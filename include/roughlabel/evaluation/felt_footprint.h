@@ -4,7 +4,8 @@
 // path counts as right. Here each labeled pixel carries the time its path point was driven
 // (`label --write_label_time`); the ground it sees (truth range, back-projected with the true
 // camera pose) must lie under the vehicle at that time:
-//   d = R(theta(t))^T (g_xy - p_xy(t)),  felt when |d_y| <= half_width_m and |d_x| <= half_length_m,
+//   d = R(theta(t))^T (g_xy - p_xy(t)),  felt when |d_y| <= half_width_m and |d_x| <=
+//   half_length_m,
 // p(t), theta(t) the true robot origin and heading interpolated at t (the sim's origin is the
 // vehicle's centre; the rectangle is the ground between the four wheels). Pure.
 #pragma once

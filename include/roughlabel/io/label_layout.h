@@ -27,10 +27,10 @@ inline constexpr char kVelocityMaskDir[] = "velocity_mask";       // float speed
 // With `label --write_label_time`: per labeled pixel, when the path point that painted it was
 // driven, seconds after the frame's corrected stamp (frames.csv), float .tiff, NaN elsewhere.
 inline constexpr char kLabelsTimeDir[] = "labels_time";
-inline constexpr char kLabelsP2PDir[] = "labels_p2p";             // uint8 p2p classes, .png
-inline constexpr char kP2PDistanceDir[] = "p2p_distance";         // float metres, .tiff
-inline constexpr char kOverlaysDir[] = "overlays";                // for people, .jpg / .png
-inline constexpr char kOverlaysP2PDir[] = "overlays_p2p";         // the p2p classes, same
+inline constexpr char kLabelsP2PDir[] = "labels_p2p";      // uint8 p2p classes, .png
+inline constexpr char kP2PDistanceDir[] = "p2p_distance";  // float metres, .tiff
+inline constexpr char kOverlaysDir[] = "overlays";         // for people, .jpg / .png
+inline constexpr char kOverlaysP2PDir[] = "overlays_p2p";  // the p2p classes, same
 inline constexpr char kPlotsDir[] = "plots";
 
 // Files of a label directory.

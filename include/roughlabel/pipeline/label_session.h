@@ -104,8 +104,8 @@ struct LabelOptions {
   // labels_time/NNNNNN.tiff: when each labeled pixel's path point was driven, seconds after
   // the frame's corrected stamp; `evaluate` scores against it where the robot was then.
   bool write_label_time = false;
-  int max_frames = 0;                  // stop after this many frames (0 = all)
-  bool progress = true;                // frames done, frames/s, ETA on stderr every ~2 s
+  int max_frames = 0;    // stop after this many frames (0 = all)
+  bool progress = true;  // frames done, frames/s, ETA on stderr every ~2 s
   // An out_dir holding another run's outputs (other bag, rig, calibration, trajectory or
   // settings) is refused unless this is set; then the tool's own files there are removed
   // first (never any other file). The same run's outputs are resumed either way.
