@@ -10,7 +10,9 @@
 #      with `depth: ""`), each scored with evaluate --skip_unpredicted against the terrain truth.
 #
 #   scripts/stereo_depth_experiment.sh [BUILD_DIR] [WORK_DIR] [SEED] [DURATION_S] [BASELINE_M]
-# defaults: build /tmp/stereo_depth_experiment 1 15 0.21
+# defaults: build /tmp/stereo_depth_experiment 1 15 0.21. SIM_ARGS adds simulate flags, e.g.
+# issue 18's case (a): SIM_ARGS="--camera_model plumb_bob --camera_distortion=-0.3,0.08,0.001,
+# -0.001 --imu_rate_hz 100 --odom_rate_hz 10 --camera_rate_hz 15".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
@@ -27,7 +29,7 @@ mkdir -p "$WORK"
 sim="$WORK/sim$SEED"
 if [ ! -f "$sim/truth/frames.csv" ]; then
   "$BIN" simulate --out "$sim" --overwrite --seed "$SEED" --duration_s "$DURATION" \
-    --depth_output both --stereo_baseline_m "$BASELINE" --threads 2 > /dev/null
+    --depth_output both --stereo_baseline_m "$BASELINE" --threads 2 ${SIM_ARGS:-} > /dev/null
 fi
 echo "## stereo depth vs truth (seed $SEED, ${DURATION} s, B $BASELINE m)"
 "$BENCH" --session "$sim"
