@@ -104,6 +104,22 @@ TEST_F(StereoDepth, SimulatesAPairAndLabelsP2PFromIt) {
             0u)
       << manifest["settings"].dump();
   EXPECT_TRUE(std::filesystem::exists(d + "/labels_stereo/labels_p2p/000010.png"));
+  // The occlusion check uses the pair's depth with --p2p, and says why it is off without.
+  const nlohmann::json occlusion = manifest["counts"]["occlusion"];
+  EXPECT_TRUE(occlusion["active"].get<bool>()) << occlusion.dump();
+  EXPECT_EQ(occlusion["note"].get<std::string>().rfind("on: depth from the stereo ", 0), 0u)
+      << occlusion.dump();
+  EXPECT_GT(occlusion["frames_checked"].get<int>(), 0);
+  const auto imu_only = RunRoughlabel(
+      "label --bag " + d + "/stereo/session.bag --rig " + d +
+      "/stereo/truth/rig.yaml --plots=false --progress=false --overlays=false --out " + d +
+      "/labels_stereo_imu");
+  ASSERT_EQ(imu_only.exit_code, 0) << imu_only.stderr_text;
+  const nlohmann::json off = nlohmann::json::parse(
+      io::ReadFile(d + "/labels_stereo_imu/manifest.json").value())["counts"]["occlusion"];
+  EXPECT_FALSE(off["active"].get<bool>());
+  EXPECT_NE(off["note"].get<std::string>().find("only with --p2p"), std::string::npos)
+      << off.dump();
 
   // p2p against the terrain truth: stereo beside the depth topic. At 256 x 136 (fx 150 px,
   // B 0.21 m) the label rows' disparity is only 3-12 px: stereo depth's median error is

@@ -178,8 +178,17 @@ StatusOr<FrameSetup> SetUpFrames(const LabelOptions& o, const io::BagReader& bag
   if (f.p2p && f.threads > 1) f.p2p->roughness.num_threads = 1;
   if (o.occlusion_check) {
     const std::string& depth = s.rig.topics.depth;
-    if (depth.empty()) {
-      summary->occlusion_note = "off: the rig names no depth topic";
+    if (f.stereo) {
+      // With --p2p the pair's depth is computed anyway; without it SGBM is not run for this.
+      f.occlusion = true;
+      summary->occlusion_active = true;
+      summary->occlusion_note = "on: depth from the " + f.stereo->Describe();
+    } else if (depth.empty()) {
+      summary->occlusion_note =
+          s.rig.topics.right_image.empty()
+              ? "off: the rig names no depth topic"
+              : "off: the rig names no depth topic, and the stereo pair's depth is computed "
+                "only with --p2p";
     } else if (!bag.RequireTopic(depth, {"sensor_msgs/Image"}).ok()) {
       summary->occlusion_note = "off: the bag has no sensor_msgs/Image depth topic " + depth;
     } else {
