@@ -21,6 +21,9 @@ TEST(Demo, RunsTheWholeChainAndReportsEachLabelSet) {
   // The quick demo's calibration is refused (too few tracked features at 256 x 136): the
   // metric footprint row of the true rig is there either way.
   EXPECT_NE(report.find("true rig, metric footprint"), std::string::npos) << report;
+  // The felt precision table, from the labels' times.
+  EXPECT_NE(report.find("felt precision (%"), std::string::npos) << report;
+  EXPECT_TRUE(io::FileExists(dir + "/labels_truth/labels_time"));
   EXPECT_TRUE(io::FileExists(dir + "/report.txt"));
   EXPECT_TRUE(io::FileExists(dir + "/labels_nominal/overlays"));
   EXPECT_TRUE(io::FileExists(dir + "/session/truth/rig.yaml"));

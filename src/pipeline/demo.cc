@@ -49,6 +49,12 @@ StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& lab
         row.footprint,
         EvaluateFootprint(session_dir, label_options.out_dir, EvaluateOptions{}.vehicle_width_m));
   }
+  if (HasFeltInputs(session_dir, label_options.out_dir)) {
+    const EvaluateOptions defaults;
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        row.felt, EvaluateFelt(session_dir, label_options.out_dir,
+                               {0.5 * defaults.vehicle_width_m, 0.5 * defaults.vehicle_length_m}));
+  }
   return row;
 }
 
@@ -128,6 +134,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   base.threads = options.threads;
   base.progress = false;
   base.command_line = "roughlabel demo";
+  base.write_label_time = true;  // for the felt precision
   if (options.quick) {
     base.labeler.start_width_px = 181;
     base.labeler.max_label_rows = 75;
@@ -262,6 +269,33 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
     };
     for (const evaluation::FootprintCell& c : row.footprint->bins) report << cell(c);
     report << cell(row.footprint->All()) << "\n";
+  }
+  report << "\nfelt precision (%; a label on the ground under the vehicle, "
+         << EvaluateOptions{}.vehicle_length_m << " m x " << EvaluateOptions{}.vehicle_width_m
+         << " m, when its path point was driven), per range:\n";
+  report << "labels made from               ";
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    char cell[32];
+    std::snprintf(cell, sizeof(cell), "%-9s", (evaluation::FootprintBinName(b) + " m").c_str());
+    report << cell;
+  }
+  report << "all\n";
+  for (const DemoRow& row : footprint_rows) {
+    if (!row.felt) continue;
+    char line[64];
+    std::snprintf(line, sizeof(line), "%-30s ", row.name.c_str());
+    report << line;
+    auto cell = [](const evaluation::FeltCell& c) {
+      char b[16];
+      if (const auto p = c.precision()) {
+        std::snprintf(b, sizeof(b), "%5.1f    ", 100.0 * *p);
+      } else {
+        std::snprintf(b, sizeof(b), "  -      ");
+      }
+      return std::string(b);
+    };
+    for (const evaluation::FeltCell& c : row.felt->bins) report << cell(c);
+    report << cell(row.felt->All()) << "\n";
   }
   report << "\n" << summary.calibration_note << "\n";
   report << "IMU agreement: pixels with the same class / pixels labeled by either set.\n";

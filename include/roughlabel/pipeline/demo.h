@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "roughlabel/core/status.h"
+#include "roughlabel/evaluation/felt_footprint.h"
 #include "roughlabel/evaluation/footprint.h"
 #include "roughlabel/io/output_dir.h"
 
@@ -48,6 +49,8 @@ struct DemoRow {
   double p2p_coverage = -1;
   // Footprint precision / recall against the simulator's truth (issue 20, evaluate_dirs.h).
   std::optional<evaluation::FootprintCounts> footprint;
+  // Felt precision (evaluation/felt_footprint.h): the demo labels with write_label_time.
+  std::optional<evaluation::FeltCounts> felt;
 };
 
 struct DemoSummary {
