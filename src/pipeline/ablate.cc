@@ -120,6 +120,8 @@ BatchOptions BatchFor(const AblateOptions& o, const LabelOptions& label,
   b.label.no_images = false;
   b.label.write_overlays = false;
   b.label.write_plots = false;
+  // Simulated sessions score the felt precision, which needs each pixel's path time.
+  b.label.write_label_time = !o.simulate_seeds.empty();
   b.calibrate = false;
   b.build_dataset = false;
   b.progress = false;
@@ -162,6 +164,9 @@ const std::vector<evaluation::AblationMetric>& AblationMetrics() {
        "IMU-labeled pixels that see ground within half the vehicle width of the driven path, %"},
       {"footprint_recall_pct", Better::kHigher,
        "pixels seeing driven ground in the label rows that got an IMU label, %"},
+      {"felt_precision_pct", Better::kHigher,
+       "IMU-labeled pixels that see the ground under the vehicle when their path point was "
+       "driven, %"},
       {"p2p_mean_iou_pct", Better::kHigher,
        "p2p labels vs the true p2p classes inside the labels: mean IoU, %"},
       {"p2p_class_avg_acc_pct", Better::kHigher,

@@ -107,6 +107,14 @@ StatusOr<std::vector<evaluation::AblationValue>> ScoreSessionVariant(const Score
     if (const auto p = all.precision()) add("footprint_precision_pct", 100.0 * *p);
     if (const auto r = all.recall()) add("footprint_recall_pct", 100.0 * *r);
   }
+  if (HasFeltInputs(in.sim_dir, in.labels_dir)) {
+    const EvaluateOptions defaults;
+    ROUGHLABEL_ASSIGN_OR_RETURN(
+        const evaluation::FeltCounts felt,
+        EvaluateFelt(in.sim_dir, in.labels_dir,
+                     {0.5 * defaults.vehicle_width_m, 0.5 * defaults.vehicle_length_m}));
+    if (const auto p = felt.All().precision()) add("felt_precision_pct", 100.0 * *p);
+  }
   if (in.p2p) {
     ROUGHLABEL_ASSIGN_OR_RETURN(const EvaluationResult result,
                                 EvaluateP2PLabels(in.sim_dir, in.labels_dir));
