@@ -83,40 +83,41 @@ nlohmann::json FootprintCellJson(const evaluation::FootprintCell& c) {
           {"driven_labeled", c.driven_labeled}};
 }
 
+// "bins": one object per range bin (the cell's keys plus range and low_m), and "all".
+template <typename Counts, typename CellJson>
+void AddRangeBins(const Counts& counts, const CellJson& cell_json, nlohmann::json* j) {
+  (*j)["bins"] = nlohmann::json::array();
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    nlohmann::json bin = cell_json(counts.bins[b]);
+    bin["range"] = evaluation::FootprintBinName(b);
+    bin["low_m"] = evaluation::kFootprintBinLowM[b];
+    (*j)["bins"].push_back(bin);
+  }
+  (*j)["all"] = cell_json(counts.All());
+}
+
 nlohmann::json FootprintToJson(const evaluation::FootprintCounts& f, double vehicle_width_m) {
   nlohmann::json j;
   j["vehicle_width_m"] = vehicle_width_m;
   j["images"] = f.images;
   j["labeled_unscored"] = f.labeled_unscored;
-  j["bins"] = nlohmann::json::array();
-  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
-    nlohmann::json bin = FootprintCellJson(f.bins[b]);
-    bin["range"] = evaluation::FootprintBinName(b);
-    bin["low_m"] = evaluation::kFootprintBinLowM[b];
-    j["bins"].push_back(bin);
-  }
-  j["all"] = FootprintCellJson(f.All());
+  AddRangeBins(f, FootprintCellJson, &j);
   return j;
 }
 
 nlohmann::json FeltToJson(const evaluation::FeltCounts& f, double width_m, double length_m) {
-  auto cell = [](const evaluation::FeltCell& c) {
-    return nlohmann::json{
-        {"precision", Optional(c.precision())}, {"timed", c.timed}, {"felt", c.felt}};
-  };
   nlohmann::json j;
   j["vehicle_width_m"] = width_m;
   j["vehicle_length_m"] = length_m;
   j["images"] = f.images;
   j["untimed"] = f.untimed;
-  j["bins"] = nlohmann::json::array();
-  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
-    nlohmann::json bin = cell(f.bins[b]);
-    bin["range"] = evaluation::FootprintBinName(b);
-    bin["low_m"] = evaluation::kFootprintBinLowM[b];
-    j["bins"].push_back(bin);
-  }
-  j["all"] = cell(f.All());
+  AddRangeBins(
+      f,
+      [](const evaluation::FeltCell& c) {
+        return nlohmann::json{
+            {"precision", Optional(c.precision())}, {"timed", c.timed}, {"felt", c.felt}};
+      },
+      &j);
   return j;
 }
 
