@@ -196,6 +196,8 @@ TEST_F(Footprint, LabelTimeGivesFeltPrecision) {
   EXPECT_GT(bottom, 0.0f);
   EXPECT_GT(top, bottom);
 
+  EXPECT_TRUE(Json(*dir_ + "/timed/manifest.json")["settings"]["label_time"].get<bool>());
+  EXPECT_FALSE(Json(*dir_ + "/untimed/manifest.json")["settings"].contains("label_time"));
   const nlohmann::json e = Evaluate("timed");
   ASSERT_TRUE(e.contains("felt")) << e.dump();
   const auto& felt = e["felt"];

@@ -221,6 +221,7 @@ std::string ManifestJson(const LabelOptions& o, const Rig& rig, const LabelSumma
     settings["occlusion_tolerance_per_m2"] = o.occlusion.tolerance_per_m2;
     settings["occlusion_tolerance_fraction"] = o.occlusion.tolerance_fraction;
   }
+  if (o.write_label_time) settings["label_time"] = true;  // only then: manifests as before
   j["settings"] = settings;
   nlohmann::ordered_json counts;
   counts["imu_samples"] = s.imu_samples;
