@@ -96,12 +96,6 @@ TEST(Ablate, ScoresInjectedErrorsAndRerunsFromCache) {
     EXPECT_GT(v.at(s + ",offset_000,felt_precision_pct"), 0.0);
     EXPECT_LT(v.at(s + ",pitch_1deg,felt_precision_pct"),
               v.at(s + ",offset_000,felt_precision_pct"));
-    std::cerr << s << " felt precision %: offset_000 " << v.at(s + ",offset_000,felt_precision_pct")
-              << ", offset_050 " << v.at(s + ",offset_050,felt_precision_pct") << ", pitch_1deg "
-              << v.at(s + ",pitch_1deg,felt_precision_pct") << ", nominal "
-              << v.at(s + ",nominal,felt_precision_pct") << "; footprint precision "
-              << v.at(s + ",offset_000,footprint_precision_pct") << " / "
-              << v.at(s + ",pitch_1deg,footprint_precision_pct") << "\n";
   }
   const std::string md = Read(dir + "/out/results.md");
   EXPECT_NE(md.find("| offset_000 | **100.0 ± 0.000** |"), std::string::npos) << md;

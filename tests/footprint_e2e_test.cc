@@ -210,7 +210,7 @@ TEST_F(Footprint, LabelTimeGivesFeltPrecision) {
   const double on_path = e["footprint"]["all"]["precision"].get<double>();
   EXPECT_GT(felt["all"]["precision"].get<double>(), on_path - 0.1);
 
-  // Moved 2 s later, every label still lies on the path but ahead of where the robot was then.
+  // Moved 2 s later, every label still lies on the path but behind where the robot was then.
   const std::string shifted = *dir_ + "/shifted";
   ASSERT_EQ(std::system(("cp -r " + *dir_ + "/timed " + shifted).c_str()), 0);
   for (int i = 0; i < 200; ++i) {
@@ -225,6 +225,21 @@ TEST_F(Footprint, LabelTimeGivesFeltPrecision) {
   EXPECT_DOUBLE_EQ(moved["footprint"]["all"]["precision"].get<double>(), on_path);
   EXPECT_LT(moved["felt"]["all"]["precision"].get<double>(),
             0.5 * felt["all"]["precision"].get<double>());
+
+  // Frames pair with the truth by index; a stamp that disagrees is an error naming both.
+  const std::string restamped = *dir_ + "/restamped";
+  ASSERT_EQ(std::system(("cp -r " + *dir_ + "/timed " + restamped +
+                         " && sed -i "
+                         "'s/^30,15000000/30,15000001/' " +
+                         restamped + "/frames.csv")
+                            .c_str()),
+            0);
+  const auto mismatch =
+      RunRoughlabel("evaluate --allow_unpaired --gt " + Sim() + " --pred " + restamped);
+  EXPECT_EQ(mismatch.exit_code, 1);
+  EXPECT_NE(mismatch.stderr_text.find("000030.tiff: frame 30 has stamp 1500000103.0"),
+            std::string::npos)
+      << mismatch.stderr_text;
 
   // An earlier folder without the times is not resumed by a run that writes them.
   const auto refused = Label("untimed", "--occlusion_check=false --write_label_time");

@@ -110,6 +110,10 @@ TEST_F(StereoDepth, SimulatesAPairAndLabelsP2PFromIt) {
   EXPECT_EQ(occlusion["note"].get<std::string>().rfind("on: depth from the stereo ", 0), 0u)
       << occlusion.dump();
   EXPECT_GT(occlusion["frames_checked"].get<int>(), 0);
+  // A changed identity value: a folder labeled before the check ran on stereo depth (then
+  // occlusion_check = true, the check off) is not resumed with frames labeled both ways.
+  EXPECT_EQ(manifest["run_identity"]["settings"]["occlusion_check"], "stereo_depth")
+      << manifest["run_identity"]["settings"].dump();
   const auto imu_only = RunRoughlabel(
       "label --bag " + d + "/stereo/session.bag --rig " + d +
       "/stereo/truth/rig.yaml --plots=false --progress=false --overlays=false --out " + d +

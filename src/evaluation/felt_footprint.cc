@@ -49,7 +49,10 @@ Status AccumulateFelt(const cv::Mat& label_time_s, const cv::Mat& range_m,
                       double frame_time_s, const Path& truth_path, const FeltOptions& options,
                       FeltCounts* counts) {
   if (label_time_s.type() != CV_32FC1 || range_m.type() != CV_32FC1) {
-    return Status::Error("felt precision: labels_time and truth/range must be float32 images");
+    return Status::Error("felt precision: labels_time (type " +
+                         cv::typeToString(label_time_s.type()) + ") and truth/range (type " +
+                         cv::typeToString(range_m.type()) +
+                         ") must be single-channel float32; relabel with --write_label_time");
   }
   if (label_time_s.size() != range_m.size()) {
     return Status::Error("labels_time " + std::to_string(label_time_s.cols) + "x" +
@@ -70,7 +73,10 @@ Status AccumulateFelt(const cv::Mat& label_time_s, const cv::Mat& range_m,
     for (int u = 0; u < label_time_s.cols; ++u) {
       if (std::isnan(t[u])) continue;  // not labeled
       const int bin = FootprintBin(z[u]);
-      if (bin < 0) continue;  // no truth: footprint.h counts it as labeled_unscored
+      if (bin < 0) {  // no truth: sky, or above the truth rows
+        ++counts->unscored;
+        continue;
+      }
       if (!(t[u] == last_t)) {
         last_t = t[u];
         last_ok = PlanarPoseAt(truth_path, frame_time_s + static_cast<double>(t[u]), &pose);
@@ -118,8 +124,10 @@ std::string FormatFeltTable(const FeltCounts& counts, const FeltOptions& options
   };
   for (int b = 0; b < kFootprintBins; ++b) row(FootprintBinName(b), counts.bins[b]);
   row("all", counts.All());
-  std::snprintf(line, sizeof(line), "labeled pixels whose time lies outside the true path: %lld\n",
-                static_cast<long long>(counts.untimed));
+  std::snprintf(line, sizeof(line),
+                "labeled pixels whose time lies outside the true path: %lld; without truth (sky, "
+                "above the truth rows): %lld\n",
+                static_cast<long long>(counts.untimed), static_cast<long long>(counts.unscored));
   return out + line;
 }
 

@@ -105,6 +105,7 @@ TEST(FeltFootprint, BinsByTheTruthRangeAndSkipsPixelsWithoutTruth) {
   // (2, 1) at 12 m sees (12, 0): 11 m ahead of the robot, not felt.
   EXPECT_EQ(counts.bins[2].felt, 0);
   EXPECT_EQ(counts.All().timed, 8);
+  EXPECT_EQ(counts.unscored, 1);
 }
 
 TEST(FeltFootprint, BadImagesAreErrors) {

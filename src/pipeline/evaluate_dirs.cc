@@ -111,6 +111,7 @@ nlohmann::json FeltToJson(const evaluation::FeltCounts& f, double width_m, doubl
   j["vehicle_length_m"] = length_m;
   j["images"] = f.images;
   j["untimed"] = f.untimed;
+  j["unscored"] = f.unscored;
   AddRangeBins(
       f,
       [](const evaluation::FeltCell& c) {

@@ -9,6 +9,7 @@
 #include "roughlabel/io/fingerprint.h"
 #include "roughlabel/io/label_layout.h"
 #include "roughlabel/io/output_dir.h"
+#include "roughlabel/io/rig_io.h"
 
 namespace roughlabel::pipeline {
 namespace {
@@ -196,6 +197,19 @@ Json ReadOwnManifest(const std::string& dir) {
 
 }  // namespace
 
+namespace {
+// A rig (the calibration's when given) whose depth comes from a stereo pair: a right image
+// and no depth topic, after the topic overrides. An unreadable rig is not one (the run
+// reports it).
+bool StereoOnlyRig(const LabelOptions& o) {
+  const auto rig = io::LoadRig(o.calibration_path.empty() ? o.rig_path : o.calibration_path);
+  if (!rig.ok()) return false;
+  const std::string& depth =
+      o.topics_override.depth.empty() ? rig->topics.depth : o.topics_override.depth;
+  return depth.empty() && !rig->topics.right_image.empty();
+}
+}  // namespace
+
 StatusOr<Json> LabelRunIdentity(const LabelOptions& o) {
   Json id;
   ROUGHLABEL_ASSIGN_OR_RETURN(const io::FileFingerprint bag, io::FingerprintFile(o.bag_path));
@@ -210,6 +224,12 @@ StatusOr<Json> LabelRunIdentity(const LabelOptions& o) {
                      ? Json(nullptr)
                      : Json({{"path", o.frames_dir}, {"bag_fingerprint", bag.sampled_fnv1a64}});
   id["settings"] = Settings(o);
+  // Since 2026-12-22 the occlusion check also runs on a stereo pair's depth with --p2p: a
+  // changed value (not a new key, which an earlier folder would lack and so not compare) keeps
+  // such a run from resuming a folder whose frames were labeled without the check.
+  if (o.p2p && o.occlusion_check && StereoOnlyRig(o)) {
+    id["settings"]["occlusion_check"] = "stereo_depth";
+  }
   Json flags = Json::object();
   for (const auto& [k, v] : o.flags) {
     if (kFlagsNotInIdentity.count(k) == 0) flags[k] = v;

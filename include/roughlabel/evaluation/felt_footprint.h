@@ -33,7 +33,8 @@ struct FeltCell {
 
 struct FeltCounts {
   std::array<FeltCell, kFootprintBins> bins;  // by the seen point's range (footprint.h)
-  int64_t untimed = 0;  // labeled pixels with a truth range but no usable time
+  int64_t untimed = 0;   // labeled pixels with a truth range but no usable time
+  int64_t unscored = 0;  // labeled pixels without truth (sky, above the truth rows)
   int images = 0;
   FeltCell All() const;
 };
