@@ -49,12 +49,18 @@ TEST(OcclusionTest, LabelRowsCarriesTheRangeAndInterpolatesInverseRange) {
   EXPECT_TRUE(std::isnan(r.rows[5].range_m));
 }
 
-TEST(OcclusionTest, ClearOccludedPixelsHandWorked) {
+// A 5 x 4 image whose one point paints a whole row: h0 = 2, columns 0..4.
+LabelerOptions FiveByFour() {
   LabelerOptions options;
   options.width = 5;
   options.height = 4;
-  options.start_width_px = 5;  // h0 = 2: columns 0..4
+  options.start_width_px = 5;
   options.max_label_rows = 0;
+  return options;
+}
+
+TEST(OcclusionTest, ClearOccludedPixelsHandWorked) {
+  const LabelerOptions options = FiveByFour();
   // One point on row 3 at z = 6 m: tolerance max(0.5, 0.0036 * 36, 0.3 * 6) = 1.8 m.
   LabelResult r = LabelRows({{2.0, 3.0, 10.0, 6.0}}, options);
   ASSERT_EQ(r.labeled_pixels, 5);
@@ -76,11 +82,7 @@ TEST(OcclusionTest, ClearOccludedPixelsHandWorked) {
 }
 
 TEST(OcclusionTest, ClearedPixelsLoseTheirTime) {
-  LabelerOptions options;
-  options.width = 5;
-  options.height = 4;
-  options.start_width_px = 5;
-  options.max_label_rows = 0;
+  LabelerOptions options = FiveByFour();
   options.record_time = true;
   LabelPoint p{2.0, 3.0, 10.0, 6.0};
   p.time_s = 0.75;

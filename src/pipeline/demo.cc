@@ -1,5 +1,6 @@
 #include "roughlabel/pipeline/demo.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,17 @@ std::string Percent(double fraction) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%6.2f %%", 100.0 * fraction);
   return buffer;
+}
+
+// "labels made from" and the range bins' names, each `width` characters wide, then "all".
+std::string RangeBinHeader(int width) {
+  std::string out = "labels made from               ";
+  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
+    std::string name = evaluation::FootprintBinName(b) + " m";
+    name.resize(std::max<size_t>(name.size(), width), ' ');
+    out += name;
+  }
+  return out + "all\n";
 }
 
 StatusOr<DemoRow> LabelAndScore(const std::string& name, const LabelOptions& label_options,
@@ -241,13 +253,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   }
   report << "\nfootprint precision / recall (%; a label on ground within "
          << EvaluateOptions{}.vehicle_width_m / 2 << " m of the driven centreline), per range:\n";
-  report << "labels made from               ";
-  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
-    char cell[32];
-    std::snprintf(cell, sizeof(cell), "%-14s", (evaluation::FootprintBinName(b) + " m").c_str());
-    report << cell;
-  }
-  report << "all\n";
+  report << RangeBinHeader(14);
   std::vector<DemoRow> footprint_rows = summary.rows;
   footprint_rows.insert(footprint_rows.end(), summary.footprint_rows.begin(),
                         summary.footprint_rows.end());
@@ -273,13 +279,7 @@ StatusOr<DemoSummary> RunDemo(const DemoOptions& options) {
   report << "\nfelt precision (%; a label on the ground under the vehicle, "
          << EvaluateOptions{}.vehicle_length_m << " m x " << EvaluateOptions{}.vehicle_width_m
          << " m, when its path point was driven), per range:\n";
-  report << "labels made from               ";
-  for (int b = 0; b < evaluation::kFootprintBins; ++b) {
-    char cell[32];
-    std::snprintf(cell, sizeof(cell), "%-9s", (evaluation::FootprintBinName(b) + " m").c_str());
-    report << cell;
-  }
-  report << "all\n";
+  report << RangeBinHeader(9);
   for (const DemoRow& row : footprint_rows) {
     if (!row.felt) continue;
     char line[64];
