@@ -4,8 +4,8 @@
 // path counts as right. Here each labeled pixel carries the time its path point was driven
 // (`label --write_label_time`); the ground it sees (truth range, back-projected with the true
 // camera pose) must lie under the vehicle at that time:
-//   d = R(theta(t))^T (g_xy - p_xy(t)),  felt when |d_y| <= half_width_m and |d_x| <=
-//   half_length_m,
+//   d = R(theta(t))^T (g_xy - p_xy(t)),
+//   felt when |d_y| <= half_width_m and |d_x| <= half_length_m,
 // p(t), theta(t) the true robot origin and heading interpolated at t (the sim's origin is the
 // vehicle's centre; the rectangle is the ground between the four wheels). Pure.
 #pragma once
@@ -45,7 +45,9 @@ struct FeltOptions {
 };
 
 // Pose of `path` (true planar poses, stamps increasing) at t_s: x, y linear, theta along the
-// shorter arc. False outside [front().t_s, back().t_s] or for fewer than one sample.
+// shorter arc, as trajectory::ResampleTrajectory interpolates, for one stamp and without its
+// copy of the whole path (this runs once per painted row). False outside [front().t_s,
+// back().t_s] and for an empty path.
 bool PlanarPoseAt(const Path& path, double t_s, PathSample* pose);
 
 // `label_time_s`: CV_32FC1, seconds after `frame_time_s` (NaN = no label); `range_m`: CV_32FC1

@@ -123,8 +123,8 @@ std::string FormatEvaluation(const EvaluationResult& result);
 // "ignore", "gt_dir", "pred_dir", "images", "per_image", "unpaired", and "footprint" (when
 // computed: vehicle_width_m, images, labeled_unscored, bins [{range, low_m, precision, recall,
 // labeled, labeled_on_path, driven, driven_labeled}], all), "felt" (when computed:
-// vehicle_width_m, vehicle_length_m, images, untimed, unscored, bins [{range, low_m, precision, timed,
-// felt}], all), "range_bins" (when computed:
+// vehicle_width_m, vehicle_length_m, images, untimed, unscored, bins [{range, low_m,
+// precision, timed, felt}], all), "range_bins" (when computed:
 // [{range, low_m, pixels, global_acc, class_avg_acc, mean_iou, per_class_iou}]) and
 // "coverage" ({labeled, valued, fraction}).
 std::string EvaluationToJson(const EvaluationResult& result);
